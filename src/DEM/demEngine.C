@@ -1,0 +1,942 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+\*---------------------------------------------------------------------------*/
+
+#include "demEngine.H"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <limits>
+
+namespace aeolian
+{
+namespace dem
+{
+
+// * * * * * * * * * * * * * * * * Constructor  * * * * * * * * * * * * * * //
+
+template<int D>
+Engine<D>::Engine
+(
+    const Settings<D>& s,
+    const Material& pair,
+    const Material& wall
+)
+:
+    set_(s),
+    pairMat_(pair),
+    wallMat_(wall)
+{
+    if (!(s.dt > 0))
+    {
+        throw std::invalid_argument("DEM time step must be positive");
+    }
+    if (!(s.skin > 0))
+    {
+        throw std::invalid_argument("neighbour-list skin must be positive");
+    }
+    for (int k = 0; k < D; ++k)
+    {
+        if (s.periodic[k] && !(s.hi[k] > s.lo[k]))
+        {
+            throw std::invalid_argument
+            (
+                "periodic direction with an empty box (hi <= lo)"
+            );
+        }
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Set-up  * * * * * * * * * * * * * * * * //
+
+template<int D>
+int Engine<D>::addSpecies(double d, double rho)
+{
+    if (!(d > 0) || !(rho > 0))
+    {
+        throw std::invalid_argument
+        (
+            "particle diameter and density must be positive"
+        );
+    }
+    species_.push_back(Species{d, rho});
+    lawsValid_ = false;
+    rMax_ = std::max(rMax_, 0.5*d);
+    return int(species_.size()) - 1;
+}
+
+
+template<int D>
+void Engine<D>::addWall(const Vec<D>& p, const Vec<D>& n, const std::string& nm)
+{
+    const double m = mag(n);
+    if (!(m > 0)) throw std::invalid_argument("wall normal is zero");
+    walls_.push_back(Wall<D>{p, (1.0/m)*n, nm});
+    needBuild_ = true;
+}
+
+
+template<int D>
+void Engine<D>::addReflector
+(
+    const Vec<D>& p, const Vec<D>& n, const std::string& nm
+)
+{
+    const double m = mag(n);
+    if (!(m > 0)) throw std::invalid_argument("reflector normal is zero");
+    reflectors_.push_back(Reflector<D>{p, (1.0/m)*n, nm});
+}
+
+
+template<int D>
+void Engine<D>::buildLaws()
+{
+    const int ns = int(species_.size());
+    pairOsc_.assign(ns*ns, NormalOscillator());
+    wallOsc_.assign(ns, NormalOscillator());
+    for (int i = 0; i < ns; ++i)
+    {
+        const double mi = species_[i].mass();
+        for (int j = 0; j < ns; ++j)
+        {
+            const double mj = species_[j].mass();
+            pairOsc_[i*ns + j] = NormalOscillator
+            (
+                pairMat_.kn, pairMat_.etan, mi*mj/(mi + mj), set_.dt,
+                pairMat_.clampNormal
+            );
+        }
+        wallOsc_[i] = NormalOscillator
+        (
+            wallMat_.kn, wallMat_.etan, mi, set_.dt, wallMat_.clampNormal
+        );
+    }
+    lawsValid_ = true;
+}
+
+
+template<int D>
+double Engine<D>::pairContactTime(int s1, int s2) const
+{
+    const double m1 = species_.at(s1).mass(), m2 = species_.at(s2).mass();
+    return NormalOscillator
+    (
+        pairMat_.kn, pairMat_.etan, m1*m2/(m1 + m2), set_.dt,
+        pairMat_.clampNormal
+    ).contactTime();
+}
+
+
+template<int D>
+double Engine<D>::wallContactTime(int s) const
+{
+    return NormalOscillator
+    (
+        wallMat_.kn, wallMat_.etan, species_.at(s).mass(), set_.dt,
+        wallMat_.clampNormal
+    ).contactTime();
+}
+
+
+template<int D>
+void Engine<D>::checkTimeStep() const
+{
+    const double dt = set_.dt;
+    const int ns = int(species_.size());
+    const double pi = 3.14159265358979323846;
+
+    // Check one contact type: normal resolution, tangential stability
+    auto check = [&](const Material& m, double meff, double la2I,
+        const char* what)
+    {
+        // Relaxation or contact time of the normal spring-dashpot: an
+        // over-damped contact never releases; use its fastest time scale
+        const double gam = 0.5*m.etan/meff;
+        const double w0 = std::sqrt(m.kn/meff);
+        double tc;
+        if (w0 > gam) tc = pi/std::sqrt(w0*w0 - gam*gam);
+        else tc = pi/(gam + std::sqrt(gam*gam - w0*w0));
+        const double steps = tc/dt;
+
+        // Tangential spring-dashpot with the rotational inertia:
+        // 1/mt = 1/meff + sum l^2/I
+        const double mt = 1.0/(1.0/meff + la2I);
+        const double wt = std::sqrt(m.kt/mt);
+        const double dampT = m.etat*dt/mt;
+
+        std::ostringstream os;
+        if (steps < set_.minStepsPerContact)
+        {
+            os  << "DEM time step " << dt << " s resolves a " << what
+                << " contact (k = " << m.kn << " N/m, eta = " << m.etan
+                << " N s/m, effective mass " << meff << " kg, contact"
+                << " duration " << tc << " s) in " << steps
+                << " steps, fewer than minStepsPerContact = "
+                << set_.minStepsPerContact << ". Reduce the DEM time step"
+                << " to at most " << tc/set_.minStepsPerContact
+                << " s (or raise the number of DEM sub-steps per gas step),"
+                << " or lower the stiffness.";
+            throw std::invalid_argument(os.str());
+        }
+        if (m.mu > 0 && (wt*dt > 1.2 || dampT > 1.5))
+        {
+            os  << "DEM time step " << dt << " s is too large for the "
+                << what << " tangential spring-dashpot (kt = " << m.kt
+                << " N/m, eta_t = " << m.etat << " N s/m, tangential mass "
+                << mt << " kg: w_t dt = " << wt*dt << " (limit 1.2), "
+                << "eta_t dt/m_t = " << dampT << " (limit 1.5)). Reduce the"
+                << " DEM time step to at most "
+                << std::min(1.2/wt, 1.5*mt/std::max(m.etat, 1e-300))
+                << " s, or lower kt or eta_t.";
+            throw std::invalid_argument(os.str());
+        }
+    };
+
+    for (int i = 0; i < ns; ++i)
+    {
+        const Species& si = species_[i];
+        const double ri = 0.5*si.d;
+        for (int j = i; j < ns; ++j)
+        {
+            const Species& sj = species_[j];
+            const double rj = 0.5*sj.d;
+            const double meff = si.mass()*sj.mass()/(si.mass() + sj.mass());
+            check(pairMat_, meff, ri*ri/si.inertia() + rj*rj/sj.inertia(),
+                "particle-particle");
+        }
+        if (!walls_.empty())
+        {
+            check(wallMat_, si.mass(), ri*ri/si.inertia(), "particle-wall");
+        }
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Particles  * * * * * * * * * * * * * * * //
+
+template<int D>
+int Engine<D>::add
+(
+    GlobalId id, int s, const Vec<D>& x, const Vec<D>& v, const Spin& w
+)
+{
+    if (s < 0 || s >= int(species_.size()))
+    {
+        throw std::invalid_argument("unknown particle species");
+    }
+    dropGhosts();
+
+    const int i = nLocal_++;
+    gid_.push_back(id);
+    spc_.push_back(s);
+    x_.push_back(x);
+    v_.push_back(v);
+    w_.push_back(w);
+    aPrev_.push_back(Vec<D>::zero());
+    r_.push_back(0.5*species_[s].d);
+    invM_.push_back(1.0/species_[s].mass());
+    uf_.push_back(Vec<D>::zero());
+    alpha_.push_back(1.0);
+    dragImpulse_.push_back(Vec<D>::zero());
+    needBuild_ = true;
+    return i;
+}
+
+
+template<int D>
+int Engine<D>::addGhost
+(
+    GlobalId id, int s, const Vec<D>& x, const Vec<D>& v, const Spin& w,
+    const Vec<D>& aPrev
+)
+{
+    gid_.push_back(id);
+    spc_.push_back(s);
+    x_.push_back(x);
+    v_.push_back(v);
+    w_.push_back(w);
+    aPrev_.push_back(aPrev);
+    r_.push_back(0.5*species_[s].d);
+    invM_.push_back(1.0/species_[s].mass());
+    ghostSrc_.push_back(-1);
+    ghostShift_.push_back(Vec<D>::zero());
+    return int(x_.size()) - 1;
+}
+
+
+template<int D>
+void Engine<D>::collectHistory()
+{
+    // Store the live histories by key; they are looked up at the build
+    for (std::size_t c = 0; c < pa_.size(); ++c)
+    {
+        if (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0)
+        {
+            const GlobalId a = gid_[pa_[c]], b = gid_[pb_[c]];
+            pending_[key(a, b)] = HistoryEntry<D>{a, b, pDt_[c], pFn_[c]};
+        }
+    }
+    for (std::size_t c = 0; c < wp_.size(); ++c)
+    {
+        if (wFn_[c] != 0 || Kinematics<D>::magT(wDt_[c]) != 0)
+        {
+            const GlobalId a = gid_[wp_[c]], b = -GlobalId(ww_[c]) - 1;
+            pending_[key(a, b)] = HistoryEntry<D>{a, b, wDt_[c], wFn_[c]};
+        }
+    }
+    pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear();
+    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
+}
+
+
+template<int D>
+void Engine<D>::dropGhosts()
+{
+    // The histories refer to ghost indices: store them by global id first
+    collectHistory();
+    x_.resize(nLocal_); v_.resize(nLocal_); w_.resize(nLocal_);
+    aPrev_.resize(nLocal_); gid_.resize(nLocal_); spc_.resize(nLocal_);
+    r_.resize(nLocal_); invM_.resize(nLocal_);
+    ghostSrc_.clear(); ghostShift_.clear();
+}
+
+
+template<int D>
+void Engine<D>::remove(int i)
+{
+    dropGhosts();
+    const int last = nLocal_ - 1;
+    if (i != last)
+    {
+        gid_[i] = gid_[last]; spc_[i] = spc_[last];
+        x_[i] = x_[last]; v_[i] = v_[last]; w_[i] = w_[last];
+        aPrev_[i] = aPrev_[last]; r_[i] = r_[last]; invM_[i] = invM_[last];
+        uf_[i] = uf_[last]; alpha_[i] = alpha_[last];
+        dragImpulse_[i] = dragImpulse_[last];
+    }
+    gid_.pop_back(); spc_.pop_back(); x_.pop_back(); v_.pop_back();
+    w_.pop_back(); aPrev_.pop_back(); r_.pop_back(); invM_.pop_back();
+    uf_.pop_back(); alpha_.pop_back(); dragImpulse_.pop_back();
+    --nLocal_;
+    needBuild_ = true;
+}
+
+
+template<int D>
+void Engine<D>::clear()
+{
+    nLocal_ = 0;
+    gid_.clear(); spc_.clear(); x_.clear(); v_.clear(); w_.clear();
+    aPrev_.clear(); r_.clear(); invM_.clear(); ghostSrc_.clear();
+    ghostShift_.clear(); uf_.clear(); alpha_.clear(); dragImpulse_.clear();
+    pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear();
+    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
+    pending_.clear();
+    needBuild_ = true;
+}
+
+
+template<int D>
+std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
+{
+    std::vector<HistoryEntry<D>> out;
+    const GlobalId id = gid_[i];
+    for (std::size_t c = 0; c < pa_.size(); ++c)
+    {
+        const GlobalId a = gid_[pa_[c]], b = gid_[pb_[c]];
+        if ((a == id || b == id)
+         && (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0))
+        {
+            out.push_back(HistoryEntry<D>{a, b, pDt_[c], pFn_[c]});
+        }
+    }
+    for (std::size_t c = 0; c < wp_.size(); ++c)
+    {
+        if
+        (
+            gid_[wp_[c]] == id
+         && (wFn_[c] != 0 || Kinematics<D>::magT(wDt_[c]) != 0)
+        )
+        {
+            out.push_back
+            (
+                HistoryEntry<D>{id, -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
+            );
+        }
+    }
+    for (const auto& kv : pending_)
+    {
+        if (kv.second.a == id || kv.second.b == id) out.push_back(kv.second);
+    }
+    return out;
+}
+
+
+template<int D>
+void Engine<D>::importHistory(const std::vector<HistoryEntry<D>>& h)
+{
+    for (const HistoryEntry<D>& e : h)
+    {
+        pending_[key(e.a, e.b)] = e;
+    }
+    needBuild_ = true;
+}
+
+
+template<int D>
+void Engine<D>::resetDragImpulse()
+{
+    std::fill(dragImpulse_.begin(), dragImpulse_.end(), Vec<D>::zero());
+}
+
+
+// * * * * * * * * * * * * * * * Neighbour list * * * * * * * * * * * * * * //
+
+template<int D>
+void Engine<D>::makePeriodicGhosts(double range)
+{
+    for (int k = 0; k < D; ++k)
+    {
+        if (!set_.periodic[k]) continue;
+        const double L = set_.hi[k] - set_.lo[k];
+        if (range > 0.5*L)
+        {
+            throw std::invalid_argument
+            (
+                "periodic length is shorter than twice the interaction range"
+            );
+        }
+        // Images of locals and of the ghosts made so far (corners)
+        const int n = int(x_.size());
+        for (int i = 0; i < n; ++i)
+        {
+            const double xi = x_[i][k];
+            double shift = 0;
+            if (xi < set_.lo[k] + range) shift = L;
+            else if (xi >= set_.hi[k] - range) shift = -L;
+            else continue;
+
+            const int src = i < nLocal_ ? i : ghostSrc_[i - nLocal_];
+            Vec<D> sh = i < nLocal_ ? Vec<D>::zero() : ghostShift_[i - nLocal_];
+            sh[k] += shift;
+            Vec<D> xg = x_[i];
+            xg[k] += shift;
+            gid_.push_back(gid_[i]);
+            spc_.push_back(spc_[i]);
+            x_.push_back(xg);
+            v_.push_back(v_[i]);
+            w_.push_back(w_[i]);
+            aPrev_.push_back(aPrev_[i]);
+            r_.push_back(r_[i]);
+            invM_.push_back(invM_[i]);
+            ghostSrc_.push_back(src);
+            ghostShift_.push_back(sh);
+        }
+    }
+}
+
+
+template<int D>
+void Engine<D>::forwardGhosts()
+{
+    const int n = int(x_.size());
+    for (int g = nLocal_; g < n; ++g)
+    {
+        const int s = ghostSrc_[g - nLocal_];
+        if (s >= 0)
+        {
+            x_[g] = x_[s] + ghostShift_[g - nLocal_];
+            v_[g] = v_[s];
+            w_[g] = w_[s];
+            aPrev_[g] = aPrev_[s];
+        }
+    }
+    if (exchange_) exchange_->forward(*this);
+    // Periodic images of remote ghosts follow their (refreshed) sources:
+    // they are rebuilt at each build; between builds a remote ghost's
+    // images are refreshed by the exchange itself.
+}
+
+
+template<int D>
+bool Engine<D>::moved() const
+{
+    const double lim = 0.25*set_.skin*set_.skin;
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        if (magSqr(x_[i] - x0_[i]) > lim) return true;
+    }
+    return false;
+}
+
+
+template<int D>
+void Engine<D>::build()
+{
+    // Ghosts are rebuilt from scratch
+    dropGhosts();
+
+    // Wrap locals into the periodic box
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        for (int k = 0; k < D; ++k)
+        {
+            if (!set_.periodic[k]) continue;
+            const double L = set_.hi[k] - set_.lo[k];
+            double& xk = x_[i][k];
+            if (xk < set_.lo[k] || xk >= set_.hi[k])
+            {
+                xk -= L*std::floor((xk - set_.lo[k])/L);
+                if (xk >= set_.hi[k]) xk -= L;
+            }
+        }
+    }
+
+    const double range = 2*rMax_ + set_.skin;
+    if (exchange_) exchange_->build(*this, range);
+    makePeriodicGhosts(range);
+
+    const int n = int(x_.size());
+
+    // Bins over the bounding box of all particles
+    Vec<D> bmin, bmax;
+    for (int k = 0; k < D; ++k)
+    {
+        bmin[k] = std::numeric_limits<double>::max();
+        bmax[k] = -bmin[k];
+    }
+    for (int i = 0; i < n; ++i)
+    {
+        for (int k = 0; k < D; ++k)
+        {
+            if (!std::isfinite(x_[i][k]))
+            {
+                std::ostringstream os;
+                os  << "particle " << gid_[i] << " has a non-finite position"
+                    << " at DEM step " << stats_.nSteps;
+                throw std::runtime_error(os.str());
+            }
+            bmin[k] = std::min(bmin[k], x_[i][k]);
+            bmax[k] = std::max(bmax[k], x_[i][k]);
+        }
+    }
+
+    int nb[D];
+    long nBins = 1;
+    for (int k = 0; k < D; ++k)
+    {
+        const double ext = n ? bmax[k] - bmin[k] : 0;
+        nb[k] = std::max(1, int(ext/range));
+        // Bound the number of bins by the number of particles
+        while (nBins*nb[k] > 4L*n + 64 && nb[k] > 1) nb[k] /= 2;
+        nBins *= nb[k];
+    }
+    double inv[D];
+    for (int k = 0; k < D; ++k)
+    {
+        const double ext = n ? bmax[k] - bmin[k] : 0;
+        inv[k] = ext > 0 ? nb[k]/ext : 0;
+    }
+
+    std::vector<int> binOf(n), start(nBins + 1, 0), order(n);
+    for (int i = 0; i < n; ++i)
+    {
+        long b = 0;
+        for (int k = D - 1; k >= 0; --k)
+        {
+            int c = int((x_[i][k] - bmin[k])*inv[k]);
+            c = std::min(std::max(c, 0), nb[k] - 1);
+            b = b*nb[k] + c;
+        }
+        binOf[i] = int(b);
+        ++start[b + 1];
+    }
+    for (long b = 0; b < nBins; ++b) start[b + 1] += start[b];
+    {
+        std::vector<int> fill(start.begin(), start.end() - 1);
+        for (int i = 0; i < n; ++i) order[fill[binOf[i]]++] = i;
+    }
+
+    // Pairs: local-local once (j > i); local-image once (i < source);
+    // local-remote always (each processor keeps its own side)
+    pa_.clear(); pb_.clear();
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        int c[D];
+        {
+            long b = binOf[i];
+            for (int k = 0; k < D; ++k) { c[k] = int(b % nb[k]); b /= nb[k]; }
+        }
+        int lo[D], hi[D];
+        for (int k = 0; k < D; ++k)
+        {
+            lo[k] = std::max(c[k] - 1, 0);
+            hi[k] = std::min(c[k] + 1, nb[k] - 1);
+        }
+        int cc[D];
+        for (int k = 0; k < D; ++k) cc[k] = lo[k];
+        while (true)
+        {
+            long b = 0;
+            for (int k = D - 1; k >= 0; --k) b = b*nb[k] + cc[k];
+            for (int s = start[b]; s < start[b + 1]; ++s)
+            {
+                const int j = order[s];
+                if (j < nLocal_)
+                {
+                    if (j <= i) continue;
+                }
+                else
+                {
+                    const int src = ghostSrc_[j - nLocal_];
+                    if (src >= 0 && src <= i) continue;
+                }
+                const double rc = r_[i] + r_[j] + set_.skin;
+                if (magSqr(x_[j] - x_[i]) < rc*rc)
+                {
+                    if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
+                    else { pa_.push_back(j); pb_.push_back(i); }
+                }
+            }
+            int k = 0;
+            while (k < D && ++cc[k] > hi[k]) { cc[k] = lo[k]; ++k; }
+            if (k == D) break;
+        }
+    }
+
+    // Walls
+    wp_.clear(); ww_.clear();
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        for (int w = 0; w < int(walls_.size()); ++w)
+        {
+            const double h = dot(x_[i] - walls_[w].p, walls_[w].n);
+            if (h < r_[i] + set_.skin)
+            {
+                wp_.push_back(i);
+                ww_.push_back(w);
+            }
+        }
+    }
+
+    // Carry the histories over
+    pDt_.assign(pa_.size(), Rot<D>::zero());
+    pFn_.assign(pa_.size(), 0.0);
+    wDt_.assign(wp_.size(), Rot<D>::zero());
+    wFn_.assign(wp_.size(), 0.0);
+    if (!pending_.empty())
+    {
+        for (std::size_t c = 0; c < pa_.size(); ++c)
+        {
+            auto it = pending_.find(key(gid_[pa_[c]], gid_[pb_[c]]));
+            if (it != pending_.end())
+            {
+                pDt_[c] = it->second.deltaT;
+                pFn_[c] = it->second.fnPrev;
+            }
+        }
+        for (std::size_t c = 0; c < wp_.size(); ++c)
+        {
+            auto it = pending_.find(key(gid_[wp_[c]], -GlobalId(ww_[c]) - 1));
+            if (it != pending_.end())
+            {
+                wDt_[c] = it->second.deltaT;
+                wFn_[c] = it->second.fnPrev;
+            }
+        }
+        pending_.clear();
+    }
+
+    x0_.assign(x_.begin(), x_.begin() + nLocal_);
+    needBuild_ = false;
+    ++stats_.nRebuilds;
+}
+
+
+// * * * * * * * * * * * * * * * * Contacts  * * * * * * * * * * * * * * * * //
+
+template<int D>
+template<bool Friction, bool Sample>
+void Engine<D>::computeContacts()
+{
+    typedef Kinematics<D> K;
+    const double dt = set_.dt;
+    const double invDt = 1.0/dt;
+    const int ns = int(species_.size());
+    const Material& pm = pairMat_;
+    const Material& wm = wallMat_;
+
+    double maxRatio = 0;
+    long nContacts = 0;
+
+    // Pairs
+    const std::size_t np = pa_.size();
+    for (std::size_t c = 0; c < np; ++c)
+    {
+        const int a = pa_[c], b = pb_[c];
+        const Vec<D> dx = x_[b] - x_[a];
+        const double dist2 = magSqr(dx);
+        const double rs = r_[a] + r_[b];
+        const Vec<D> dv = v_[a] - v_[b];
+
+        // Quick rejection: apart now and not closing within the step
+        // (with a generous allowance for the relative acceleration)
+        if (dist2 >= rs*rs)
+        {
+            const double dist = std::sqrt(dist2);
+            const double closing = dot(dv, dx)/dist;
+            const double arel = mag(aPrev_[a] - aPrev_[b]);
+            if (dist - rs > (closing > 0 ? closing*dt : 0) + arel*dt*dt)
+            {
+                pFn_[c] = 0;
+                if (Friction) pDt_[c] = Rot<D>::zero();
+                continue;
+            }
+        }
+
+        const double dist = std::sqrt(dist2);
+        const Vec<D> n = (1.0/dist)*dx;
+        const double delta = rs - dist;
+        const double ddelta = dot(dv, n);
+        const NormalOscillator& osc = pairOsc_[spc_[a]*ns + spc_[b]];
+        const double meff = osc.meff();
+
+        // Other forces on the pair, predicted from the previous step
+        const double ao =
+            dot(aPrev_[a] - aPrev_[b], n) + pFn_[c]*(invM_[a] + invM_[b]);
+
+        const NormalOscillator::Result res =
+            osc.step(delta, ddelta, meff*ao);
+
+        if (res.J == 0 && !res.active)
+        {
+            pFn_[c] = 0;
+            if (Friction) pDt_[c] = Rot<D>::zero();
+            continue;
+        }
+
+        const double fn = res.J*invDt;
+        const int ta = target(a), tb = target(b);
+        if (ta >= 0) { imp_[ta] -= res.J*n; mom_[ta] -= res.P*n; }
+        if (tb >= 0) { imp_[tb] += res.J*n; mom_[tb] += res.P*n; }
+        maxRatio = std::max(maxRatio, delta/(r_[a] + r_[b]));
+        ++nContacts;
+
+        Vec<D> ftVec = Vec<D>::zero();
+        if (Friction)
+        {
+            const double la = r_[a] - 0.5*std::max(delta, 0.0);
+            const double lb = r_[b] - 0.5*std::max(delta, 0.0);
+            Tangent& dT = pDt_[c];
+            K::rotateHistory(dT, n);
+            const Tangent vt = K::slip(dv, n, w_[a], la, w_[b], lb);
+            // The tangential spring acts while the normal contact does
+            const double tIn = res.tIn;
+            dT += vt*tIn;
+            Tangent ft = -pm.kt*dT - pm.etat*vt;
+            const double cap = pm.mu*std::abs(res.J/tIn);
+            const double mft = K::magT(ft);
+            if (mft > cap)
+            {
+                // Sliding: scale the spring to the Coulomb limit
+                ft *= (mft > 0 ? cap/mft : 0.0);
+                dT = (-1.0/pm.kt)*(ft + pm.etat*vt);
+            }
+            ftVec = (tIn*invDt)*K::vector(ft, n);
+            const Vec<D> Ft = dt*ftVec;
+            const Vec<D> Mt = (0.5*dt)*Ft;
+            if (ta >= 0)
+            {
+                imp_[ta] += Ft; mom_[ta] += Mt;
+                timp_[ta] += tIn*K::torque(la, n, ft);
+            }
+            if (tb >= 0)
+            {
+                imp_[tb] -= Ft; mom_[tb] -= Mt;
+                timp_[tb] += tIn*K::torque(lb, n, ft);
+            }
+            if (!res.active) dT = Rot<D>::zero();
+        }
+        pFn_[c] = res.active ? fn : 0;
+
+        if (Sample)
+        {
+            ContactSample<D> s;
+            s.a = gid_[a]; s.b = gid_[b];
+            s.xa = x_[a]; s.xb = x_[b];
+            s.fn = -fn*n; s.ft = ftVec;
+            sampler_->contact(s);
+        }
+    }
+
+    // Walls
+    const std::size_t nw = wp_.size();
+    for (std::size_t c = 0; c < nw; ++c)
+    {
+        const int i = wp_[c];
+        const Wall<D>& wl = walls_[ww_[c]];
+        const double h = dot(x_[i] - wl.p, wl.n);
+        const double delta = r_[i] - h;
+        const double ddelta = -dot(v_[i], wl.n);
+        if (delta < 0 && -delta > std::max(ddelta, 0.0)*dt + mag(aPrev_[i])*dt*dt)
+        {
+            wFn_[c] = 0;
+            if (Friction) wDt_[c] = Rot<D>::zero();
+            continue;
+        }
+        const Vec<D> n = -wl.n;
+        const NormalOscillator& osc = wallOsc_[spc_[i]];
+        const double ao = dot(aPrev_[i], n) + wFn_[c]*invM_[i];
+        const NormalOscillator::Result res =
+            osc.step(delta, ddelta, osc.meff()*ao);
+        if (res.J == 0 && !res.active)
+        {
+            wFn_[c] = 0;
+            if (Friction) wDt_[c] = Rot<D>::zero();
+            continue;
+        }
+        const double fn = res.J*invDt;
+        imp_[i] -= res.J*n;
+        mom_[i] -= res.P*n;
+        maxRatio = std::max(maxRatio, 0.5*delta/r_[i]);
+        ++nContacts;
+
+        Vec<D> ftVec = Vec<D>::zero();
+        if (Friction)
+        {
+            const double l = r_[i] - std::max(delta, 0.0);
+            Tangent& dT = wDt_[c];
+            K::rotateHistory(dT, n);
+            const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
+            const double tIn = res.tIn;
+            dT += vt*tIn;
+            Tangent ft = -wm.kt*dT - wm.etat*vt;
+            const double cap = wm.mu*std::abs(res.J/tIn);
+            const double mft = K::magT(ft);
+            if (mft > cap)
+            {
+                ft *= (mft > 0 ? cap/mft : 0.0);
+                dT = (-1.0/wm.kt)*(ft + wm.etat*vt);
+            }
+            ftVec = (tIn*invDt)*K::vector(ft, n);
+            const Vec<D> Ft = dt*ftVec;
+            imp_[i] += Ft;
+            mom_[i] += (0.5*dt)*Ft;
+            timp_[i] += tIn*K::torque(l, n, ft);
+            if (!res.active) dT = Rot<D>::zero();
+        }
+        wFn_[c] = res.active ? fn : 0;
+
+        if (Sample)
+        {
+            ContactSample<D> s;
+            s.a = gid_[i]; s.b = -GlobalId(ww_[c]) - 1;
+            s.xa = x_[i]; s.xb = x_[i] + h*n;
+            s.fn = -fn*n; s.ft = ftVec;
+            sampler_->contact(s);
+        }
+    }
+
+    stats_.maxOverlapRatio = maxRatio;
+    stats_.nContacts = nContacts;
+}
+
+
+// * * * * * * * * * * * * * * * * Evolution * * * * * * * * * * * * * * * * //
+
+template<int D>
+void Engine<D>::integrate()
+{
+    const double dt = set_.dt;
+    const Vec<D> g = set_.g;
+    const double invDt = 1.0/dt;
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        const double im = invM_[i];
+        const Vec<D> v0 = v_[i];
+        Vec<D> v1 = v0 + dt*g + im*imp_[i];
+        Vec<D> x1 = x_[i] + dt*v0 + (0.5*dt*dt)*g + im*mom_[i];
+
+        if (drag_)
+        {
+            // Exponential relaxation to the gas velocity; the coefficient
+            // is that of the slip at the start of the step
+            const Vec<D> ur = uf_[i] - v0;
+            const double beta =
+                drag_->beta(2*r_[i], alpha_[i], mag(ur));
+            const double f = 1 - std::exp(-beta*im*dt);
+            const Vec<D> dvd = f*(uf_[i] - v1);
+            v1 += dvd;
+            x1 += (0.5*dt)*dvd;
+            dragImpulse_[i] += (1.0/im)*dvd;
+        }
+
+        const double I = 0.1*(2*r_[i])*(2*r_[i])/im;
+        w_[i] += (1.0/I)*timp_[i];
+        aPrev_[i] = invDt*(v1 - v0);
+        v_[i] = v1;
+        x_[i] = x1;
+    }
+
+    // Specular reflection at the reflecting planes
+    for (const Reflector<D>& rf : reflectors_)
+    {
+        for (int i = 0; i < nLocal_; ++i)
+        {
+            const double h = dot(x_[i] - rf.p, rf.n);
+            if (h < 0)
+            {
+                x_[i] -= (2*h)*rf.n;
+                const double vn = dot(v_[i], rf.n);
+                if (vn < 0) v_[i] -= (2*vn)*rf.n;
+                const double an = dot(aPrev_[i], rf.n);
+                aPrev_[i] -= (2*an)*rf.n;
+                ++stats_.nReflections;
+            }
+        }
+    }
+}
+
+
+template<int D>
+void Engine<D>::step(bool sample)
+{
+    if (!lawsValid_) buildLaws();
+
+    if (needBuild_ || moved()) build();
+    else forwardGhosts();
+
+    imp_.assign(nLocal_, Vec<D>::zero());
+    mom_.assign(nLocal_, Vec<D>::zero());
+    timp_.assign(nLocal_, Rot<D>::zero());
+
+    const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
+    const bool s = sample && sampler_;
+    if (friction)
+    {
+        if (s) computeContacts<true, true>();
+        else computeContacts<true, false>();
+    }
+    else
+    {
+        if (s) computeContacts<false, true>();
+        else computeContacts<false, false>();
+    }
+
+    integrate();
+    ++stats_.nSteps;
+}
+
+
+// * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //
+
+template class Engine<2>;
+template class Engine<3>;
+
+} // End namespace dem
+} // End namespace aeolian

@@ -1,0 +1,379 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Class
+    aeolian::dem::Engine<D>
+
+Description
+    Soft-sphere DEM engine that knows particles, contacts, walls,
+    periodicity and ghosts, but no mesh.
+
+    - Flat arrays; local particles first, then ghosts (periodic images and,
+      through a GhostExchange, copies of other processors' particles).
+    - Binned neighbour list with a skin, rebuilt only when some particle has
+      moved more than half the skin; bins are independent of any CFD mesh.
+    - Contact history (tangential spring, previous normal force) lives
+      beside the pair list and is carried across rebuilds by global id
+      pairs; it can be exported and imported per particle.
+    - Every pair is evaluated in a canonical orientation (lower global id
+      first), so a pair seen by two processors gives bit-identical results
+      on both, and a periodic pair gives the same force as the same pair
+      inside the domain.
+
+    Integrator (documented choice):
+    - Normal spring-dashpot: exact over the step (NormalOscillator), with
+      onset and release located inside the step. This removes the
+      time-discretisation error of the restitution that explicit schemes
+      have at the paper's 6.5 steps per contact.
+    - Gravity and the tangential spring-dashpot: explicit, constant over the
+      step (x += v dt + a dt^2/2, v += a dt). The tangential spring is
+      updated with the step's slip before its force is evaluated, which
+      makes the explicit update stable up to w_t dt < 4/3.
+    - Drag: exponential relaxation towards the gas velocity with the
+      coefficient of the start of the step, unconditionally stable for
+      grains whose relaxation time is far below the step.
+    - Spin: explicit Euler with the torque of the step.
+    With these weights a static packing is an exact fixed point.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianDEM_demEngine_H
+#define aeolianDEM_demEngine_H
+
+#include "demVector.H"
+#include "demNormalOscillator.H"
+
+#include <vector>
+#include <string>
+#include <cstdint>
+#include <unordered_map>
+#include <stdexcept>
+
+namespace aeolian
+{
+namespace dem
+{
+
+typedef std::int64_t GlobalId;
+
+//- Contact law coefficients (linear spring-dashpot, Coulomb friction)
+struct Material
+{
+    double kn = 1500;        // normal stiffness [N/m]
+    double etan = 0.002;     // normal damping [N s/m]
+    double kt = 1500;        // tangential stiffness [N/m]
+    double etat = 0.002;     // tangential damping [N s/m]
+    double mu = 0.4;         // Coulomb friction coefficient
+    bool clampNormal = false;// no attractive normal force (not the paper's)
+};
+
+//- A particle class: diameter and density
+struct Species
+{
+    double d;
+    double rho;
+    double mass() const { return rho*3.14159265358979323846*d*d*d/6.0; }
+    double inertia() const { return 0.1*mass()*d*d; }
+};
+
+//- Engine settings
+template<int D>
+struct Settings
+{
+    double dt = 2e-6;                   // DEM time step [s]
+    double skin = 0.1e-3;               // neighbour-list skin [m]
+    double minStepsPerContact = 5;      // stability guard
+    Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
+    bool periodic[D] = {};              // periodic directions
+    Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
+    Vec<D> hi = Vec<D>::zero();
+};
+
+//- Planar soft-sphere wall: point and unit normal into the domain
+template<int D>
+struct Wall
+{
+    Vec<D> p, n;
+    std::string name;
+};
+
+//- Specular reflecting plane: point and unit normal into the domain
+template<int D>
+struct Reflector
+{
+    Vec<D> p, n;
+    std::string name;
+};
+
+//- One stored contact history entry, in the canonical orientation
+//  (a < b by global id; b < 0 is wall -(b+1))
+template<int D>
+struct HistoryEntry
+{
+    GlobalId a, b;
+    typename Kinematics<D>::Tangent deltaT;
+    double fnPrev;
+};
+
+//- Per-contact data handed to a sampler
+template<int D>
+struct ContactSample
+{
+    GlobalId a, b;          // global ids; b < 0: wall index -(b+1)
+    Vec<D> xa, xb;          // centres (xb: contact point for a wall)
+    Vec<D> fn, ft;          // normal, tangential force on a [N] (step mean)
+};
+
+//- Narrow interface for statistics of contacts
+template<int D>
+class ContactSampler
+{
+public:
+    virtual ~ContactSampler() {}
+    virtual void contact(const ContactSample<D>&) = 0;
+};
+
+//- Drag law seen by the engine: F = beta (u_f - u_p)
+class DragLaw
+{
+public:
+    virtual ~DragLaw() {}
+    //- Drag coefficient beta [kg/s] for a grain of diameter d in gas of
+    //  fraction alpha, at slip speed magUr
+    virtual double beta(double d, double alpha, double magUr) const = 0;
+};
+
+template<int D> class Engine;
+
+//- Hook for ghosts of particles owned by other processors
+template<int D>
+class GhostExchange
+{
+public:
+    virtual ~GhostExchange() {}
+    //- Append ghosts within 'range' of this processor's boundaries
+    virtual void build(Engine<D>&, double range) = 0;
+    //- Refresh the ghosts' state after a step
+    virtual void forward(Engine<D>&) = 0;
+};
+
+
+template<int D>
+class Engine
+{
+public:
+
+    typedef typename Kinematics<D>::Spin Spin;
+    typedef typename Kinematics<D>::Tangent Tangent;
+
+    //- Step statistics
+    struct Stats
+    {
+        double maxOverlapRatio = 0;     // max overlap/d of the last step
+        long nContacts = 0;             // active contacts (pairs + walls)
+        long nRebuilds = 0;             // neighbour-list builds so far
+        long nReflections = 0;          // specular reflections so far
+        long nSteps = 0;
+    };
+
+private:
+
+    Settings<D> set_;
+    Material pairMat_, wallMat_;
+    std::vector<Species> species_;
+    std::vector<Wall<D>> walls_;
+    std::vector<Reflector<D>> reflectors_;
+
+    // Contact laws per species pair / species-wall
+    std::vector<NormalOscillator> pairOsc_, wallOsc_;
+    bool lawsValid_ = false;
+
+    // Particle arrays: [0, nLocal) local, [nLocal, size) ghosts
+    int nLocal_ = 0;
+    std::vector<GlobalId> gid_;
+    std::vector<int> spc_;
+    std::vector<Vec<D>> x_, v_, aPrev_;
+    std::vector<Spin> w_;
+    std::vector<double> r_, invM_;
+
+    // Ghost bookkeeping: root local index of a periodic image (-1: remote)
+    std::vector<int> ghostSrc_;
+    std::vector<Vec<D>> ghostShift_;
+
+    // Fluid seen by each local particle (set by the coupling)
+    const DragLaw* drag_ = nullptr;
+    std::vector<Vec<D>> uf_;
+    std::vector<double> alpha_;
+    std::vector<Vec<D>> dragImpulse_;
+
+    // Step accumulators (locals)
+    std::vector<Vec<D>> imp_, mom_;
+    std::vector<Spin> timp_;
+
+    // Pair list with history
+    std::vector<int> pa_, pb_;
+    std::vector<Tangent> pDt_;
+    std::vector<double> pFn_;
+
+    // Wall candidate list with history
+    std::vector<int> wp_, ww_;
+    std::vector<Tangent> wDt_;
+    std::vector<double> wFn_;
+
+    // Histories waiting for the next build (imports, removed entries)
+    std::unordered_map<std::uint64_t, HistoryEntry<D>> pending_;
+
+    // Displacement tracking
+    std::vector<Vec<D>> x0_;
+    bool needBuild_ = true;
+    double rMax_ = 0;
+
+    GhostExchange<D>* exchange_ = nullptr;
+    ContactSampler<D>* sampler_ = nullptr;
+
+    Stats stats_;
+
+
+    // Private member functions
+
+        static std::uint64_t key(GlobalId a, GlobalId b)
+        {
+            return (std::uint64_t(std::uint32_t(a)) << 32)
+                 | std::uint64_t(std::uint32_t(b));
+        }
+
+        void buildLaws();
+        void collectHistory();
+        void dropGhosts();
+        void build();
+        void makePeriodicGhosts(double range);
+        void forwardGhosts();
+        bool moved() const;
+
+        template<bool Friction, bool Sample>
+        void computeContacts();
+
+        void integrate();
+
+        int target(int j) const
+        {
+            return j < nLocal_ ? j : ghostSrc_[j - nLocal_];
+        }
+
+
+public:
+
+    Engine(const Settings<D>& s, const Material& pair, const Material& wall);
+
+    // Set-up
+
+        int addSpecies(double d, double rho);
+        void addWall(const Vec<D>& p, const Vec<D>& n, const std::string&);
+        void addReflector(const Vec<D>& p, const Vec<D>& n, const std::string&);
+        void setExchange(GhostExchange<D>* e) { exchange_ = e; needBuild_ = true; }
+        void setSampler(ContactSampler<D>* s) { sampler_ = s; }
+        void setDrag(const DragLaw* d) { drag_ = d; }
+
+        //- Refuse a time step that resolves a contact too coarsely;
+        //  throws std::invalid_argument with the numbers and the fix
+        void checkTimeStep() const;
+
+        //- Isolated-contact duration and restitution of the stiffest
+        //  (smallest effective mass) pair and wall contacts
+        double pairContactTime(int s1 = 0, int s2 = 0) const;
+        double wallContactTime(int s = 0) const;
+
+    // Particles
+
+        //- Add a local particle; returns its index
+        int add
+        (
+            GlobalId id, int species, const Vec<D>& x, const Vec<D>& v,
+            const Spin& w
+        );
+
+        //- Remove local particle i (the last local takes its index); its
+        //  histories are kept for the partners until the next build
+        void remove(int i);
+
+        //- Remove all particles and histories
+        void clear();
+
+        //- Add a ghost (for a GhostExchange): a copy of another processor's
+        //  particle; returns its index
+        int addGhost
+        (
+            GlobalId id, int species, const Vec<D>& x, const Vec<D>& v,
+            const Spin& w, const Vec<D>& aPrev
+        );
+
+        //- Update ghost g (index >= nLocal)
+        void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,
+            const Vec<D>& aPrev)
+        {
+            x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
+        }
+
+        //- Contact histories involving local particle i
+        std::vector<HistoryEntry<D>> exportHistory(int i) const;
+
+        //- Import contact histories (applied at the next build)
+        void importHistory(const std::vector<HistoryEntry<D>>&);
+
+        //- Force a neighbour-list build at the next step
+        void invalidate() { needBuild_ = true; }
+
+    // Coupling
+
+        void setFluid(int i, const Vec<D>& uf, double alpha)
+        {
+            uf_[i] = uf; alpha_[i] = alpha;
+        }
+        const Vec<D>& dragImpulse(int i) const { return dragImpulse_[i]; }
+        void resetDragImpulse();
+
+    // Evolution
+
+        //- One DEM step; with 'sample' the attached sampler sees every
+        //  active contact of this step
+        void step(bool sample = false);
+
+    // Access
+
+        int nLocal() const { return nLocal_; }
+        int size() const { return int(x_.size()); }
+        const Settings<D>& settings() const { return set_; }
+        const Material& pairMaterial() const { return pairMat_; }
+        const Material& wallMaterial() const { return wallMat_; }
+        const std::vector<Species>& species() const { return species_; }
+        const std::vector<Wall<D>>& walls() const { return walls_; }
+        const Stats& stats() const { return stats_; }
+        long nPairCandidates() const { return long(pa_.size()); }
+
+        GlobalId id(int i) const { return gid_[i]; }
+        int speciesOf(int i) const { return spc_[i]; }
+        const Vec<D>& x(int i) const { return x_[i]; }
+        const Vec<D>& v(int i) const { return v_[i]; }
+        const Spin& w(int i) const { return w_[i]; }
+        const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
+        double radius(int i) const { return r_[i]; }
+        double mass(int i) const { return 1.0/invM_[i]; }
+        int ghostSource(int g) const { return ghostSrc_[g - nLocal_]; }
+
+        void setState(int i, const Vec<D>& x, const Vec<D>& v, const Spin& w)
+        {
+            x_[i] = x; v_[i] = v; w_[i] = w; needBuild_ = true;
+        }
+
+        //- Mean acceleration of the previous step (part of the exact
+        //  restart state: the contact predictor uses it)
+        void setAPrev(int i, const Vec<D>& a) { aPrev_[i] = a; }
+};
+
+} // End namespace dem
+} // End namespace aeolian
+
+#endif

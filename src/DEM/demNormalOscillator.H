@@ -1,0 +1,207 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Class
+    aeolian::dem::NormalOscillator
+
+Description
+    Exact step of the linear spring-dashpot normal contact (SPEC eq. 12).
+
+    Over one DEM step the overlap delta of a contact obeys
+        m* delta'' + eta delta' + k delta = Fe,
+    where m* is the effective mass and Fe = m* a_o the part of the relative
+    normal acceleration caused by every other force on the two bodies
+    (gravity, drag, the other contacts), predicted from the previous step
+    and held constant over the step. This is a linear ODE with a closed-form
+    solution, so the contact force is integrated exactly over the step,
+    including a contact onset (free flight up to delta = 0) and release
+    (delta back to 0, or f_n back to 0 for the clamped variant) that fall
+    inside the step. For an isolated binary collision the result is exact
+    at any step size; in a packing it is exact for each contact with the
+    others frozen over the step, and a static packing is an exact fixed
+    point (delta = Fe/k).
+
+    The result of a step is the impulse J = int f_n dt and the position
+    moment P = int (dt - t) f_n dt of the repulsive normal force, which the
+    engine applies to the velocities and positions of both bodies.
+
+    The propagator over a whole step is precomputed (a 2x2 matrix), so a
+    contact that lasts the whole step costs a few multiply-adds; only the
+    steps with an onset or a release evaluate exponentials.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianDEM_demNormalOscillator_H
+#define aeolianDEM_demNormalOscillator_H
+
+#include <cmath>
+#include <algorithm>
+
+namespace aeolian
+{
+namespace dem
+{
+
+class NormalOscillator
+{
+    // Parameters
+    double k_, eta_, meff_, dt_;
+    bool clamp_;
+
+    // Derived
+    double gamma_;      // eta/(2 m*)
+    double w0sqr_;      // k/m*
+    int regime_;        // +1 under-, 0 critically, -1 over-damped
+    double wd_;         // damped frequency (under) or sqrt(gamma^2-w0^2)
+
+    // Whole-step propagator of u = delta - Fe/k
+    double M00_, M01_, M10_, M11_;
+
+    //- Evolve u from (u0, v0) over time t
+    void evolve(double u0, double v0, double t, double& u, double& v) const;
+
+    //- First root in (0, tEnd] of the release function, given the state at 0
+    double releaseTime
+    (
+        double d0, double v0, double Fe, double tEnd
+    ) const;
+
+    //- Release function: delta, or the normal force for the clamped variant
+    double releaseFunction(double d, double v) const
+    {
+        return clamp_ ? k_*d + eta_*v : d;
+    }
+
+
+public:
+
+    //- Result of one step of one contact
+    struct Result
+    {
+        double J;       // impulse of the repulsive normal force
+        double P;       // int_0^dt (dt - t) f_n dt
+        bool active;    // in contact at the end of the step
+        double tIn;     // time in contact during the step
+    };
+
+    NormalOscillator()
+    :
+        k_(0), eta_(0), meff_(1), dt_(0), clamp_(false),
+        gamma_(0), w0sqr_(0), regime_(1), wd_(0),
+        M00_(1), M01_(0), M10_(0), M11_(1)
+    {}
+
+    NormalOscillator(double k, double eta, double meff, double dt, bool clamp);
+
+    //- Step a contact from overlap d0 (>0 overlapping) and overlap rate v0
+    //  with the predicted external relative force Fe = m* a_o
+    Result step(double d0, double v0, double Fe) const;
+
+    //- Duration of an isolated contact (no external force), from contact
+    //  onset to release; infinite if the pair never separates
+    double contactTime() const;
+
+    //- Normal restitution coefficient of an isolated contact
+    double restitution() const;
+
+    double meff() const { return meff_; }
+    double k() const { return k_; }
+    double eta() const { return eta_; }
+};
+
+
+inline NormalOscillator::Result
+NormalOscillator::step(double d0, double v0, double Fe) const
+{
+    Result r;
+    if (d0 > 0)
+    {
+        // Fast path: the contact lasts the whole step
+        const double uInf = Fe/k_;
+        const double u0 = d0 - uInf;
+        const double d1 = M00_*u0 + M01_*v0 + uInf;
+        const double v1 = M10_*u0 + M11_*v0;
+
+        if (releaseFunction(d1, v1) > 0)
+        {
+            r.J = Fe*dt_ - meff_*(v1 - v0);
+            r.P = 0.5*Fe*dt_*dt_ - meff_*(d1 - d0 - dt_*v0);
+            r.active = true;
+            r.tIn = dt_;
+            return r;
+        }
+    }
+    // Onset or release inside the step
+    r.J = 0;
+    r.P = 0;
+    r.active = false;
+    r.tIn = 0;
+
+    double ta = 0;
+    double da = d0, va = v0;
+    if (d0 <= 0)
+    {
+        // Free flight: d(t) = d0 + v0 t + a t^2/2 with a = Fe/m*.
+        // Smallest root in (0, dt] with the overlap increasing.
+        const double a = Fe/meff_;
+        const double d1 = d0 + v0*dt_ + 0.5*a*dt_*dt_;
+        if (d1 <= 0) return r;
+        double t;
+        if (std::abs(a)*dt_ < 1e-12*std::abs(v0) || a == 0)
+        {
+            t = -d0/v0;
+        }
+        else
+        {
+            // Numerically stable root of a/2 t^2 + v0 t + d0 = 0
+            const double disc = std::sqrt(std::max(v0*v0 - 2*a*d0, 0.0));
+            const double q = -0.5*(v0 + (v0 >= 0 ? disc : -disc));
+            double t1 = q/(0.5*a), t2 = d0/q;
+            if (t1 > t2) { const double s = t1; t1 = t2; t2 = s; }
+            t = (t1 >= 0) ? t1 : t2;
+        }
+        if (!(t >= 0)) t = 0;
+        if (t > dt_) t = dt_;
+        ta = t;
+        da = 0;
+        va = v0 + a*t;
+        if (va <= 0) return r;
+    }
+
+    const double uInf = Fe/k_;
+    const double tLeft = dt_ - ta;
+    double ub, vb;
+    evolve(da - uInf, va, tLeft, ub, vb);
+    double tb = dt_;
+    double db = ub + uInf;
+
+    if (releaseFunction(db, vb) > 0)
+    {
+        r.active = true;
+    }
+    else
+    {
+        const double tr = releaseTime(da, va, Fe, tLeft);
+        evolve(da - uInf, va, tr, ub, vb);
+        tb = ta + tr;
+        db = ub + uInf;
+    }
+
+    // J = int f dt, f = Fe - m* d''
+    // P = int (dt - t) f dt
+    r.tIn = tb - ta;
+    r.J = Fe*(tb - ta) - meff_*(vb - va);
+    const double sa = dt_ - ta, sb = dt_ - tb;
+    r.P =
+        0.5*Fe*(sa*sa - sb*sb)
+      - meff_*(sb*vb - sa*va + db - da);
+    return r;
+}
+
+} // End namespace dem
+} // End namespace aeolian
+
+#endif

@@ -1,0 +1,538 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE).
+
+Description
+    Tests of the DEM engine against independent truths: closed-form
+    solutions of the linear spring-dashpot, the SPEC's reference numbers,
+    statics, conservation laws and symmetry. Prints PASS/FAIL lines.
+
+\*---------------------------------------------------------------------------*/
+
+#include "demEngine.H"
+
+#include <cstdio>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+#include <functional>
+#include <random>
+#include <stdexcept>
+
+using namespace aeolian::dem;
+
+typedef Vec<2> V2;
+typedef Vec<3> V3;
+
+static int nPass = 0, nFail = 0;
+static std::string failMsg;
+
+#define CHECK(cond, ...)                                                     \
+    do {                                                                     \
+        if (!(cond)) {                                                       \
+            char buf_[512]; std::snprintf(buf_, sizeof buf_, __VA_ARGS__);   \
+            failMsg += std::string(buf_) + "; ";                             \
+        }                                                                    \
+    } while (0)
+
+static void run(const char* name, const std::function<void()>& f)
+{
+    failMsg.clear();
+    try { f(); }
+    catch (const std::exception& e) { failMsg += std::string("exception: ") + e.what(); }
+    if (failMsg.empty()) { std::printf("PASS %s\n", name); ++nPass; }
+    else { std::printf("FAIL %s: %s\n", name, failMsg.c_str()); ++nFail; }
+    std::fflush(stdout);
+}
+
+static V2 v2(double x, double y) { V2 r; r[0] = x; r[1] = y; return r; }
+static V3 v3(double x, double y, double z) { V3 r; r[0] = x; r[1] = y; r[2] = z; return r; }
+
+// The paper's grain and contact law
+static const double d0 = 0.33e-3, rho0 = 2650, k0 = 1500, eta0 = 0.002;
+static const double m0 = rho0*3.14159265358979323846*d0*d0*d0/6;
+
+// Closed-form isolated linear spring-dashpot contact (paper's eq. 12):
+// duration pi/wd and restitution exp(-gamma pi/wd)
+static void analyticContact(double k, double eta, double meff, double& tc, double& e)
+{
+    const double g = eta/(2*meff), w0 = std::sqrt(k/meff);
+    const double wd = std::sqrt(w0*w0 - g*g);
+    tc = 3.14159265358979323846/wd;
+    e = std::exp(-g*tc);
+}
+
+static Material law(double k = k0, double eta = eta0, double mu = 0.4)
+{
+    Material m; m.kn = k; m.kt = k; m.etan = eta; m.etat = eta; m.mu = mu;
+    return m;
+}
+
+// Head-on pair collision in 2D: returns restitution; tc from active steps
+static double pairCollision
+(
+    double dt, double gap, double vApp, const Material& mat,
+    double* tcOut = nullptr, double dA = d0, double dB = d0
+)
+{
+    Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+    Engine<2> e(s, mat, mat);
+    int sa = e.addSpecies(dA, rho0);
+    int sb = (dB == dA) ? sa : e.addSpecies(dB, rho0);
+    const double ma = e.species()[sa].mass(), mb = e.species()[sb].mass();
+    // centre-of-mass frame, relative approach speed vApp
+    const double va = vApp*mb/(ma + mb), vb = -vApp*ma/(ma + mb);
+    e.add(1, sa, v2(0, 0), v2(va, 0), 0);
+    e.add(2, sb, v2(0.5*(dA + dB) + gap, 0), v2(vb, 0), 0);
+    long active = 0;
+    for (int n = 0; n < 100000; ++n)
+    {
+        e.step();
+        if (e.stats().nContacts) ++active;
+        const double sep = e.x(1)[0] - e.x(0)[0] - 0.5*(dA + dB);
+        if (active && sep > 1e-6) break;
+    }
+    if (tcOut) *tcOut = active*dt;
+    return (e.v(1)[0] - e.v(0)[0])/vApp;
+}
+
+
+// Exact contact duration from positions: time between the linear
+// extrapolations of the free flights before and after the contact
+static double pairContactTimeFromFlight(double dt, double gap, double vApp)
+{
+    Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+    Engine<2> e(s, law(), law());
+    int sp = e.addSpecies(d0, rho0);
+    e.add(1, sp, v2(0, 0), v2(0.5*vApp, 0), 0);
+    e.add(2, sp, v2(d0 + gap, 0), v2(-0.5*vApp, 0), 0);
+    double t = 0;
+    for (int n = 0; n < 100000; ++n)
+    {
+        e.step(); t += dt;
+        const double sep = e.x(1)[0] - e.x(0)[0] - d0;
+        if (e.stats().nContacts == 0 && sep > 0 && e.v(1)[0] > e.v(0)[0])
+        {
+            const double vRel = e.v(1)[0] - e.v(0)[0];
+            // free flight after: sep = vRel (t - tRelease)
+            const double tRelease = t - sep/vRel;
+            const double tOnset = gap/vApp;
+            return tRelease - tOnset;
+        }
+    }
+    return -1;
+}
+
+
+// Particle falling on the wall (no gravity), normal approach speed vn
+static double wallCollision(double dt, double gap, double vn, const Material& mat,
+    double* tcOut = nullptr)
+{
+    Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+    Engine<2> e(s, mat, mat);
+    int sp = e.addSpecies(d0, rho0);
+    e.addWall(v2(0, 0), v2(0, 1), "bottom");
+    e.add(1, sp, v2(0, 0.5*d0 + gap), v2(0, -vn), 0);
+    double t = 0, tRelease = -1;
+    for (int n = 0; n < 100000; ++n)
+    {
+        e.step(); t += dt;
+        const double h = e.x(0)[1] - 0.5*d0;
+        if (e.stats().nContacts == 0 && h > 0 && e.v(0)[1] > 0)
+        {
+            tRelease = t - h/e.v(0)[1];
+            break;
+        }
+    }
+    if (tcOut) *tcOut = tRelease - gap/vn;
+    return e.v(0)[1]/vn;
+}
+
+
+int main(int argc, char* argv[])
+{
+    const double pi = 3.14159265358979323846;
+    double tcP, eP, tcW, eW;
+    analyticContact(k0, eta0, 0.5*m0, tcP, eP);
+    analyticContact(k0, eta0, m0, tcW, eW);
+
+    run("analyticReferenceMatchesSpec", [&]()
+    {
+        // SPEC: 1.298e-5 s, 0.594 (pair); 1.824e-5 s, 0.694 (wall)
+        CHECK(std::abs(tcP - 1.298e-5) < 0.0005e-5, "tc pair %g", tcP);
+        CHECK(std::abs(eP - 0.594) < 0.0005, "e pair %g", eP);
+        CHECK(std::abs(tcW - 1.824e-5) < 0.0005e-5, "tc wall %g", tcW);
+        CHECK(std::abs(eW - 0.694) < 0.0005, "e wall %g", eW);
+    });
+
+    run("pairRestitutionAndContactTime", [&]()
+    {
+        for (double spc : {6.5, 13.0, 26.0, 52.0})
+        {
+            const double dt = tcP/spc;
+            const double e = pairCollision(dt, 0.37*0.5*dt, 0.5, law());
+            const double tc = pairContactTimeFromFlight(dt, 0.37*0.5*dt, 0.5);
+            CHECK(std::abs(e - eP) < 1e-6*eP, "spc %g: e %.9f vs %.9f", spc, e, eP);
+            CHECK(std::abs(tc - tcP) < 1e-6*tcP, "spc %g: tc %.9g vs %.9g", spc, tc, tcP);
+        }
+    });
+
+    run("wallRestitutionAndContactTime", [&]()
+    {
+        for (double spc : {6.5, 13.0, 26.0, 52.0})
+        {
+            const double dt = tcW/spc;
+            double tc;
+            const double e = wallCollision(dt, 0.61*dt*0.3, 0.3, law(), &tc);
+            CHECK(std::abs(e - eW) < 1e-6*eW, "spc %g: e %.9f vs %.9f", spc, e, eW);
+            CHECK(std::abs(tc - tcW) < 1e-6*tcW, "spc %g: tc %.9g vs %.9g", spc, tc, tcW);
+        }
+    });
+
+    run("restitutionOrderAgainstStepsPerContact", [&]()
+    {
+        // The normal law is integrated exactly over each step: the error
+        // does not fall with an algebraic order, it is at round-off for
+        // every step size. Assert that (an explicit second-order scheme
+        // would show errors of 1e-2 at 6.5 steps and ratio 4 per halving).
+        double worst = 0;
+        for (double spc : {6.5, 13.0, 26.0, 52.0})
+        {
+            const double dt = tcP/spc;
+            const double err = std::abs(pairCollision(dt, 0.2*dt*0.5, 0.5, law()) - eP);
+            worst = std::max(worst, err);
+        }
+        CHECK(worst < 1e-9, "max restitution error %g", worst);
+    });
+
+    run("onsetPhaseSweepAtPaperStep", [&]()
+    {
+        // dt = 2e-6 s = 6.5 steps per pair contact; the contact onset
+        // swept over 40 phases inside a step: restitution within 3 %
+        // (LAMMPS/LIGGGHTS: 0.513, -14 %)
+        const double dt = 2e-6, vApp = 0.5;
+        double emin = 1, emax = 0;
+        for (int p = 0; p < 40; ++p)
+        {
+            const double gap = vApp*dt*(p + 0.5)/40.0 + 3*vApp*dt;
+            const double e = pairCollision(dt, gap, vApp, law());
+            emin = std::min(emin, e); emax = std::max(emax, e);
+        }
+        CHECK(emin > 0.97*0.594 && emax < 1.03*0.594,
+            "restitution range %.4f-%.4f", emin, emax);
+        CHECK(emax - emin < 1e-6, "phase dependence %.3g", emax - emin);
+    });
+
+    run("clampedNormalVariant", [&]()
+    {
+        // SPEC: the variant without attraction gives 0.628 (pair), 0.713 (wall)
+        Material m = law(); m.clampNormal = true;
+        const double ep = pairCollision(2e-6, 0.3e-6, 0.5, m);
+        const double ew = wallCollision(2e-6, 0.1e-6, 0.3, m);
+        CHECK(std::abs(ep - 0.628) < 0.0015, "pair %g", ep);
+        CHECK(std::abs(ew - 0.713) < 0.0015, "wall %g", ew);
+    });
+
+    run("polydispersePair", [&]()
+    {
+        const double dB = 0.5e-3;
+        const double mB = rho0*pi*dB*dB*dB/6;
+        double tc, e;
+        analyticContact(k0, eta0, m0*mB/(m0 + mB), tc, e);
+        const double eNum = pairCollision(tc/7, 1e-7, 0.4, law(), nullptr, d0, dB);
+        CHECK(std::abs(eNum - e) < 1e-6, "e %.8f vs %.8f", eNum, e);
+    });
+
+    run("elasticEnergyConserved", [&]()
+    {
+        // zero damping: kinetic energy after == before
+        for (int p = 0; p < 10; ++p)
+        {
+            const double e = pairCollision(2e-6, 1e-6*(p + 0.5)/10 + 1e-7, 0.7, law(k0, 0, 0));
+            CHECK(std::abs(e*e - 1) < 1e-9, "energy ratio %.12f", e*e);
+        }
+    });
+
+    // Oblique impact on the wall: normal speed vn, tangential ut
+    auto oblique = [&](double dt, double vn, double ut, double mu, bool clamp,
+        double& vxOut, double& wOut, double& vyOut)
+    {
+        Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+        Material m = law(k0, eta0, mu); m.clampNormal = clamp;
+        Engine<2> e(s, m, m);
+        int sp = e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        e.add(1, sp, v2(0, 0.5*d0 + 0.31*vn*dt), v2(ut, -vn), 0);
+        for (int n = 0; n < 100000; ++n)
+        {
+            e.step();
+            if (e.stats().nContacts == 0 && e.v(0)[1] > 0) break;
+        }
+        vxOut = e.v(0)[0]; wOut = e.w(0); vyOut = e.v(0)[1];
+    };
+
+    run("obliqueImpactSliding", [&]()
+    {
+        // Gross sliding throughout (ut > 7/2 mu (1+e) vn): the tangential
+        // impulse is mu times the normal impulse m vn (1+e). With the
+        // clamped normal force f_n >= 0, so int |f_n| = int f_n.
+        const double vn = 0.05, ut = 0.5, mu = 0.4;
+        double vx, w, vy;
+        oblique(tcW/200, vn, ut, mu, true, vx, w, vy);
+        const double e = vy/vn;
+        const double Jn = m0*vn*(1 + e);
+        const double vxA = ut - mu*Jn/m0;
+        const double I = 0.1*m0*d0*d0;
+        const double wA = -mu*Jn*0.5*d0/I;   // spin so that the bottom moves backwards
+        CHECK(std::abs(e - 0.713) < 0.0015, "e %g", e);
+        CHECK(std::abs(vx - vxA) < 2e-3*std::abs(ut - vxA), "vx %.6g vs %.6g", vx, vxA);
+        CHECK(std::abs(w - wA) < 5e-3*std::abs(wA), "w %.6g vs %.6g", w, wA);
+    });
+
+    run("obliqueImpactStickingAndOrder", [&]()
+    {
+        // No sliding (mu huge): the slip velocity of the contact point
+        // follows a damped oscillator of mass mt = 2m/7 over the contact
+        // duration tcW; final slip compared with the closed form, and its
+        // error must fall at first order or better with the step.
+        const double vn = 0.002, ut = 0.001, mu = 1e6;
+        const double mt = 2*m0/7;
+        const double g = eta0/(2*mt), w0 = std::sqrt(k0/mt);
+        const double wd = std::sqrt(w0*w0 - g*g);
+        // slip from (0, ut): v(t) = ut e^{-gt}(cos wd t - g/wd sin wd t)
+        const double vtA = ut*std::exp(-g*tcW)*(std::cos(wd*tcW) - g/wd*std::sin(wd*tcW));
+        double errs[3];
+        const double spcs[3] = {100, 200, 400};
+        for (int q = 0; q < 3; ++q)
+        {
+            double vx, w, vy;
+            oblique(tcW/spcs[q], vn, ut, mu, false, vx, w, vy);
+            const double vt = vx + w*0.5*d0;
+            errs[q] = std::abs(vt - vtA);
+        }
+        CHECK(errs[2] < 0.002*ut, "final slip error %g of %g (analytic %g)", errs[2], ut, vtA);
+        const double order = std::log(errs[0]/errs[2])/std::log(4.0);
+        CHECK(order > 0.85, "observed order %.2f (errors %g %g %g)", order, errs[0], errs[1], errs[2]);
+        std::printf("  tangential sticking: errors %.3g %.3g %.3g, observed order %.2f\n",
+            errs[0], errs[1], errs[2], order);
+    });
+
+    run("staticOverlapOnWallAndStack", [&]()
+    {
+        // Three grains stacked on the wall under gravity: the overlaps
+        // are n m g/k with n the number of grains above each contact
+        Settings<2> s; s.dt = 2e-6; s.skin = 0.1e-3; s.g = v2(0, -9.81);
+        Engine<2> e(s, law(), law());
+        int sp = e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        for (int i = 0; i < 3; ++i) e.add(i + 1, sp, v2(0, 0.5*d0 + i*1.01*d0 + 1e-6), v2(0, 0), 0);
+        for (int n = 0; n < 200000; ++n) e.step();
+        const double dw = 0.5*d0 - e.x(0)[1];
+        const double d12 = d0 - (e.x(1)[1] - e.x(0)[1]);
+        const double d23 = d0 - (e.x(2)[1] - e.x(1)[1]);
+        const double u = m0*9.81/k0;
+        CHECK(std::abs(dw/(3*u) - 1) < 1e-6, "wall %g vs %g", dw, 3*u);
+        CHECK(std::abs(d12/(2*u) - 1) < 1e-6, "pair12 %g vs %g", d12, 2*u);
+        CHECK(std::abs(d23/u - 1) < 1e-6, "pair23 %g vs %g", d23, u);
+        double vmax = 0;
+        for (int i = 0; i < 3; ++i) vmax = std::max(vmax, mag(e.v(i)));
+        CHECK(vmax < 1e-9, "still moving %g", vmax);
+    });
+
+    run("periodicContactSameAsInside", [&]()
+    {
+        // The same oblique frictional collision inside the box and across
+        // the periodic boundary x = 0 / L
+        auto collide = [&](double x0, V2& va, V2& vb, double& wa)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.1e-3;
+            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.01, 1);
+            Engine<2> e(s, law(), law());
+            int sp = e.addSpecies(d0, rho0);
+            e.add(1, sp, v2(x0, 0), v2(0.3, 0.1), 0);
+            e.add(2, sp, v2(x0 + d0 + 2e-6, 0.3*d0), v2(-0.3, 0), 50);
+            for (int n = 0; n < 60; ++n) e.step();
+            va = e.v(0); vb = e.v(1); wa = e.w(0);
+        };
+        V2 a1, b1, a2, b2; double w1, w2;
+        collide(0.005, a1, b1, w1);
+        collide(0.01 - 0.5*d0 - 1e-6, a2, b2, w2);
+        CHECK(mag(a1 - a2) < 1e-12 && mag(b1 - b2) < 1e-12 && std::abs(w1 - w2) < 1e-6,
+            "inside (%g %g) periodic (%g %g)", a1[0], a1[1], a2[0], a2[1]);
+        CHECK(std::abs(a1[0] - 0.3) > 1e-3, "no collision happened");
+    });
+
+    run("tangentialHistorySurvivesRebuild", [&]()
+    {
+        // A grain dragged along the wall by a slow push sticks: the
+        // trajectory with a rebuild at every step equals the one without
+        auto drag = [&](bool rebuild, double& x, double& dtMag)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.1e-3; s.g = v2(0, -9.81);
+            Engine<2> e(s, law(), law());
+            int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            e.add(7, sp, v2(0, 0.5*d0 - m0*9.81/k0), v2(0.002, 0), 0);
+            for (int n = 0; n < 300; ++n)
+            {
+                if (rebuild) e.invalidate();
+                e.step();
+            }
+            x = e.x(0)[0];
+            auto h = e.exportHistory(0);
+            dtMag = h.empty() ? 0 : std::abs(h[0].deltaT);
+        };
+        double x1, x2, t1, t2;
+        drag(false, x1, t1);
+        drag(true, x2, t2);
+        CHECK(t1 > 0, "no tangential displacement stored");
+        CHECK(x1 == x2 && t1 == t2, "x %.17g vs %.17g, dt %g vs %g", x1, x2, t1, t2);
+    });
+
+    // A dense random 2D gas
+    auto gas = [&](Engine<2>& e, int n, unsigned seed, double L)
+    {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> u(-1, 1);
+        int sp = e.addSpecies(d0, rho0);
+        int sq = e.addSpecies(0.8*d0, rho0);
+        const int side = int(std::ceil(std::sqrt(double(n))));
+        const double a = L/side;
+        for (int i = 0; i < n; ++i)
+        {
+            V2 x = v2((i % side + 0.5)*a + 0.05*a*u(rng), (i/side + 0.5)*a + 0.05*a*u(rng));
+            e.add(i + 1, i % 3 ? sp : sq, x, v2(0.5*u(rng), 0.5*u(rng)), 100*u(rng));
+        }
+    };
+
+    run("momentumConservedManyParticles", [&]()
+    {
+        Settings<2> s; s.dt = 1e-6; s.skin = 0.05e-3;
+        s.periodic[0] = s.periodic[1] = true;
+        const double L = 40*0.4e-3;
+        s.lo = v2(0, 0); s.hi = v2(L, L);
+        Engine<2> e(s, law(), law());
+        gas(e, 1600, 3u, L);
+        auto P = [&]()
+        {
+            V2 p = V2::zero(); double scale = 0;
+            for (int i = 0; i < e.nLocal(); ++i) { p += e.mass(i)*e.v(i); scale += e.mass(i)*mag(e.v(i)); }
+            return std::make_pair(p, scale);
+        };
+        auto p0 = P();
+        long contacts = 0;
+        for (int n = 0; n < 2000; ++n) { e.step(); contacts += e.stats().nContacts; }
+        auto p1 = P();
+        CHECK(contacts > 1000, "too few contacts %ld", contacts);
+        CHECK(mag(p1.first - p0.first) < 1e-13*p0.second, "momentum change %g of %g",
+            mag(p1.first - p0.first), p0.second);
+    });
+
+    run("angularMomentumFreeCluster", [&]()
+    {
+        // Non-periodic colliding cluster with friction: the torques use
+        // lever arms that meet at the mid-overlap, so angular momentum is
+        // conserved up to the integrator's O(dt^2) error per contact
+        Settings<2> s; s.dt = 2e-7; s.skin = 0.05e-3;
+        Engine<2> e(s, law(), law());
+        gas(e, 400, 5u, 20*0.4e-3);
+        auto L = [&]()
+        {
+            double l = 0, scale = 0;
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const double m = e.mass(i);
+                const double I = 0.1*m*4*e.radius(i)*e.radius(i);
+                const double li = m*(e.x(i)[0]*e.v(i)[1] - e.x(i)[1]*e.v(i)[0]) + I*e.w(i);
+                l += li; scale += std::abs(li);
+            }
+            return std::make_pair(l, scale);
+        };
+        auto l0 = L();
+        for (int n = 0; n < 5000; ++n) e.step();
+        auto l1 = L();
+        CHECK(std::abs(l1.first - l0.first) < 1e-6*l0.second, "dL %g of %g",
+            std::abs(l1.first - l0.first), l0.second);
+        std::printf("  angular momentum drift %.3g (relative to sum |L_i|)\n",
+            std::abs(l1.first - l0.first)/l0.second);
+    });
+
+    run("stabilityGuardStiffContact", [&]()
+    {
+        Settings<2> s; s.dt = 2e-6;
+        Engine<2> e(s, law(1e6), law(1e6));
+        e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        bool thrown = false; std::string msg;
+        try { e.checkTimeStep(); }
+        catch (const std::invalid_argument& ex) { thrown = true; msg = ex.what(); }
+        CHECK(thrown, "k = 1e6 N/m at dt = 2e-6 s was accepted");
+        CHECK(msg.find("steps") != std::string::npos
+           && msg.find("Reduce the DEM time step") != std::string::npos
+           && msg.find("1e+06") != std::string::npos,
+            "message does not say why: %s", msg.c_str());
+        // the paper's set-up passes
+        Engine<2> ok(s, law(), law());
+        ok.addSpecies(d0, rho0);
+        ok.addWall(v2(0, 0), v2(0, 1), "bottom");
+        ok.checkTimeStep();
+    });
+
+    run("restartFromExportedHistory", [&]()
+    {
+        // A settling column with friction; at half time its state, the
+        // previous-step accelerations and the contact histories are copied
+        // into a fresh engine: the continuation equals the uninterrupted run
+        Settings<2> s; s.dt = 2e-6; s.skin = 0.05e-3; s.g = v2(0, -9.81);
+        s.periodic[0] = true; s.lo = v2(0, 0); s.hi = v2(6*0.34e-3, 1);
+        Engine<2> a(s, law(), law());
+        int sp = a.addSpecies(d0, rho0);
+        a.addWall(v2(0, 0), v2(0, 1), "bottom");
+        for (int i = 0; i < 30; ++i)
+        {
+            a.add(100 + i, sp, v2((i % 6)*0.34e-3 + 1e-5*(i % 3), 0.2e-3 + (i/6)*0.36e-3),
+                v2(0.01*(i % 4), 0), 0);
+        }
+        for (int n = 0; n < 20000; ++n) a.step();
+        Engine<2> b(s, law(), law());
+        b.addSpecies(d0, rho0);
+        b.addWall(v2(0, 0), v2(0, 1), "bottom");
+        std::vector<HistoryEntry<2>> hist;
+        for (int i = a.nLocal() - 1; i >= 0; --i)   // another order on purpose
+        {
+            const int j = b.add(a.id(i), 0, a.x(i), a.v(i), a.w(i));
+            b.setAPrev(j, a.aPrev(i));
+            auto h = a.exportHistory(i);
+            hist.insert(hist.end(), h.begin(), h.end());
+        }
+        b.importHistory(hist);
+        for (int n = 0; n < 3000; ++n) { a.step(); b.step(); }
+        double dmax = 0;
+        for (int i = 0; i < a.nLocal(); ++i)
+        {
+            const int j = a.nLocal() - 1 - i;
+            dmax = std::max(dmax, mag(a.x(i) - b.x(j)));
+        }
+        CHECK(hist.size() > 40, "few histories exported: %zu", hist.size());
+        CHECK(dmax < 1e-9*d0, "restart deviates by %g m", dmax);
+    });
+
+    run("threeDimensionalCollision", [&]()
+    {
+        // 3D oblique pair collision: restitution along the line of centres
+        Settings<3> s; s.dt = 2e-6; s.skin = 0.1e-3; s.minStepsPerContact = 1;
+        Engine<3> e(s, law(k0, eta0, 0), law(k0, eta0, 0));
+        int sp = e.addSpecies(d0, rho0);
+        V3 n = v3(1, 1, 1); n *= 1/mag(n);
+        e.add(1, sp, V3::zero(), 0.25*n, V3::zero());
+        e.add(2, sp, (d0 + 0.7e-6)*n, -0.25*n, V3::zero());
+        for (int k = 0; k < 100; ++k) e.step();
+        const double e3 = dot(e.v(1) - e.v(0), n)/0.5;
+        CHECK(std::abs(e3 - eP) < 1e-6, "e %g", e3);
+    });
+
+    std::printf("%d passed, %d failed\n", nPass, nFail);
+    return nFail ? 1 : 0;
+}
