@@ -674,6 +674,14 @@ void Engine<D>::computeContacts()
     double maxRatio = 0;
     long nContacts = 0;
 
+    // Distance each particle can travel within the step (bound)
+    const int nAll = int(x_.size());
+    reach_.resize(nAll);
+    for (int i = 0; i < nAll; ++i)
+    {
+        reach_[i] = mag(v_[i])*dt + mag(aPrev_[i])*dt*dt;
+    }
+
     // Pairs
     const std::size_t np = pa_.size();
     for (std::size_t c = 0; c < np; ++c)
@@ -682,25 +690,20 @@ void Engine<D>::computeContacts()
         const Vec<D> dx = x_[b] - x_[a];
         const double dist2 = magSqr(dx);
         const double rs = r_[a] + r_[b];
-        const Vec<D> dv = v_[a] - v_[b];
 
-        // Quick rejection: apart now and not closing within the step
-        // (with a generous allowance for the relative acceleration)
-        if (dist2 >= rs*rs)
+        // Quick rejection without a square root: apart by more than the
+        // distance both can travel within the step
+        const double rr = rs + reach_[a] + reach_[b];
+        if (dist2 > rr*rr)
         {
-            const double dist = std::sqrt(dist2);
-            const double closing = dot(dv, dx)/dist;
-            const double arel = mag(aPrev_[a] - aPrev_[b]);
-            if (dist - rs > (closing > 0 ? closing*dt : 0) + arel*dt*dt)
-            {
-                pFn_[c] = 0;
-                if (Friction) pDt_[c] = Rot<D>::zero();
-                continue;
-            }
+            pFn_[c] = 0;
+            if (Friction) pDt_[c] = Rot<D>::zero();
+            continue;
         }
 
         const double dist = std::sqrt(dist2);
         const Vec<D> n = (1.0/dist)*dx;
+        const Vec<D> dv = v_[a] - v_[b];
         const double delta = rs - dist;
         const double ddelta = dot(dv, n);
         const NormalOscillator& osc = pairOsc_[spc_[a]*ns + spc_[b]];
@@ -739,7 +742,7 @@ void Engine<D>::computeContacts()
             const double tIn = res.tIn;
             dT += vt*tIn;
             Tangent ft = -pm.kt*dT - pm.etat*vt;
-            const double cap = pm.mu*std::abs(res.J/tIn);
+            const double cap = pm.mu*std::abs(tIn == dt ? fn : res.J/tIn);
             const double mft = K::magT(ft);
             if (mft > cap)
             {
@@ -783,7 +786,7 @@ void Engine<D>::computeContacts()
         const double h = dot(x_[i] - wl.p, wl.n);
         const double delta = r_[i] - h;
         const double ddelta = -dot(v_[i], wl.n);
-        if (delta < 0 && -delta > std::max(ddelta, 0.0)*dt + mag(aPrev_[i])*dt*dt)
+        if (delta < -reach_[i])
         {
             wFn_[c] = 0;
             if (Friction) wDt_[c] = Rot<D>::zero();
@@ -816,7 +819,7 @@ void Engine<D>::computeContacts()
             const double tIn = res.tIn;
             dT += vt*tIn;
             Tangent ft = -wm.kt*dT - wm.etat*vt;
-            const double cap = wm.mu*std::abs(res.J/tIn);
+            const double cap = wm.mu*std::abs(tIn == dt ? fn : res.J/tIn);
             const double mft = K::magT(ft);
             if (mft > cap)
             {

@@ -209,6 +209,9 @@ private:
     std::vector<double> alpha_;
     std::vector<Vec<D>> dragImpulse_;
 
+    // Travel bound within the step (all particles)
+    std::vector<double> reach_;
+
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;
@@ -367,6 +370,9 @@ public:
         {
             x_[i] = x; v_[i] = v; w_[i] = w; needBuild_ = true;
         }
+
+        //- Add a velocity increment (coupling correction); no rebuild
+        void kick(int i, const Vec<D>& dv) { v_[i] += dv; }
 
         //- Mean acceleration of the previous step (part of the exact
         //  restart state: the contact predictor uses it)

@@ -1,0 +1,776 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+\*---------------------------------------------------------------------------*/
+
+#include "aeolianCloud.H"
+#include "fvm.H"
+#include "cyclicPolyPatch.H"
+#include "wallPolyPatch.H"
+#include "clockTime.H"
+#include "mathematicalConstants.H"
+#include "zeroGradientFvPatchFields.H"
+
+namespace Foam
+{
+    defineTypeNameAndDebug(aeolianCloud, 0);
+}
+
+using namespace aeolian;
+
+namespace
+{
+    typedef dem::Vec<2> V2;
+
+    inline V2 toV2(const Foam::vector& v)
+    {
+        V2 r; r[0] = v.x(); r[1] = v.y();
+        return r;
+    }
+
+    //- Positive entry of a dictionary, with a clear error
+    Foam::scalar positive
+    (
+        const Foam::dictionary& dict, const Foam::word& key,
+        const Foam::scalar deflt = -1
+    )
+    {
+        using namespace Foam;
+        scalar v = deflt;
+        if (deflt < 0 || dict.found(key)) v = dict.get<scalar>(key);
+        if (!(v > 0) || !std::isfinite(v))
+        {
+            FatalIOErrorInFunction(dict)
+                << "Entry '" << key << "' in " << dict.name()
+                << " must be a positive number; it is " << v << "."
+                << exit(FatalIOError);
+        }
+        return v;
+    }
+
+    Foam::scalar nonNegative
+    (
+        const Foam::dictionary& dict, const Foam::word& key
+    )
+    {
+        using namespace Foam;
+        const scalar v = dict.get<scalar>(key);
+        if (!(v >= 0) || !std::isfinite(v))
+        {
+            FatalIOErrorInFunction(dict)
+                << "Entry '" << key << "' in " << dict.name()
+                << " must be zero or positive; it is " << v << "."
+                << exit(FatalIOError);
+        }
+        return v;
+    }
+
+    dem::Material readMaterial(const Foam::dictionary& dict)
+    {
+        dem::Material m;
+        m.kn = positive(dict, "kn");
+        m.etan = nonNegative(dict, "etan");
+        m.kt = positive(dict, "kt", m.kn);
+        m.etat = dict.found("etat") ? nonNegative(dict, "etat") : m.etan;
+        m.mu = nonNegative(dict, "mu");
+        m.clampNormal = dict.getOrDefault<Foam::Switch>("clampNormal", false);
+        return m;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Constructor  * * * * * * * * * * * * * * //
+
+Foam::aeolianCloud::aeolianCloud
+(
+    const word& cloudName,
+    const volVectorField& Uc,
+    const dimensionedScalar& rhoc,
+    const dimensionedScalar& muc,
+    const dimensionedVector& g,
+    const bool readFields
+)
+:
+    Cloud<aeolianParcel>(Uc.mesh(), cloudName, false),
+    mesh_(Uc.mesh()),
+    dict_
+    (
+        IOobject
+        (
+            cloudName + "Properties",
+            Uc.mesh().time().constant(),
+            Uc.mesh(),
+            IOobject::MUST_READ_IF_MODIFIED,
+            IOobject::NO_WRITE
+        )
+    ),
+    rhoc_(rhoc),
+    muc_(muc),
+    Uc_(Uc),
+    g_(g.value()),
+    nSubSteps_(10),
+    alphaMin_(0.2),
+    thickness_(0),
+    zMid_(0),
+    Lx_(0),
+    x0_(0),
+    alphac_
+    (
+        IOobject
+        (
+            IOobject::groupName("alpha", "air"),
+            Uc.mesh().time().timeName(),
+            Uc.mesh(),
+            IOobject::NO_READ,
+            IOobject::AUTO_WRITE
+        ),
+        Uc.mesh(),
+        dimensionedScalar("one", dimless, 1.0),
+        zeroGradientFvPatchScalarField::typeName
+    ),
+    UTrans_
+    (
+        IOobject
+        (
+            cloudName + ":UTrans",
+            Uc.mesh().time().timeName(),
+            Uc.mesh(),
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        Uc.mesh(),
+        dimensionedVector(dimMass*dimVelocity, Zero)
+    ),
+    UCoeff_
+    (
+        IOobject
+        (
+            cloudName + ":UCoeff",
+            Uc.mesh().time().timeName(),
+            Uc.mesh(),
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        Uc.mesh(),
+        dimensionedScalar(dimMass/dimTime, Zero)
+    ),
+    UcSeen_(Uc.mesh().nCells(), Zero),
+    nLost_(0),
+    nAlphaFloor_(0),
+    cpuDEM_(0),
+    cpuCoupling_(0)
+{
+    if (readFields)
+    {
+        aeolianParcel::readFields(*this);
+    }
+    readSettings();
+    buildEngine();
+    loadParcels();
+}
+
+
+// * * * * * * * * * * * * * * Private functions * * * * * * * * * * * * * * //
+
+void Foam::aeolianCloud::readSettings()
+{
+    const dictionary& d = dict_;
+
+    nSubSteps_ = d.getOrDefault<label>("nSubSteps", 10);
+    if (nSubSteps_ < 1)
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'nSubSteps' in " << d.name() << " must be at least 1"
+            << " (DEM steps per gas step; the paper uses 10); it is "
+            << nSubSteps_ << "." << exit(FatalIOError);
+    }
+    alphaMin_ = d.getOrDefault<scalar>("alphaMin", 0.2);
+    if (!(alphaMin_ > 0 && alphaMin_ < 1))
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'alphaMin' in " << d.name() << " (floor of the fluid"
+            << " fraction) must lie in (0, 1); it is " << alphaMin_ << "."
+            << exit(FatalIOError);
+    }
+
+    // The scene must be 2D with z empty
+    if (mesh_.nSolutionD() != 2 || mesh_.solutionD()[vector::Z] != -1)
+    {
+        FatalErrorInFunction
+            << "aeolianCloud runs 2D cases in x-y: the mesh must be one cell"
+            << " thick in z with empty front and back patches."
+            << exit(FatalError);
+    }
+    const boundBox& bb = mesh_.bounds();
+    thickness_ = bb.span().z();
+    zMid_ = 0.5*(bb.min().z() + bb.max().z());
+}
+
+
+void Foam::aeolianCloud::buildEngine()
+{
+    const dictionary& d = dict_;
+    const scalar dtGas = mesh_.time().deltaTValue();
+
+    dem::Settings<2> s;
+    s.dt = dtGas/nSubSteps_;
+    s.g = toV2(g_);
+    s.minStepsPerContact = d.getOrDefault<scalar>("minStepsPerContact", 5);
+
+    const dictionary& partDict = d.subDict("particle");
+    const scalar dRef = positive(partDict, "d");
+    positive(partDict, "rho");
+    s.skin = dRef*d.getOrDefault<scalar>("skin", 0.3);
+
+    // Periodic directions from the cyclic patches
+    const boundBox& bb = mesh_.bounds();
+    for (const polyPatch& pp : mesh_.boundaryMesh())
+    {
+        if (isA<cyclicPolyPatch>(pp) && pp.size())
+        {
+            const vector n = pp.faceNormals()[0];
+            const direction k = findMax(cmptMag(n));
+            if (k > 1)
+            {
+                FatalErrorInFunction
+                    << "Cyclic patch " << pp.name() << " is not normal to x"
+                    << " or y." << exit(FatalError);
+            }
+            s.periodic[k] = true;
+            s.lo[k] = bb.min()[k];
+            s.hi[k] = bb.max()[k];
+        }
+    }
+    if (Pstream::parRun())
+    {
+        // Each processor's x-range is bounded by processor patches; the
+        // periodic images across a cyclic that is split over processors
+        // would need the ghost exchange of the parallel issue.
+        FatalErrorInFunction
+            << "aeolianCloud does not run in parallel yet." << exit(FatalError);
+    }
+    Lx_ = bb.span().x();
+    x0_ = bb.min().x();
+
+    const dem::Material pair = readMaterial(d.subDict("contact"));
+    const dem::Material wall =
+        d.found("wallContact") ? readMaterial(d.subDict("wallContact")) : pair;
+
+    engine_.reset(new engineType(s, pair, wall));
+
+    // Walls and reflecting planes from named patches
+    auto planar = [&](const word& name, V2& p, V2& n, const word& what)
+    {
+        const label patchi = mesh_.boundaryMesh().findPatchID(name);
+        if (patchi < 0)
+        {
+            FatalIOErrorInFunction(d)
+                << "Patch '" << name << "' listed in '" << what << "' of "
+                << d.name() << " does not exist. Patches: "
+                << mesh_.boundaryMesh().names() << exit(FatalIOError);
+        }
+        const polyPatch& pp = mesh_.boundaryMesh()[patchi];
+        if (!pp.size())
+        {
+            FatalIOErrorInFunction(d)
+                << "Patch '" << name << "' has no faces." << exit(FatalIOError);
+        }
+        const vectorField nf(pp.faceNormals());
+        for (const vector& ni : nf)
+        {
+            if ((ni & nf[0]) < 1 - 1e-6)
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << name << "' in '" << what << "' of "
+                    << d.name() << " is not planar: walls and reflectors are"
+                    << " planes." << exit(FatalIOError);
+            }
+        }
+        p = toV2(pp.faceCentres()[0]);
+        n = toV2(-nf[0]);
+    };
+
+    for (const word& name : d.get<wordList>("walls"))
+    {
+        V2 p, n;
+        planar(name, p, n, "walls");
+        engine_->addWall(p, n, name);
+    }
+    for (const word& name : d.getOrDefault<wordList>("reflectors", wordList()))
+    {
+        V2 p, n;
+        planar(name, p, n, "reflectors");
+        engine_->addReflector(p, n, name);
+    }
+
+    drag_ = aeolianDragModel::New
+    (
+        d.subDict("drag"), rhoc_.value(), muc_.value()
+    );
+    engine_->setDrag(drag_.get());
+}
+
+
+void Foam::aeolianCloud::loadParcels()
+{
+    engineType& e = engine_();
+    e.clear();
+
+    // Species from the distinct (d, rho) pairs of the parcels and of the
+    // settings (the bed initialisation adds parcels of that class)
+    List<Pair<scalar>> spKeys;
+    auto speciesOf = [&](scalar d, scalar rho)
+    {
+        forAll(spKeys, k)
+        {
+            if (spKeys[k].first() == d && spKeys[k].second() == rho) return k;
+        }
+        e.addSpecies(d, rho);
+        spKeys.append(Pair<scalar>(d, rho));
+        return spKeys.size() - 1;
+    };
+    {
+        const dictionary& pd = dict_.subDict("particle");
+        speciesOf(pd.get<scalar>("d"), pd.get<scalar>("rho"));
+    }
+
+    std::vector<dem::HistoryEntry<2>> hist;
+    cellOf_.setSize(size());
+    label i = 0;
+    for (const aeolianParcel& p : *this)
+    {
+        if (!(p.d() > 0) || !(p.rho() > 0))
+        {
+            FatalErrorInFunction
+                << "Particle " << p.id() << " has diameter " << p.d()
+                << " and density " << p.rho() << ": both must be positive."
+                << exit(FatalError);
+        }
+        const vector x = p.position();
+        if (!std::isfinite(mag(p.U())) || !std::isfinite(mag(p.omega())))
+        {
+            FatalErrorInFunction
+                << "Particle " << p.id() << " at " << x
+                << " has a non-finite velocity " << p.U() << " or spin "
+                << p.omega() << "." << exit(FatalError);
+        }
+        const label sp = speciesOf(p.d(), p.rho());
+        const int k = e.add(p.id(), sp, toV2(x), toV2(p.U()), p.omega().z());
+        e.setAPrev(k, toV2(p.aPrev()));
+        const labelList& ids = p.contactIds();
+        const scalarList& st = p.contactState();
+        forAll(ids, c)
+        {
+            dem::HistoryEntry<2> h;
+            h.a = p.id(); h.b = ids[c];
+            h.deltaT = st[2*c]; h.fnPrev = st[2*c + 1];
+            hist.push_back(h);
+        }
+        cellOf_[i++] = p.cell();
+    }
+    e.importHistory(hist);
+
+    try
+    {
+        e.checkTimeStep();
+    }
+    catch (const std::exception& ex)
+    {
+        FatalIOErrorInFunction(dict_)
+            << ex.what() << nl
+            << "    (DEM time step = deltaT/nSubSteps = "
+            << mesh_.time().deltaTValue() << "/" << nSubSteps_
+            << "; entries 'nSubSteps', 'contact' and 'minStepsPerContact'"
+            << " in " << dict_.name() << ")" << exit(FatalIOError);
+    }
+}
+
+
+void Foam::aeolianCloud::locate()
+{
+    engineType& e = engine_();
+    const label n = e.nLocal();
+    cellOf_.setSize(n, -1);
+    const cellList& cells = mesh_.cells();
+    (void)cells;
+
+    for (label i = 0; i < n; ++i)
+    {
+        point x(e.x(i)[0], e.x(i)[1], zMid_);
+        // The engine wraps periodic positions only at its rebuilds
+        if (Lx_ > 0)
+        {
+            x.x() -= Lx_*std::floor((x.x() - x0_)/Lx_);
+        }
+        label c = cellOf_[i];
+        if (c >= 0 && mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
+        {
+            continue;
+        }
+        // Neighbours of the last cell, then the tree
+        label found = -1;
+        if (c >= 0)
+        {
+            for (const label nb : mesh_.cellCells()[c])
+            {
+                if (mesh_.pointInCell(x, nb, polyMesh::FACE_PLANES))
+                {
+                    found = nb;
+                    break;
+                }
+            }
+        }
+        if (found < 0) found = mesh_.findCell(x);
+        cellOf_[i] = found;
+    }
+
+    // Particles outside the mesh are removed, counted and reported
+    for (label i = n - 1; i >= 0; --i)
+    {
+        if (cellOf_[i] < 0)
+        {
+            WarningInFunction
+                << "Particle " << e.id(i) << " at (" << e.x(i)[0] << " "
+                << e.x(i)[1] << ") left the mesh at time "
+                << mesh_.time().timeName() << ": removed and counted."
+                << endl;
+            e.remove(int(i));
+            cellOf_[i] = cellOf_[e.nLocal()];
+            cellOf_.setSize(e.nLocal());
+            ++nLost_;
+        }
+    }
+}
+
+
+void Foam::aeolianCloud::computeAlpha()
+{
+    const engineType& e = engine_();
+    scalarField theta(mesh_.nCells(), 0);
+    const scalar pi = constant::mathematical::pi;
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const scalar d = 2*e.radius(i);
+        theta[cellOf_[i]] += pi*d*d*d/6;
+    }
+    theta /= mesh_.V().field();
+
+    nAlphaFloor_ = 0;
+    scalarField& a = alphac_.primitiveFieldRef();
+    forAll(a, celli)
+    {
+        a[celli] = 1 - theta[celli];
+        if (a[celli] < alphaMin_)
+        {
+            a[celli] = alphaMin_;
+            ++nAlphaFloor_;
+        }
+    }
+    alphac_.correctBoundaryConditions();
+}
+
+
+void Foam::aeolianCloud::storeParcels()
+{
+    // Bring the parcels up to date with the engine: same order, same ids
+    const engineType& e = engine_();
+    if (label(e.nLocal()) != label(size()))
+    {
+        // Particles were removed from the engine: rebuild the parcel list
+        clear();
+        for (label i = 0; i < e.nLocal(); ++i)
+        {
+            const point x(e.x(i)[0], e.x(i)[1], zMid_);
+            addParticle
+            (
+                new aeolianParcel
+                (
+                    mesh_, x, -1, 2*e.radius(i),
+                    e.species()[e.speciesOf(i)].rho, e.id(i)
+                )
+            );
+        }
+    }
+
+    label i = 0;
+    for (aeolianParcel& p : *this)
+    {
+        point x(e.x(i)[0], e.x(i)[1], zMid_);
+        if (Lx_ > 0) x.x() -= Lx_*std::floor((x.x() - x0_)/Lx_);
+        label c = i < cellOf_.size() ? cellOf_[i] : -1;
+        if (c < 0 || !mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
+        {
+            c = mesh_.findCell(x);
+        }
+        p.relocate(x, c);
+        p.setState
+        (
+            vector(e.v(i)[0], e.v(i)[1], 0),
+            vector(0, 0, e.w(i)),
+            vector(e.aPrev(i)[0], e.aPrev(i)[1], 0)
+        );
+        const auto h = e.exportHistory(int(i));
+        DynamicList<label> ids;
+        DynamicList<scalar> st;
+        for (const auto& en : h)
+        {
+            if (en.a == e.id(i))
+            {
+                ids.append(label(en.b));
+                st.append(en.deltaT);
+                st.append(en.fnPrev);
+            }
+        }
+        p.setContacts(ids, st);
+        ++i;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
+
+void Foam::aeolianCloud::evolve()
+{
+    clockTime clock;
+    engineType& e = engine_();
+    const scalar dtGas = mesh_.time().deltaTValue();
+    if (mag(e.settings().dt*nSubSteps_ - dtGas) > 1e-9*dtGas)
+    {
+        FatalErrorInFunction
+            << "The gas time step changed (" << dtGas << " s); aeolianCloud"
+            << " needs a fixed deltaT (DEM step = deltaT/nSubSteps)."
+            << exit(FatalError);
+    }
+
+    locate();
+    computeAlpha();
+
+    // Gas seen by each particle during the sub-steps
+    UcSeen_ = Uc_.primitiveField();
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const label c = cellOf_[i];
+        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
+    }
+    e.resetDragImpulse();
+    cpuCoupling_ += clock.timeIncrement();
+
+    for (label s = 0; s < nSubSteps_; ++s)
+    {
+        e.step();
+    }
+    cpuDEM_ += clock.timeIncrement();
+
+    // Momentum taken from the gas, and the implicit coefficient of the
+    // exchange over the gas step: beta_eff = m (1 - exp(-beta dt/m))/dt
+    UTrans_.field() = Zero;
+    UCoeff_.field() = 0;
+    betaEff_.setSize(e.nLocal());
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const label c = cellOf_[i];
+        const V2& I = e.dragImpulse(int(i));
+        UTrans_[c] += vector(I[0], I[1], 0);
+        const V2 ur = toV2(UcSeen_[c]) - e.v(i);
+        const scalar m = e.mass(i);
+        const scalar beta = drag_->beta(2*e.radius(i), alphac_[c], dem::mag(ur));
+        betaEff_[i] = m*(1 - std::exp(-beta*dtGas/m))/dtGas;
+        UCoeff_[c] += betaEff_[i];
+    }
+    cpuCoupling_ += clock.timeIncrement();
+
+    writeLogLine();
+}
+
+
+void Foam::aeolianCloud::settle(const scalar duration)
+{
+    engineType& e = engine_();
+    e.setDrag(nullptr);
+    const label nSteps = label(std::ceil(duration/e.settings().dt));
+    Info<< "Settling " << e.nLocal() << " particles for " << duration
+        << " s (" << nSteps << " DEM steps, no gas)" << endl;
+    for (label s = 0; s < nSteps; ++s)
+    {
+        e.step();
+        if (s % 10000 == 0 || s == nSteps - 1)
+        {
+            scalar vmax = 0;
+            for (label i = 0; i < e.nLocal(); ++i)
+            {
+                vmax = max(vmax, dem::mag(e.v(i)));
+            }
+            Info<< "    step " << s << "  max speed " << vmax
+                << " m/s  max overlap/d " << e.stats().maxOverlapRatio
+                << endl;
+        }
+    }
+    e.setDrag(drag_.get());
+    locate();
+    computeAlpha();
+}
+
+
+void Foam::aeolianCloud::correctCoupling()
+{
+    // The particles felt the gas velocity of the start of the step; the
+    // gas solve used an implicit coefficient: give the particles the same
+    // implicit part, so the exchange closes exactly
+    engineType& e = engine_();
+    const scalar dtGas = mesh_.time().deltaTValue();
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const label c = cellOf_[i];
+        const vector du = Uc_[c] - UcSeen_[c];
+        const scalar f = betaEff_[i]*dtGas/e.mass(i);
+        e.kick(int(i), toV2(f*du));
+    }
+}
+
+
+Foam::tmp<Foam::volScalarField> Foam::aeolianCloud::theta() const
+{
+    tmp<volScalarField> t(new volScalarField("theta", 1 - alphac_));
+    return t;
+}
+
+
+Foam::tmp<Foam::volVectorField::Internal>
+Foam::aeolianCloud::SUexplicit() const
+{
+    const scalar dt = mesh_.time().deltaTValue();
+    tmp<volVectorField::Internal> t
+    (
+        new volVectorField::Internal
+        (
+            IOobject("SUexplicit", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedVector(dimForce/dimVolume, Zero)
+        )
+    );
+    t.ref().field() =
+        (-UTrans_.field()/dt + UCoeff_.field()*UcSeen_)/mesh_.V().field();
+    return t;
+}
+
+
+Foam::tmp<Foam::volScalarField::Internal>
+Foam::aeolianCloud::SUimplicit() const
+{
+    tmp<volScalarField::Internal> t
+    (
+        new volScalarField::Internal
+        (
+            IOobject("SUimplicit", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedScalar(dimMass/dimVolume/dimTime, Zero)
+        )
+    );
+    t.ref().field() = UCoeff_.field()/mesh_.V().field();
+    return t;
+}
+
+
+Foam::tmp<Foam::fvVectorMatrix>
+Foam::aeolianCloud::SU(volVectorField& U) const
+{
+    // S = Su - Sp U  (force per volume on the gas)
+    return SUexplicit() - fvm::Sp(SUimplicit(), U);
+}
+
+
+Foam::label Foam::aeolianCloud::nParticles() const
+{
+    return returnReduce(label(engine_->nLocal()), sumOp<label>());
+}
+
+
+void Foam::aeolianCloud::writeLogLine()
+{
+    const engineType& e = engine_();
+    const scalar pi = constant::mathematical::pi;
+    const label n = e.nLocal();
+
+    // Bed surface: the height where the horizontally averaged solid
+    // fraction drops below half of that of the packed bed (bins d/2 thick)
+    const scalar dRef = dict_.subDict("particle").get<scalar>("d");
+    const scalar h = 0.5*dRef;
+    const scalar Ly = mesh_.bounds().span().y();
+    const label nb = label(Ly/h) + 1;
+    scalarField phi(nb, 0);
+    scalar mass = 0, Q = 0, vmax = 0;
+    for (label i = 0; i < n; ++i)
+    {
+        const scalar d = 2*e.radius(i);
+        const label b = min(nb - 1, max(label(0), label(e.x(i)[1]/h)));
+        phi[b] += pi*d*d*d/6;
+        mass += e.mass(i);
+        Q += e.mass(i)*e.v(i)[0];
+        vmax = max(vmax, dem::mag(e.v(i)));
+    }
+    phi /= Lx_*h*thickness_;
+    scalar phiBed = 0;
+    for (label b = 0; b < min(nb, label(4)); ++b) phiBed = max(phiBed, phi[b]);
+    scalar surface = 0;
+    for (label b = 0; b < nb; ++b)
+    {
+        if (phi[b] < 0.5*phiBed) { surface = b*h; break; }
+    }
+    scalar airborne = 0;
+    for (label i = 0; i < n; ++i)
+    {
+        if (e.x(i)[1] > surface + dRef) airborne += e.mass(i);
+    }
+    const scalar area = Lx_*thickness_;
+    const Time& t = mesh_.time();
+
+    if (!logFile_.valid() && Pstream::master())
+    {
+        fileName dir
+        (
+            t.path()/"postProcessing"/name()/t.timeName()
+        );
+        mkDir(dir);
+        logFile_.reset(new OFstream(dir/"cloudLog.dat"));
+        logFile_()
+            << "# time[s] nParticles nLost airborneMass[kg/m2]"
+            << " bedSurface[m] Q[kg/m/s] maxOverlapByD maxSpeed[m/s]"
+            << " alphaMin nCellsAtAlphaFloor" << nl;
+    }
+    const scalar aMin = gMin(alphac_.primitiveField());
+    if (logFile_.valid())
+    {
+        logFile_()
+            << t.value() << ' ' << n << ' ' << nLost_ << ' '
+            << airborne/area << ' ' << surface << ' ' << Q/area << ' '
+            << e.stats().maxOverlapRatio << ' ' << vmax << ' ' << aMin
+            << ' ' << nAlphaFloor_ << nl;
+    }
+
+    Info<< "Cloud: n " << n << "  lost " << nLost_
+        << "  airborne " << airborne/area << " kg/m2  bed " << surface
+        << " m  Q " << Q/area << " kg/m/s  max overlap/d "
+        << e.stats().maxOverlapRatio << "  max |v| " << vmax
+        << " m/s  alpha min " << aMin;
+    if (nAlphaFloor_)
+    {
+        Info<< "  (" << nAlphaFloor_ << " cells at the floor " << alphaMin_
+            << ")";
+    }
+    Info<< nl << "Cloud CPU: DEM " << cpuDEM_ << " s  coupling "
+        << cpuCoupling_ << " s" << endl;
+}
+
+
+bool Foam::aeolianCloud::writeObject
+(
+    IOstream::streamFormat fmt,
+    IOstream::versionNumber ver,
+    IOstream::compressionType cmp,
+    const bool valid
+) const
+{
+    const_cast<aeolianCloud&>(*this).storeParcels();
+    return Cloud<aeolianParcel>::writeObject(fmt, ver, cmp, valid);
+}

@@ -1,0 +1,196 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+
+Class
+    Foam::aeolianCloud
+
+Description
+    The Lagrangian cloud of soft spheres coupled to the gas.
+
+    An OpenFOAM Cloud of aeolianParcel (so lagrangian files, foamToVTK,
+    ParaView, decomposePar and reconstructPar see it) that owns the DEM
+    engine (src/DEM). Per gas step (evolve()):
+      - each particle's cell is located once (hinted walk, tree fallback);
+      - the gas velocity and fluid fraction of that cell are handed to the
+        engine, which runs nSubSteps DEM steps with the drag model evaluated
+        at the particle's current velocity;
+      - the momentum the particles received from the gas is gathered per
+        cell for the gas momentum source SU().
+    After the gas solve, correctCoupling() applies the implicit part of the
+    exchange to the particles, so that the momentum exchanged closes to
+    round-off.
+
+    Settings: constant/<cloudName>Properties (see the tutorial).
+
+SourceFiles
+    aeolianCloud.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianCloud_H
+#define aeolianCloud_H
+
+#include "Cloud.H"
+#include "aeolianParcel.H"
+#include "volFields.H"
+#include "fvMatrices.H"
+#include "IOdictionary.H"
+#include "OFstream.H"
+#include "aeolianDragModel.H"
+#include "demEngine.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+class aeolianCloud
+:
+    public Cloud<aeolianParcel>
+{
+public:
+
+    typedef aeolian::dem::Engine<2> engineType;
+
+private:
+
+    // Private data
+
+        const fvMesh& mesh_;
+
+        //- Settings dictionary
+        IOdictionary dict_;
+
+        //- Gas density, viscosity (uniform), velocity
+        const dimensionedScalar rhoc_;
+        const dimensionedScalar muc_;
+        const volVectorField& Uc_;
+        const vector g_;
+
+        //- DEM sub-steps per gas step
+        label nSubSteps_;
+
+        //- Floor of the fluid fraction
+        scalar alphaMin_;
+
+        //- Mesh extent in the empty direction: slab thickness, mid-plane
+        scalar thickness_, zMid_;
+
+        //- Periodic length and origin in x
+        scalar Lx_, x0_;
+
+        //- The engine and the parcel <-> engine index map
+        autoPtr<engineType> engine_;
+        autoPtr<aeolianDragModel> drag_;
+
+        //- Cell of each engine particle (located once per gas step)
+        labelList cellOf_;
+
+        //- Gas velocity per cell that the particles saw in the sub-steps
+        vectorField UcSeen_;
+
+        //- Effective implicit drag coefficient per engine particle [kg/s]
+        scalarField betaEff_;
+
+        //- Fields
+        volScalarField alphac_;
+        volVectorField::Internal UTrans_;   // momentum to particles [kg m/s]
+        volScalarField::Internal UCoeff_;   // implicit coefficient [kg/s]
+
+        //- Counters
+        label nLost_;
+        label nAlphaFloor_;
+
+        //- Log
+        autoPtr<OFstream> logFile_;
+        scalar cpuDEM_, cpuCoupling_;
+
+
+    // Private member functions
+
+        void readSettings();
+        void buildEngine();
+        void loadParcels();
+        void locate();
+        void computeAlpha();
+        void storeParcels();
+        void writeLogLine();
+
+
+public:
+
+    //- Runtime type information
+    TypeName("aeolianCloud");
+
+
+    // Constructors
+
+        aeolianCloud
+        (
+            const word& cloudName,
+            const volVectorField& Uc,
+            const dimensionedScalar& rhoc,
+            const dimensionedScalar& muc,
+            const dimensionedVector& g,
+            const bool readFields = true
+        );
+
+
+    //- Destructor
+    virtual ~aeolianCloud() = default;
+
+
+    // Member functions
+
+        //- One gas step: locate, couple, DEM sub-steps
+        void evolve();
+
+        //- DEM alone (wind off, no drag) for a given time
+        void settle(const scalar duration);
+
+        //- After the gas solve: implicit part of the drag to the particles
+        void correctCoupling();
+
+        //- Fluid fraction alpha_f (floored at alphaMin)
+        const volScalarField& alphac() const { return alphac_; }
+
+        //- Particle volume fraction 1 - alpha_f (not floored)
+        tmp<volScalarField> theta() const;
+
+        //- Gas momentum source [N] as a matrix (semi-implicit)
+        tmp<fvVectorMatrix> SU(volVectorField& U) const;
+
+        //- Explicit part of the source per volume [N/m^3] and implicit
+        //  coefficient per volume [kg/m^3/s] (for the pressure equation)
+        tmp<volVectorField::Internal> SUexplicit() const;
+        tmp<volScalarField::Internal> SUimplicit() const;
+
+        //- The engine (for samplers, tests)
+        const engineType& engine() const { return engine_(); }
+        engineType& engine() { return engine_(); }
+
+        //- Number of particles (global)
+        label nParticles() const;
+
+        //- Particles lost (left the mesh) so far
+        label nLost() const { return nLost_; }
+
+        //- Slab thickness (one particle diameter in the paper's case)
+        scalar thickness() const { return thickness_; }
+
+        //- Write: parcels get the engine state first
+        virtual bool writeObject
+        (
+            IOstream::streamFormat fmt,
+            IOstream::versionNumber ver,
+            IOstream::compressionType cmp,
+            const bool valid
+        ) const;
+};
+
+
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,189 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+\*---------------------------------------------------------------------------*/
+
+#include "aeolianParcel.H"
+#include "IOField.H"
+#include "CompactIOField.H"
+#include "Cloud.H"
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::aeolianParcel::aeolianParcel
+(
+    const polyMesh& mesh,
+    const vector& position,
+    const label celli,
+    const scalar d,
+    const scalar rho,
+    const label id
+)
+:
+    particle(mesh, position, celli),
+    d_(d),
+    rho_(rho),
+    U_(Zero),
+    omega_(Zero),
+    id_(id),
+    aPrev_(Zero)
+{}
+
+
+Foam::aeolianParcel::aeolianParcel
+(
+    const polyMesh& mesh,
+    Istream& is,
+    bool readFields,
+    bool newFormat
+)
+:
+    particle(mesh, is, readFields, newFormat),
+    d_(0),
+    rho_(0),
+    U_(Zero),
+    omega_(Zero),
+    id_(-1),
+    aPrev_(Zero)
+{
+    if (readFields)
+    {
+        // Field by field, in ASCII and binary alike (the contact lists
+        // have a variable length)
+        is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_
+            >> contactIds_ >> contactState_;
+    }
+    is.check(FUNCTION_NAME);
+}
+
+
+// * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
+
+void Foam::aeolianParcel::transformProperties(const tensor& T)
+{
+    particle::transformProperties(T);
+    U_ = transform(T, U_);
+    omega_ = transform(T, omega_);
+    aPrev_ = transform(T, aPrev_);
+}
+
+
+void Foam::aeolianParcel::transformProperties(const vector& separation)
+{
+    particle::transformProperties(separation);
+}
+
+
+void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
+{
+    const bool valid = c.size();
+
+    particle::readFields(c);
+
+    IOField<scalar> d(c.fieldIOobject("d", IOobject::MUST_READ), valid);
+    c.checkFieldIOobject(c, d);
+    IOField<scalar> rho(c.fieldIOobject("rho", IOobject::MUST_READ), valid);
+    c.checkFieldIOobject(c, rho);
+    IOField<vector> U(c.fieldIOobject("U", IOobject::MUST_READ), valid);
+    c.checkFieldIOobject(c, U);
+    IOField<vector> omega(c.fieldIOobject("omega", IOobject::MUST_READ), valid);
+    c.checkFieldIOobject(c, omega);
+    IOField<label> id(c.fieldIOobject("id", IOobject::MUST_READ), valid);
+    c.checkFieldIOobject(c, id);
+
+    // Optional: absent in a bed written by hand
+    IOobject aIO(c.fieldIOobject("aPrev", IOobject::READ_IF_PRESENT));
+    IOField<vector> aPrev(aIO, valid && aIO.typeHeaderOk<IOField<vector>>(true));
+    IOobject ciIO(c.fieldIOobject("contactIds", IOobject::READ_IF_PRESENT));
+    const bool hasContacts =
+        valid && ciIO.typeHeaderOk<CompactIOField<Field<label>, label>>(true);
+    CompactIOField<Field<label>, label> cIds(ciIO, hasContacts);
+    CompactIOField<Field<scalar>, scalar> cState
+    (
+        c.fieldIOobject("contactState", IOobject::READ_IF_PRESENT),
+        hasContacts
+    );
+
+    label i = 0;
+    for (aeolianParcel& p : c)
+    {
+        p.d_ = d[i];
+        p.rho_ = rho[i];
+        p.U_ = U[i];
+        p.omega_ = omega[i];
+        p.id_ = id[i];
+        if (aPrev.size() == c.size()) p.aPrev_ = aPrev[i];
+        if (hasContacts && cIds.size() == c.size())
+        {
+            p.contactIds_ = cIds[i];
+            p.contactState_ = cState[i];
+        }
+        ++i;
+    }
+}
+
+
+void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
+{
+    particle::writeFields(c);
+
+    const label np = c.size();
+
+    IOField<scalar> d(c.fieldIOobject("d", IOobject::NO_READ), np);
+    IOField<scalar> rho(c.fieldIOobject("rho", IOobject::NO_READ), np);
+    IOField<vector> U(c.fieldIOobject("U", IOobject::NO_READ), np);
+    IOField<vector> omega(c.fieldIOobject("omega", IOobject::NO_READ), np);
+    IOField<label> id(c.fieldIOobject("id", IOobject::NO_READ), np);
+    IOField<vector> aPrev(c.fieldIOobject("aPrev", IOobject::NO_READ), np);
+    CompactIOField<Field<label>, label> cIds
+    (
+        c.fieldIOobject("contactIds", IOobject::NO_READ), np
+    );
+    CompactIOField<Field<scalar>, scalar> cState
+    (
+        c.fieldIOobject("contactState", IOobject::NO_READ), np
+    );
+
+    label i = 0;
+    for (const aeolianParcel& p : c)
+    {
+        d[i] = p.d_;
+        rho[i] = p.rho_;
+        U[i] = p.U_;
+        omega[i] = p.omega_;
+        id[i] = p.id_;
+        aPrev[i] = p.aPrev_;
+        cIds[i] = p.contactIds_;
+        cState[i] = p.contactState_;
+        ++i;
+    }
+
+    d.write(np > 0);
+    rho.write(np > 0);
+    U.write(np > 0);
+    omega.write(np > 0);
+    id.write(np > 0);
+    aPrev.write(np > 0);
+    cIds.write(np > 0);
+    cState.write(np > 0);
+}
+
+
+// * * * * * * * * * * * * * * * IOstream Operators  * * * * * * * * * * * * //
+
+Foam::Ostream& Foam::operator<<(Ostream& os, const aeolianParcel& p)
+{
+    os  << static_cast<const particle&>(p)
+        << token::SPACE << p.d_
+        << token::SPACE << p.rho_
+        << token::SPACE << p.U_
+        << token::SPACE << p.omega_
+        << token::SPACE << p.id_
+        << token::SPACE << p.aPrev_
+        << token::SPACE << p.contactIds_
+        << token::SPACE << p.contactState_;
+
+    os.check(FUNCTION_NAME);
+    return os;
+}
