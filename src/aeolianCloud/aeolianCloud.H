@@ -147,6 +147,9 @@ public:
         //- One gas step: locate, couple, DEM sub-steps
         void evolve();
 
+        //- Re-read the parcels into the engine (after adding parcels)
+        void reload() { loadParcels(); locate(); computeAlpha(); }
+
         //- DEM alone (wind off, no drag) for a given time
         void settle(const scalar duration);
 
@@ -166,6 +169,9 @@ public:
         //  coefficient per volume [kg/m^3/s] (for the pressure equation)
         tmp<volVectorField::Internal> SUexplicit() const;
         tmp<volScalarField::Internal> SUimplicit() const;
+
+        //- Settings dictionary
+        const dictionary& dict() const { return dict_; }
 
         //- The engine (for samplers, tests)
         const engineType& engine() const { return engine_(); }

@@ -9,6 +9,11 @@
 #include "CompactIOField.H"
 #include "Cloud.H"
 
+namespace Foam
+{
+    defineTemplateTypeNameAndDebug(Cloud<aeolianParcel>, 0);
+}
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::aeolianParcel::aeolianParcel
