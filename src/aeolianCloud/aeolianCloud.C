@@ -156,6 +156,7 @@ Foam::aeolianCloud::aeolianCloud
         dimensionedScalar(dimMass/dimTime, Zero)
     ),
     UcSeen_(Uc.mesh().nCells(), Zero),
+    demStep_(0),
     nLost_(0),
     nAlphaFloor_(0),
     cpuDEM_(0),
@@ -556,9 +557,37 @@ void Foam::aeolianCloud::evolve()
     e.resetDragImpulse();
     cpuCoupling_ += clock.timeIncrement();
 
-    for (label s = 0; s < nSubSteps_; ++s)
+    // Samplers active at this time
+    DynamicList<aeolianSampler*> active;
+    for (aeolianSampler* smp : samplers_)
     {
-        e.step();
+        if (smp->interval() > 0 && smp->active(mesh_.time().value()))
+        {
+            active.append(smp);
+        }
+    }
+
+    for (label s = 0; s < nSubSteps_; ++s, ++demStep_)
+    {
+        DynamicList<aeolianSampler*> now;
+        for (aeolianSampler* smp : active)
+        {
+            if (demStep_ % smp->interval() == 0) now.append(smp);
+        }
+        if (now.empty())
+        {
+            e.step();
+        }
+        else
+        {
+            // One sampler per step is attached directly; several share it
+            for (aeolianSampler* smp : now) smp->beginSample(e);
+            multiSampler_.targets = now;
+            e.setSampler(&multiSampler_);
+            e.step(true);
+            e.setSampler(nullptr);
+            for (aeolianSampler* smp : now) smp->endSample();
+        }
     }
     cpuDEM_ += clock.timeIncrement();
 
@@ -626,6 +655,14 @@ void Foam::aeolianCloud::correctCoupling()
         const scalar f = betaEff_[i]*dtGas/e.mass(i);
         e.kick(int(i), toV2(f*du));
     }
+}
+
+
+void Foam::aeolianCloud::removeSampler(aeolianSampler* s)
+{
+    DynamicList<aeolianSampler*> keep;
+    for (aeolianSampler* t : samplers_) if (t != s) keep.append(t);
+    samplers_ = keep;
 }
 
 
@@ -710,10 +747,11 @@ void Foam::aeolianCloud::writeLogLine()
         vmax = max(vmax, dem::mag(e.v(i)));
     }
     phi /= Lx_*h*thickness_;
-    scalar phiBed = 0;
-    for (label b = 0; b < min(nb, label(4)); ++b) phiBed = max(phiBed, phi[b]);
+    // The densest bin lies inside the bed; scan upwards from it
+    const label bMax = findMax(phi);
+    const scalar phiBed = n ? phi[bMax] : 0;
     scalar surface = 0;
-    for (label b = 0; b < nb; ++b)
+    for (label b = bMax; n && b < nb; ++b)
     {
         if (phi[b] < 0.5*phiBed) { surface = b*h; break; }
     }
@@ -758,8 +796,13 @@ void Foam::aeolianCloud::writeLogLine()
         Info<< "  (" << nAlphaFloor_ << " cells at the floor " << alphaMin_
             << ")";
     }
+    // Progress and estimated time to the end
+    const scalar t0 = t.startTime().value(), t1 = t.endTime().value();
+    const scalar frac = t1 > t0 ? (t.value() - t0)/(t1 - t0) : 1;
+    const scalar elapsed = t.elapsedClockTime();
     Info<< nl << "Cloud CPU: DEM " << cpuDEM_ << " s  coupling "
-        << cpuCoupling_ << " s" << endl;
+        << cpuCoupling_ << " s  progress " << 100*frac << " %  ETA "
+        << (frac > 0 ? elapsed*(1 - frac)/frac : 0) << " s" << endl;
 }
 
 

@@ -46,6 +46,37 @@ SourceFiles
 namespace Foam
 {
 
+/*---------------------------------------------------------------------------*\
+                        Class aeolianSampler Declaration
+\*---------------------------------------------------------------------------*/
+
+//- The narrow sampling interface of the cloud: a sampler registered with
+//  aeolianCloud::addSampler sees, every interval() DEM steps, the particle
+//  state at the start of a step (beginSample) and then every active
+//  contact of that step (contact, with the step-mean forces), then
+//  endSample. Nothing is recorded when no sampler is registered.
+class aeolianSampler
+:
+    public aeolian::dem::ContactSampler<2>
+{
+public:
+    virtual ~aeolianSampler() = default;
+
+    //- Sampling interval in DEM steps; <= 0: not sampling now
+    virtual label interval() const = 0;
+
+    //- Whether this sampler wants a sample at this (gas) time
+    virtual bool active(const scalar time) const = 0;
+
+    virtual void beginSample(const aeolian::dem::Engine<2>&) = 0;
+    virtual void endSample() = 0;
+};
+
+
+/*---------------------------------------------------------------------------*\
+                        Class aeolianCloud Declaration
+\*---------------------------------------------------------------------------*/
+
 class aeolianCloud
 :
     public Cloud<aeolianParcel>
@@ -98,6 +129,25 @@ private:
         volScalarField alphac_;
         volVectorField::Internal UTrans_;   // momentum to particles [kg m/s]
         volScalarField::Internal UCoeff_;   // implicit coefficient [kg/s]
+
+        //- Forwards the contacts of a sampled step to several samplers
+        struct MultiSampler
+        :
+            public aeolian::dem::ContactSampler<2>
+        {
+            DynamicList<aeolianSampler*> targets;
+            virtual void contact(const aeolian::dem::ContactSample<2>& c)
+            {
+                for (aeolianSampler* t : targets) t->contact(c);
+            }
+        };
+        MultiSampler multiSampler_;
+
+        //- Registered samplers (not owned)
+        DynamicList<aeolianSampler*> samplers_;
+
+        //- DEM steps done by this cloud
+        label demStep_;
 
         //- Counters
         label nLost_;
@@ -172,6 +222,19 @@ public:
 
         //- Settings dictionary
         const dictionary& dict() const { return dict_; }
+
+        //- Register / unregister a sampler
+        void addSampler(aeolianSampler* s) { samplers_.append(s); }
+        void removeSampler(aeolianSampler* s);
+
+        //- Cell of engine particle i (located at the start of the step)
+        const labelList& cellOf() const { return cellOf_; }
+
+        //- Gas velocity per cell seen by the particles this step
+        const vectorField& UcSeen() const { return UcSeen_; }
+
+        //- Momentum the particles took from the gas this step, per cell
+        const volVectorField::Internal& UTrans() const { return UTrans_; }
 
         //- The engine (for samplers, tests)
         const engineType& engine() const { return engine_(); }
