@@ -98,6 +98,7 @@ void Engine<D>::buildLaws()
 {
     const int ns = int(species_.size());
     pairOsc_.assign(ns*ns, NormalOscillator());
+    pairInvDsum_.assign(ns*ns, 0.0);
     wallOsc_.assign(ns, NormalOscillator());
     for (int i = 0; i < ns; ++i)
     {
@@ -105,6 +106,7 @@ void Engine<D>::buildLaws()
         for (int j = 0; j < ns; ++j)
         {
             const double mj = species_[j].mass();
+            pairInvDsum_[i*ns + j] = 2.0/(species_[i].d + species_[j].d);
             pairOsc_[i*ns + j] = NormalOscillator
             (
                 pairMat_.kn, pairMat_.etan, mi*mj/(mi + mj), set_.dt,
@@ -624,6 +626,17 @@ void Engine<D>::build()
         }
     }
 
+    // Accumulation targets: the local particle, the source of a periodic
+    // image, or the sink slot nLocal for another processor's ghost
+    pta_.resize(pa_.size());
+    ptb_.resize(pb_.size());
+    for (std::size_t c = 0; c < pa_.size(); ++c)
+    {
+        const int ta = target(pa_[c]), tb = target(pb_[c]);
+        pta_[c] = ta >= 0 ? ta : nLocal_;
+        ptb_[c] = tb >= 0 ? tb : nLocal_;
+    }
+
     // Carry the histories over
     pDt_.assign(pa_.size(), Rot<D>::zero());
     pFn_.assign(pa_.size(), 0.0);
@@ -679,7 +692,14 @@ void Engine<D>::computeContacts()
     reach_.resize(nAll);
     for (int i = 0; i < nAll; ++i)
     {
-        reach_[i] = mag(v_[i])*dt + mag(aPrev_[i])*dt*dt;
+        // (L1 norms bound the Euclidean ones: no square roots)
+        double vs = 0, as = 0;
+        for (int k = 0; k < D; ++k)
+        {
+            vs += std::abs(v_[i][k]);
+            as += std::abs(aPrev_[i][k]);
+        }
+        reach_[i] = (vs + as*dt)*dt;
     }
 
     // Pairs
@@ -724,10 +744,11 @@ void Engine<D>::computeContacts()
         }
 
         const double fn = res.J*invDt;
-        const int ta = target(a), tb = target(b);
-        if (ta >= 0) { imp_[ta] -= res.J*n; mom_[ta] -= res.P*n; }
-        if (tb >= 0) { imp_[tb] += res.J*n; mom_[tb] += res.P*n; }
-        maxRatio = std::max(maxRatio, delta/(r_[a] + r_[b]));
+        // Accumulation targets (a sink slot for other processors' ghosts)
+        const int ta = pta_[c], tb = ptb_[c];
+        imp_[ta] -= res.J*n; mom_[ta] -= res.P*n;
+        imp_[tb] += res.J*n; mom_[tb] += res.P*n;
+        maxRatio = std::max(maxRatio, delta*pairInvDsum_[spc_[a]*ns + spc_[b]]);
         ++nContacts;
 
         Vec<D> ftVec = Vec<D>::zero();
@@ -753,16 +774,10 @@ void Engine<D>::computeContacts()
             ftVec = (tIn*invDt)*K::vector(ft, n);
             const Vec<D> Ft = dt*ftVec;
             const Vec<D> Mt = (0.5*dt)*Ft;
-            if (ta >= 0)
-            {
-                imp_[ta] += Ft; mom_[ta] += Mt;
-                timp_[ta] += tIn*K::torque(la, n, ft);
-            }
-            if (tb >= 0)
-            {
-                imp_[tb] -= Ft; mom_[tb] -= Mt;
-                timp_[tb] += tIn*K::torque(lb, n, ft);
-            }
+            imp_[ta] += Ft; mom_[ta] += Mt;
+            timp_[ta] += tIn*K::torque(la, n, ft);
+            imp_[tb] -= Ft; mom_[tb] -= Mt;
+            timp_[tb] += tIn*K::torque(lb, n, ft);
             if (!res.active) dT = Rot<D>::zero();
         }
         pFn_[c] = res.active ? fn : 0;
@@ -914,9 +929,10 @@ void Engine<D>::step(bool sample)
     if (needBuild_ || moved()) build();
     else forwardGhosts();
 
-    imp_.assign(nLocal_, Vec<D>::zero());
-    mom_.assign(nLocal_, Vec<D>::zero());
-    timp_.assign(nLocal_, Rot<D>::zero());
+    // One extra slot: the sink of forces on other processors' ghosts
+    imp_.assign(nLocal_ + 1, Vec<D>::zero());
+    mom_.assign(nLocal_ + 1, Vec<D>::zero());
+    timp_.assign(nLocal_ + 1, Rot<D>::zero());
 
     const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
     const bool s = sample && sampler_;

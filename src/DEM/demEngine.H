@@ -189,6 +189,7 @@ private:
 
     // Contact laws per species pair / species-wall
     std::vector<NormalOscillator> pairOsc_, wallOsc_;
+    std::vector<double> pairInvDsum_;   // 1/(r_a + r_b) per species pair
     bool lawsValid_ = false;
 
     // Particle arrays: [0, nLocal) local, [nLocal, size) ghosts
@@ -216,8 +217,8 @@ private:
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;
 
-    // Pair list with history
-    std::vector<int> pa_, pb_;
+    // Pair list with history; accumulation targets of each pair
+    std::vector<int> pa_, pb_, pta_, ptb_;
     std::vector<Tangent> pDt_;
     std::vector<double> pFn_;
 

@@ -19,7 +19,7 @@ NormalOscillator::NormalOscillator
     double k, double eta, double meff, double dt, bool clamp
 )
 :
-    k_(k), eta_(eta), meff_(meff), dt_(dt), clamp_(clamp),
+    k_(k), eta_(eta), meff_(meff), dt_(dt), invK_(1.0/k), clamp_(clamp),
     gamma_(0.5*eta/meff), w0sqr_(k/meff)
 {
     const double disc = w0sqr_ - gamma_*gamma_;

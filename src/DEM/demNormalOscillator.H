@@ -48,7 +48,7 @@ namespace dem
 class NormalOscillator
 {
     // Parameters
-    double k_, eta_, meff_, dt_;
+    double k_, eta_, meff_, dt_, invK_;
     bool clamp_;
 
     // Derived
@@ -89,7 +89,7 @@ public:
 
     NormalOscillator()
     :
-        k_(0), eta_(0), meff_(1), dt_(0), clamp_(false),
+        k_(0), eta_(0), meff_(1), dt_(0), invK_(0), clamp_(false),
         gamma_(0), w0sqr_(0), regime_(1), wd_(0),
         M00_(1), M01_(0), M10_(0), M11_(1)
     {}
@@ -120,7 +120,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     if (d0 > 0)
     {
         // Fast path: the contact lasts the whole step
-        const double uInf = Fe/k_;
+        const double uInf = Fe*invK_;
         const double u0 = d0 - uInf;
         const double d1 = M00_*u0 + M01_*v0 + uInf;
         const double v1 = M10_*u0 + M11_*v0;
@@ -171,7 +171,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
         if (va <= 0) return r;
     }
 
-    const double uInf = Fe/k_;
+    const double uInf = Fe*invK_;
     const double tLeft = dt_ - ta;
     double ub, vb;
     evolve(da - uInf, va, tLeft, ub, vb);
