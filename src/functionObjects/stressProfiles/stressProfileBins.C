@@ -1,0 +1,473 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+\*---------------------------------------------------------------------------*/
+
+#include "stressProfileBins.H"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace aeolian
+{
+
+StressProfileBins::StressProfileBins
+(
+    const std::vector<double>& edges, double area, int nBatches
+)
+:
+    edges_(edges),
+    area_(area),
+    nBatches_(std::max(1, nBatches)),
+    batch_(0),
+    bin_(std::size_t(nBatches_)*nBinSums*std::max<int>(0, int(edges.size()) - 1), 0.0),
+    edge_(std::size_t(nBatches_)*nEdgeSums*edges.size(), 0.0),
+    nS_(nBatches_, 0.0),
+    nG_(nBatches_, 0.0),
+    tFirst_(nBatches_, 0.0),
+    tLast_(nBatches_, 0.0)
+{
+    if (edges_.size() < 2)
+    {
+        throw std::invalid_argument("StressProfileBins: need >= 2 edges");
+    }
+    for (std::size_t i = 1; i < edges_.size(); ++i)
+    {
+        if (!(edges_[i] > edges_[i-1]))
+        {
+            throw std::invalid_argument
+            (
+                "StressProfileBins: edges must increase strictly"
+            );
+        }
+    }
+    if (!(area_ > 0))
+    {
+        throw std::invalid_argument("StressProfileBins: area must be > 0");
+    }
+}
+
+
+std::vector<double> StressProfileBins::uniformEdges
+(
+    double y0, double y1, int n
+)
+{
+    std::vector<double> e(n + 1);
+    for (int i = 0; i <= n; ++i) e[i] = y0 + (y1 - y0)*double(i)/n;
+    e[n] = y1;
+    return e;
+}
+
+
+std::vector<double> StressProfileBins::gradedEdges
+(
+    double y0, double y1, double h1, int n
+)
+{
+    // Geometric growth r with h1 (r^n - 1)/(r - 1) = y1 - y0 (bisection)
+    const double L = y1 - y0;
+    if (!(h1 > 0) || n < 1 || h1*n > L)
+    {
+        throw std::invalid_argument
+        (
+            "StressProfileBins: graded bins need 0 < firstHeight*n <= y1-y0"
+        );
+    }
+    double lo = 1, hi = 2;
+    auto len = [&](double r)
+    {
+        return std::abs(r - 1) < 1e-12 ? h1*n : h1*(std::pow(r, n) - 1)/(r - 1);
+    };
+    while (len(hi) < L) hi *= 2;
+    for (int it = 0; it < 200; ++it)
+    {
+        const double mid = 0.5*(lo + hi);
+        (len(mid) < L ? lo : hi) = mid;
+    }
+    const double r = 0.5*(lo + hi);
+    std::vector<double> e(n + 1);
+    e[0] = y0;
+    double h = h1;
+    for (int i = 1; i <= n; ++i) { e[i] = e[i-1] + h; h *= r; }
+    e[n] = y1;
+    return e;
+}
+
+
+int StressProfileBins::bin(double y) const
+{
+    if (!(y >= edges_.front()) || !(y < edges_.back())) return -1;
+    const auto it = std::upper_bound(edges_.begin(), edges_.end(), y);
+    return int(it - edges_.begin()) - 1;
+}
+
+
+void StressProfileBins::setBatch(int k)
+{
+    batch_ = std::min(std::max(k, 0), nBatches_ - 1);
+}
+
+
+void StressProfileBins::particle(double y, double m, double u, double v)
+{
+    const int i = bin(y);
+    if (i < 0) return;
+    B(batch_, bN, i) += 1;
+    B(batch_, bM, i) += m;
+    B(batch_, bU, i) += u;
+    B(batch_, bV, i) += v;
+    B(batch_, bUU, i) += u*u;
+    B(batch_, bVV, i) += v*v;
+    B(batch_, bUV, i) += u*v;
+    B(batch_, bMU, i) += m*u;
+}
+
+
+void StressProfileBins::pairContact
+(
+    double ya, double yb, double yc, double Fx, double Fy, double w
+)
+{
+    const int ic = bin(yc);
+    if (ic >= 0) B(batch_, bPairs, ic) += w;
+
+    if (ya == yb) return;
+    // Force of the upper body on the lower one: F is on a
+    const double lo = std::min(ya, yb), hi = std::max(ya, yb);
+    const double s = (ya < yb) ? 1.0 : -1.0;
+    const double fx = s*Fx, fy = s*Fy;
+
+    // Edges strictly inside (lo, hi)
+    auto it = std::upper_bound(edges_.begin(), edges_.end(), lo);
+    for (; it != edges_.end() && *it < hi; ++it)
+    {
+        const int e = int(it - edges_.begin());
+        E(batch_, eSx, e) += w*fx;
+        E(batch_, eSy, e) -= w*fy;
+        E(batch_, eNs, e) += w;
+    }
+}
+
+
+void StressProfileBins::wallContact
+(
+    double ya, double yc, double Fx, double Fy
+)
+{
+    const int ic = bin(yc);
+    if (ic >= 0) B(batch_, bWall, ic) += 1;
+
+    // The wall is the lower body: the particle (upper) gets F from it, so
+    // the upper-on-lower force is -F, at every plane below the centre
+    for (int e = 0; e < nEdges() && edges_[e] < ya; ++e)
+    {
+        E(batch_, eSx, e) -= Fx;
+        E(batch_, eSy, e) += Fy;
+        E(batch_, eNs, e) += 1;
+    }
+}
+
+
+void StressProfileBins::countGas(double t)
+{
+    if (nG_[batch_] == 0) tFirst_[batch_] = t;
+    tLast_[batch_] = t;
+    nG_[batch_] += 1;
+}
+
+
+void StressProfileBins::momentumAbove
+(
+    const std::vector<double>& P, bool first
+)
+{
+    for (int e = 0; e < nEdges(); ++e)
+    {
+        if (first) E(batch_, ePfirst, e) = P[e];
+        E(batch_, ePlast, e) = P[e];
+    }
+}
+
+
+void StressProfileBins::zeroSums()
+{
+    std::fill(bin_.begin(), bin_.end(), 0.0);
+    std::fill(edge_.begin(), edge_.end(), 0.0);
+}
+
+
+void StressProfileBins::evaluate
+(
+    int k0, int k1, const std::vector<double>* Ug, const std::vector<double>* Vg,
+    std::vector<double>& br, std::vector<double>& er,
+    std::vector<char>& bok, std::vector<char>& eok
+) const
+{
+    const int nb = nBins(), ne = nEdges();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    br.assign(std::size_t(nBinResults)*nb, nan);
+    er.assign(std::size_t(nEdgeResults)*ne, nan);
+    bok.assign(br.size(), 0);
+    eok.assign(er.size(), 0);
+
+    StressProfileBins& me = const_cast<StressProfileBins&>(*this);
+
+    double S = 0, G = 0, dt = 0;
+    for (int k = k0; k <= k1; ++k)
+    {
+        S += nS_[k];
+        G += nG_[k];
+        if (nG_[k] > 1) dt += tLast_[k] - tFirst_[k];
+    }
+
+    auto sumB = [&](int s, int i)
+    {
+        double x = 0;
+        for (int k = k0; k <= k1; ++k) x += me.B(k, s, i);
+        return x;
+    };
+    auto sumE = [&](int s, int i)
+    {
+        double x = 0;
+        for (int k = k0; k <= k1; ++k) x += me.E(k, s, i);
+        return x;
+    };
+    auto setB = [&](int r, int i, double v)
+    {
+        br[std::size_t(r)*nb + i] = v; bok[std::size_t(r)*nb + i] = 1;
+    };
+    auto setE = [&](int r, int e, double v)
+    {
+        er[std::size_t(r)*ne + e] = v; eok[std::size_t(r)*ne + e] = 1;
+    };
+
+    for (int i = 0; i < nb; ++i)
+    {
+        const double V = binVolume(i);
+        if (S > 0)
+        {
+            const double N = sumB(bN, i);
+            setB(rCount, i, N/S);
+            setB(rRho, i, sumB(bM, i)/(S*V));
+            setB(rFlux, i, sumB(bMU, i)/(S*V));
+            setB(rPairs, i, sumB(bPairs, i)/S);
+            setB(rWall, i, sumB(bWall, i)/S);
+            if (N > 0)
+            {
+                const double u = sumB(bU, i)/N, v = sumB(bV, i)/N;
+                const double U = Ug ? (*Ug)[i] : u;
+                const double W = Vg ? (*Vg)[i] : v;
+                const double uu = sumB(bUU, i)/N - 2*U*u + U*U;
+                const double vv = sumB(bVV, i)/N - 2*W*v + W*W;
+                const double uv = sumB(bUV, i)/N - U*v - W*u + U*W;
+                setB(rU, i, u);
+                setB(rV, i, v);
+                setB(rUUp, i, uu);
+                setB(rVVp, i, vv);
+                setB(rUVp, i, uv);
+                setB(rRxy, i, -(sumB(bM, i)/(S*V))*uv);
+            }
+            else
+            {
+                // No particle: no Reynolds stress
+                setB(rRxy, i, 0.0);
+            }
+        }
+        if (G > 0)
+        {
+            setB(rDrag, i, sumB(bDrag, i)/(G*V));
+            setB(rUgas, i, sumB(bUgas, i)/(G*V));
+            setB(rAlpha, i, sumB(bAlpha, i)/(G*V));
+        }
+    }
+
+    // R_xy at the edges: linear between bin centres, the end bins' values
+    // at the outer edges
+    auto Rbin = [&](int i) { return br[std::size_t(rRxy)*nb + i]; };
+    for (int e = 0; e < ne; ++e)
+    {
+        if (S > 0)
+        {
+            double R;
+            if (e == 0) R = Rbin(0);
+            else if (e == nb) R = Rbin(nb - 1);
+            else
+            {
+                const double c0 = centre(e-1), c1 = centre(e);
+                const double f = (edges_[e] - c0)/(c1 - c0);
+                R = (1 - f)*Rbin(e-1) + f*Rbin(e);
+            }
+            setE(rRxyEdge, e, R);
+            setE(rSxy, e, sumE(eSx, e)/(S*area_));
+            setE(rSyy, e, sumE(eSy, e)/(S*area_));
+            setE(rNstraddle, e, sumE(eNs, e)/S);
+        }
+        if (G > 0)
+        {
+            setE(rTau, e, sumE(eTau, e)/(G*area_));
+            setE(rAdv, e, sumE(eAdv, e)/(G*area_));
+        }
+        if (S > 0 && G > 0)
+        {
+            setE
+            (
+                rTotal, e,
+                er[std::size_t(rTau)*ne + e] + er[std::size_t(rRxyEdge)*ne + e]
+              + er[std::size_t(rSxy)*ne + e]
+            );
+        }
+        if (dt > 0)
+        {
+            double dP = 0;
+            for (int k = k0; k <= k1; ++k)
+            {
+                if (nG_[k] > 1)
+                {
+                    dP += me.E(k, ePlast, e) - me.E(k, ePfirst, e);
+                }
+            }
+            setE(rStorage, e, dP/(dt*area_));
+        }
+    }
+}
+
+
+void StressProfileBins::results
+(
+    std::vector<Stat>& binRes, std::vector<Stat>& edgeRes
+) const
+{
+    std::vector<double> br, er;
+    std::vector<char> bok, eok;
+    evaluate(0, nBatches_ - 1, nullptr, nullptr, br, er, bok, eok);
+
+    const int nb = nBins(), ne = nEdges();
+    std::vector<double> U(nb), V(nb);
+    for (int i = 0; i < nb; ++i)
+    {
+        U[i] = bok[std::size_t(rU)*nb + i] ? br[std::size_t(rU)*nb + i] : 0;
+        V[i] = bok[std::size_t(rV)*nb + i] ? br[std::size_t(rV)*nb + i] : 0;
+    }
+
+    // Batch values
+    std::vector<std::vector<double>> kb(nBatches_), ke(nBatches_);
+    std::vector<std::vector<char>> kbok(nBatches_), keok(nBatches_);
+    for (int k = 0; k < nBatches_; ++k)
+    {
+        evaluate(k, k, &U, &V, kb[k], ke[k], kbok[k], keok[k]);
+    }
+
+    auto stderrOf = [&](bool isBin, std::size_t j)
+    {
+        double s = 0, s2 = 0;
+        int n = 0;
+        for (int k = 0; k < nBatches_; ++k)
+        {
+            const bool ok = isBin ? kbok[k][j] : keok[k][j];
+            if (!ok) continue;
+            const double x = isBin ? kb[k][j] : ke[k][j];
+            s += x; s2 += x*x; ++n;
+        }
+        if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+        const double m = s/n;
+        const double var = std::max(0.0, (s2 - n*m*m)/(n - 1));
+        return std::sqrt(var/n);
+    };
+
+    // Sample counts
+    double S = 0, G = 0;
+    for (int k = 0; k < nBatches_; ++k) { S += nS_[k]; G += nG_[k]; }
+
+    binRes.resize(br.size());
+    for (int r = 0; r < nBinResults; ++r)
+    {
+        for (int i = 0; i < nb; ++i)
+        {
+            const std::size_t j = std::size_t(r)*nb + i;
+            double n;
+            if (r == rDrag || r == rUgas || r == rAlpha) n = G;
+            else if (r == rPairs || r == rWall || r == rCount || r == rRho
+                  || r == rFlux) n = S;
+            else
+            {
+                n = 0;
+                for (int k = 0; k < nBatches_; ++k)
+                {
+                    n += const_cast<StressProfileBins&>(*this).B(k, bN, i);
+                }
+            }
+            binRes[j] = Stat{br[j], stderrOf(true, j), n};
+        }
+    }
+
+    edgeRes.resize(er.size());
+    for (int r = 0; r < nEdgeResults; ++r)
+    {
+        for (int e = 0; e < ne; ++e)
+        {
+            const std::size_t j = std::size_t(r)*ne + e;
+            double n;
+            if (r == rTau || r == rAdv || r == rStorage) n = G;
+            else if (r == rSxy || r == rSyy || r == rNstraddle)
+            {
+                n = 0;
+                for (int k = 0; k < nBatches_; ++k)
+                {
+                    n += const_cast<StressProfileBins&>(*this).E(k, eNs, e);
+                }
+            }
+            else n = S;
+            edgeRes[j] = Stat{er[j], stderrOf(false, j), n};
+        }
+    }
+}
+
+
+const char* StressProfileBins::binResultName(int r)
+{
+    static const char* n[] =
+    {
+        "count", "rho_m", "u", "v", "uu'", "vv'", "uv'", "R_xy", "q_x",
+        "nPairs", "nWall", "f_drag_x", "U_gas", "alpha_f"
+    };
+    return n[r];
+}
+
+
+const char* StressProfileBins::binResultUnit(int r)
+{
+    static const char* u[] =
+    {
+        "1", "kg/m3", "m/s", "m/s", "m2/s2", "m2/s2", "m2/s2", "Pa",
+        "kg/m2/s", "1", "1", "N/m3", "m/s", "1"
+    };
+    return u[r];
+}
+
+
+const char* StressProfileBins::edgeResultName(int r)
+{
+    static const char* n[] =
+    {
+        "sigma_xy", "sigma_yy", "nStraddle", "tau_gas", "R_gas", "R_xy_h",
+        "total", "dPdt"
+    };
+    return n[r];
+}
+
+
+const char* StressProfileBins::edgeResultUnit(int r)
+{
+    static const char* u[] =
+    {
+        "Pa", "Pa", "1", "Pa", "Pa", "Pa", "Pa", "Pa"
+    };
+    return u[r];
+}
+
+} // End namespace aeolian

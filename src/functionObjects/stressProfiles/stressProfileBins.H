@@ -1,0 +1,231 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Class
+    aeolian::StressProfileBins
+
+Description
+    Mesh-free accumulators of horizontally averaged profiles in height bins
+    (the statistics of section 3 of the paper), with batch means.
+
+    Geometry: bin edges h_0 < h_1 < ... < h_n, horizontal area A = Lx * slab
+    thickness; bin volume V_i = A (h_{i+1} - h_i).
+
+    Per bin (particle centre in the bin), number-weighted as eqs 19-20:
+      count     = N/S                      (S: DEM samples, N: particles)
+      rho_m     = sum m / (S V)            (apparent density, eq 21)
+      u, v      = sum u / N, sum v / N     (eq 19)
+      u'v'      = sum (u - U)(v - V) / N   with U, V the time means of the
+                  bin over the whole window (eq 20), computed as
+                  sum uv/N - U sum v/N - V sum u/N + U V
+      R_xy      = -rho_m u'v'              (eq 21)
+      q         = sum m u / (S V)          (horizontal mass flux density)
+      nPairs    = pairs whose contact point lies in the bin, per sample
+    Per edge h (plane), from the contacts whose two bodies straddle h
+    (y_lower < h < y_upper; a wall is the lower body and reaches -inf):
+      sigma_xy  = sum F_x(upper on lower) / (S A)   tension-positive, the
+                  convention of the gas shear stress: a wind-sheared bed
+                  carries the wind stress down as sigma_xy > 0
+      sigma_yy  = -sum F_y(upper on lower) / (S A)  compression-positive:
+                  a static bed gives the weight above h per unit area
+    Gas quantities are added by the caller once per gas step (G steps).
+
+    Standard errors: the window is cut into nBatches batches (by time, the
+    caller chooses the batch of each sample); each quantity is evaluated per
+    batch (u'v' about the window means) and SE = sd(batch values)/sqrt(B),
+    B = number of batches with data for that quantity (nan if B < 2).
+
+    All sums are additive: the parallel caller sums the flat arrays over
+    processors (the sample counters are not summed: they are the same on
+    every processor).
+
+SourceFiles
+    stressProfileBins.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolian_stressProfileBins_H
+#define aeolian_stressProfileBins_H
+
+#include <vector>
+#include <string>
+
+namespace aeolian
+{
+
+class StressProfileBins
+{
+public:
+
+    //- Sums per bin
+    enum BinSum
+    {
+        bN, bM, bU, bV, bUU, bVV, bUV, bMU, bPairs, bWall,
+        bDrag,      // gas steps: sum over cells of w f_x V_cell [N]
+        bUgas,      // gas steps: sum over cells of w U_x V_cell [m^4/s]
+        bAlpha,     // gas steps: sum over cells of w alpha_f V_cell [m^3]
+        nBinSums
+    };
+
+    //- Sums per edge
+    enum EdgeSum
+    {
+        eSx, eSy, eNs,
+        eTau,       // gas steps: sum of the gas shear force on the plane [N]
+        eAdv,       // gas steps: -rho alpha U_x U_y on the plane [N]
+        ePfirst,    // x-momentum above h at the first gas sample [kg m/s]
+        ePlast,     // x-momentum above h at the last gas sample
+        nEdgeSums
+    };
+
+    //- Results per bin
+    enum BinResult
+    {
+        rCount, rRho, rU, rV, rUUp, rVVp, rUVp, rRxy, rFlux, rPairs, rWall,
+        rDrag, rUgas, rAlpha, nBinResults
+    };
+
+    //- Results per edge
+    enum EdgeResult
+    {
+        rSxy, rSyy, rNstraddle, rTau, rAdv, rRxyEdge, rTotal, rStorage,
+        nEdgeResults
+    };
+
+    //- A mean, its standard error (batch means) and its sample count
+    struct Stat
+    {
+        double value, stdErr, n;
+    };
+
+private:
+
+    std::vector<double> edges_;
+    double area_;
+    int nBatches_;
+    int batch_;
+
+    // [batch][sum][bin or edge]
+    std::vector<double> bin_, edge_;
+    // per batch: DEM samples, gas samples, time of first/last gas sample
+    std::vector<double> nS_, nG_, tFirst_, tLast_;
+
+    double& B(int k, int s, int i)
+    {
+        return bin_[(std::size_t(k)*nBinSums + s)*nBins() + i];
+    }
+    double& E(int k, int s, int i)
+    {
+        return edge_[(std::size_t(k)*nEdgeSums + s)*nEdges() + i];
+    }
+
+    //- Results of the sums of a set of batches (kFirst..kLast inclusive);
+    //  with U, V given the fluctuations are about them
+    void evaluate
+    (
+        int k0, int k1, const std::vector<double>* U,
+        const std::vector<double>* V,
+        std::vector<double>& binRes, std::vector<double>& edgeRes,
+        std::vector<char>& binOk, std::vector<char>& edgeOk
+    ) const;
+
+public:
+
+    StressProfileBins
+    (
+        const std::vector<double>& edges, double area, int nBatches
+    );
+
+    // Geometry
+
+        int nBins() const { return int(edges_.size()) - 1; }
+        int nEdges() const { return int(edges_.size()); }
+        int nBatches() const { return nBatches_; }
+        const std::vector<double>& edges() const { return edges_; }
+        double area() const { return area_; }
+        double binVolume(int i) const
+        {
+            return area_*(edges_[i+1] - edges_[i]);
+        }
+        double centre(int i) const { return 0.5*(edges_[i] + edges_[i+1]); }
+
+        //- Bin of height y, -1 outside [h_0, h_n)
+        int bin(double y) const;
+
+        //- Equal bins, or geometric bins from a first height (ratio > 1)
+        static std::vector<double> uniformEdges(double y0, double y1, int n);
+        static std::vector<double> gradedEdges
+        (
+            double y0, double y1, double firstHeight, int n
+        );
+
+    // Accumulation
+
+        //- Batch of the following samples (out-of-range is clamped)
+        void setBatch(int k);
+        int batch() const { return batch_; }
+
+        //- One DEM sample begins
+        void countSample() { nS_[batch_] += 1; }
+
+        //- A particle of the sample
+        void particle(double y, double m, double u, double v);
+
+        //- A particle-particle contact: centres' heights ya, yb, force on a
+        //  (Fx, Fy); weight 1 (0.5 for a pair seen by two processors)
+        void pairContact
+        (
+            double ya, double yb, double ycontact, double Fx, double Fy,
+            double w = 1
+        );
+
+        //- A wall contact: particle centre ya, contact height yc, force on
+        //  the particle (by the wall: the lower body)
+        void wallContact(double ya, double yc, double Fx, double Fy);
+
+        //- One gas sample at time t begins
+        void countGas(double t);
+
+        //- Gas sums of the current batch
+        double& binSum(BinSum s, int i) { return B(batch_, s, i); }
+        double& edgeSum(EdgeSum s, int i) { return E(batch_, s, i); }
+
+        //- Set the momentum-above profile at a gas sample (first of the
+        //  batch or the latest)
+        void momentumAbove(const std::vector<double>& P, bool first);
+        bool batchHasGas() const { return nG_[batch_] > 0; }
+
+    // Results
+
+        void results
+        (
+            std::vector<Stat>& binRes,      // [result*nBins + i]
+            std::vector<Stat>& edgeRes      // [result*nEdges + i]
+        ) const;
+
+        static const char* binResultName(int r);
+        static const char* binResultUnit(int r);
+        static const char* edgeResultName(int r);
+        static const char* edgeResultUnit(int r);
+
+    // State (restart, parallel)
+
+        //- Additive sums (summed over processors)
+        std::vector<double>& binSums() { return bin_; }
+        std::vector<double>& edgeSums() { return edge_; }
+        //- Counters (not summed over processors)
+        std::vector<double>& sampleCounts() { return nS_; }
+        std::vector<double>& gasCounts() { return nG_; }
+        std::vector<double>& firstTimes() { return tFirst_; }
+        std::vector<double>& lastTimes() { return tLast_; }
+
+        //- Zero the additive sums (keeps the counters)
+        void zeroSums();
+};
+
+} // End namespace aeolian
+
+#endif

@@ -1,0 +1,685 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+\*---------------------------------------------------------------------------*/
+
+#include "stressProfiles.H"
+#include "addToRunTimeSelectionTable.H"
+#include "fvc.H"
+#include "OFstream.H"
+#include "OSspecific.H"
+#include "IOdictionary.H"
+#include <algorithm>
+#include <cmath>
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace functionObjects
+{
+    defineTypeNameAndDebug(stressProfiles, 0);
+    addToRunTimeSelectionTable(functionObject, stressProfiles, dictionary);
+}
+}
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
+{
+    std::vector<double> e;
+    if (dict.found("edges"))
+    {
+        const scalarList l(dict.lookup("edges"));
+        e.assign(l.begin(), l.end());
+    }
+    else
+    {
+        const label n = dict.get<label>("nBins");
+        const scalar y0 = dict.get<scalar>("y0");
+        const scalar y1 = dict.get<scalar>("y1");
+        const word g = dict.lookupOrDefault<word>("grading", "uniform");
+        try
+        {
+            if (g == "uniform")
+            {
+                e = aeolian::StressProfileBins::uniformEdges(y0, y1, n);
+            }
+            else if (g == "geometric")
+            {
+                e = aeolian::StressProfileBins::gradedEdges
+                (
+                    y0, y1, dict.get<scalar>("firstHeight"), n
+                );
+            }
+            else
+            {
+                FatalIOErrorInFunction(dict)
+                    << "grading " << g << ": expected uniform or geometric"
+                    << exit(FatalIOError);
+            }
+        }
+        catch (const std::exception& ex)
+        {
+            FatalIOErrorInFunction(dict) << ex.what() << exit(FatalIOError);
+        }
+    }
+
+    const boundBox& bb = mesh_.bounds();
+    const scalar thickness = bb.span().z();
+    const scalar area = bb.span().x()*thickness;
+    try
+    {
+        bins_.reset(new aeolian::StressProfileBins(e, area, nBatches_));
+    }
+    catch (const std::exception& ex)
+    {
+        FatalIOErrorInFunction(dict) << ex.what() << exit(FatalIOError);
+    }
+}
+
+
+bool Foam::functionObjects::stressProfiles::findCloud()
+{
+    if (cloud_) return true;
+    if (!mesh_.foundObject<aeolianCloud>(cloudName_)) return false;
+    cloud_ = &const_cast<aeolianCloud&>
+    (
+        mesh_.lookupObject<aeolianCloud>(cloudName_)
+    );
+    cloud_->addSampler(this);
+    return true;
+}
+
+
+void Foam::functionObjects::stressProfiles::buildGeometry()
+{
+    if (geometryDone_) return;
+    geometryDone_ = true;
+
+    const scalar tol = 1e-9*mesh_.bounds().mag();
+    const vectorField& Cf = mesh_.faceCentres();
+    const vectorField& Sf = mesh_.faceAreas();
+
+    // Local face heights of the horizontal faces
+    DynamicList<scalar> ys;
+    auto horizontal = [&](const vector& s)
+    {
+        return mag(s.y()) > 0.99*mag(s);
+    };
+    for (label f = 0; f < mesh_.nInternalFaces(); ++f)
+    {
+        if (horizontal(Sf[f])) ys.append(Cf[f].y());
+    }
+    const polyBoundaryMesh& pbm = mesh_.boundaryMesh();
+    forAll(pbm, patchi)
+    {
+        const polyPatch& pp = pbm[patchi];
+        if (pp.coupled() || isA<emptyPolyPatch>(pp)) continue;
+        forAll(pp, i)
+        {
+            if (horizontal(pp.faceAreas()[i])) ys.append(pp.faceCentres()[i].y());
+        }
+    }
+
+    // Global distinct heights
+    List<scalarList> all(Pstream::nProcs());
+    all[Pstream::myProcNo()] = ys;
+    Pstream::gatherList(all);
+    Pstream::scatterList(all);
+    std::vector<double> v;
+    for (const scalarList& l : all) v.insert(v.end(), l.begin(), l.end());
+    std::sort(v.begin(), v.end());
+    DynamicList<scalar> lev;
+    for (double y : v)
+    {
+        if (lev.empty() || y - lev.last() > tol) lev.append(y);
+    }
+    levels_ = lev;
+
+    auto levelOf = [&](scalar y)
+    {
+        const auto it = std::lower_bound(levels_.begin(), levels_.end(), y - tol);
+        return label(it - levels_.begin());
+    };
+
+    DynamicList<label> iff, ifl;
+    DynamicList<scalar> ifs;
+    for (label f = 0; f < mesh_.nInternalFaces(); ++f)
+    {
+        if (!horizontal(Sf[f])) continue;
+        iff.append(f);
+        ifl.append(levelOf(Cf[f].y()));
+        ifs.append(sign(Sf[f].y()));
+    }
+    ifFace_ = iff; ifLevel_ = ifl; ifSign_ = ifs;
+
+    DynamicList<label> bp, bf, bl;
+    DynamicList<scalar> bs;
+    forAll(pbm, patchi)
+    {
+        const polyPatch& pp = pbm[patchi];
+        if (pp.coupled() || isA<emptyPolyPatch>(pp)) continue;
+        forAll(pp, i)
+        {
+            if (!horizontal(pp.faceAreas()[i])) continue;
+            bp.append(patchi);
+            bf.append(i);
+            bl.append(levelOf(pp.faceCentres()[i].y()));
+            bs.append(sign(pp.faceAreas()[i].y()));
+        }
+    }
+    bfPatch_ = bp; bfFace_ = bf; bfLevel_ = bl; bfSign_ = bs;
+
+    // Edge interpolation between levels (clamped)
+    const std::vector<double>& e = bins_->edges();
+    const label ne = label(e.size());
+    edgeL0_.setSize(ne); edgeL1_.setSize(ne); edgeW_.setSize(ne);
+    for (label k = 0; k < ne; ++k)
+    {
+        const scalar h = e[k];
+        if (levels_.empty())
+        {
+            edgeL0_[k] = edgeL1_[k] = -1; edgeW_[k] = 0; continue;
+        }
+        const label up = label
+        (
+            std::upper_bound(levels_.begin(), levels_.end(), h)
+          - levels_.begin()
+        );
+        if (up == 0) { edgeL0_[k] = edgeL1_[k] = 0; edgeW_[k] = 0; }
+        else if (up == levels_.size())
+        {
+            edgeL0_[k] = edgeL1_[k] = up - 1; edgeW_[k] = 0;
+        }
+        else
+        {
+            edgeL0_[k] = up - 1; edgeL1_[k] = up;
+            edgeW_[k] = (h - levels_[up-1])/(levels_[up] - levels_[up-1]);
+        }
+    }
+
+    // Cell extents and cell-bin overlaps
+    const pointField& pts = mesh_.points();
+    cellYmin_.setSize(mesh_.nCells());
+    cellYmax_.setSize(mesh_.nCells());
+    DynamicList<label> cc, cb;
+    DynamicList<scalar> cf;
+    forAll(mesh_.cells(), c)
+    {
+        const labelList cp(mesh_.cellPoints(c));
+        scalar lo = GREAT, hi = -GREAT;
+        for (label p : cp) { lo = min(lo, pts[p].y()); hi = max(hi, pts[p].y()); }
+        cellYmin_[c] = lo; cellYmax_[c] = hi;
+        for (label b = 0; b < bins_->nBins(); ++b)
+        {
+            const scalar ov = min(hi, scalar(e[b+1])) - max(lo, scalar(e[b]));
+            if (ov > 0)
+            {
+                cc.append(c); cb.append(b); cf.append(ov/(hi - lo));
+            }
+        }
+    }
+    cbCell_ = cc; cbBin_ = cb; cbFrac_ = cf;
+}
+
+
+void Foam::functionObjects::stressProfiles::setBatchOf(const scalar t)
+{
+    const scalar tEnd = min(timeEnd_, time().endTime().value());
+    const scalar len = (tEnd - timeStart_)/nBatches_;
+    label k = 0;
+    if (len > 0) k = label(std::floor((t - timeStart_)/len));
+    bins_->setBatch(int(k));
+}
+
+
+void Foam::functionObjects::stressProfiles::storeState()
+{
+    // Parallel: the master keeps the totals, the others start again from
+    // zero, so that the sum over processors stays the total
+    scalarList b(bins_->binSums().begin(), bins_->binSums().end());
+    scalarList e(bins_->edgeSums().begin(), bins_->edgeSums().end());
+    if (Pstream::parRun())
+    {
+        Pstream::listCombineGather(b, plusEqOp<scalar>());
+        Pstream::listCombineGather(e, plusEqOp<scalar>());
+        if (Pstream::master())
+        {
+            std::copy(b.begin(), b.end(), bins_->binSums().begin());
+            std::copy(e.begin(), e.end(), bins_->edgeSums().begin());
+        }
+        else
+        {
+            bins_->zeroSums();
+            b = Zero; e = Zero;
+        }
+    }
+    auto L = [](const std::vector<double>& v)
+    {
+        return scalarList(v.begin(), v.end());
+    };
+    setProperty("edges", L(bins_->edges()));
+    setProperty("binSums", b);
+    setProperty("edgeSums", e);
+    setProperty("nSamples", L(bins_->sampleCounts()));
+    setProperty("nGas", L(bins_->gasCounts()));
+    setProperty("tFirst", L(bins_->firstTimes()));
+    setProperty("tLast", L(bins_->lastTimes()));
+}
+
+
+void Foam::functionObjects::stressProfiles::restoreState()
+{
+    scalarList e, b, es, s, g, t0, t1;
+    if
+    (
+        !getProperty("edges", e) || !getProperty("binSums", b)
+     || !getProperty("edgeSums", es) || !getProperty("nSamples", s)
+     || !getProperty("nGas", g) || !getProperty("tFirst", t0)
+     || !getProperty("tLast", t1)
+    )
+    {
+        return;
+    }
+    const std::vector<double>& edges = bins_->edges();
+    bool same =
+        e.size() == label(edges.size())
+     && b.size() == label(bins_->binSums().size())
+     && es.size() == label(bins_->edgeSums().size())
+     && s.size() == nBatches_;
+    for (label i = 0; same && i < e.size(); ++i)
+    {
+        same = mag(e[i] - edges[i]) <= 1e-12*(1 + mag(edges[i]));
+    }
+    if (!same)
+    {
+        WarningInFunction
+            << name() << ": stored averages have other bins or batches;"
+            << " starting new averages" << endl;
+        return;
+    }
+    std::copy(b.begin(), b.end(), bins_->binSums().begin());
+    std::copy(es.begin(), es.end(), bins_->edgeSums().begin());
+    std::copy(s.begin(), s.end(), bins_->sampleCounts().begin());
+    std::copy(g.begin(), g.end(), bins_->gasCounts().begin());
+    std::copy(t0.begin(), t0.end(), bins_->firstTimes().begin());
+    std::copy(t1.begin(), t1.end(), bins_->lastTimes().begin());
+    Info<< name() << ": continuing the stored averages ("
+        << sum(s) << " particle samples, " << sum(g) << " gas samples)"
+        << endl;
+}
+
+
+void Foam::functionObjects::stressProfiles::writeProfiles()
+{
+    typedef aeolian::StressProfileBins SPB;
+
+    // Totals over processors (the local sums are left as they are)
+    SPB tot(*bins_);
+    if (Pstream::parRun())
+    {
+        scalarList b(tot.binSums().begin(), tot.binSums().end());
+        scalarList e(tot.edgeSums().begin(), tot.edgeSums().end());
+        Pstream::listCombineGather(b, plusEqOp<scalar>());
+        Pstream::listCombineGather(e, plusEqOp<scalar>());
+        std::copy(b.begin(), b.end(), tot.binSums().begin());
+        std::copy(e.begin(), e.end(), tot.edgeSums().begin());
+    }
+    if (!Pstream::master()) return;
+
+    std::vector<SPB::Stat> br, er;
+    tot.results(br, er);
+
+    const fileName dir =
+        time().globalPath()/functionObject::outputPrefix/name()
+       /time().timeName(time().startTime().value());
+    mkDir(dir);
+    OFstream os(dir/"profiles.dat");
+    os.precision(8);
+
+    scalar S = 0, G = 0;
+    for (double x : tot.sampleCounts()) S += x;
+    for (double x : tot.gasCounts()) G += x;
+
+    os  << "# stressProfiles " << name() << " (aeolianDPMFoam), time "
+        << time().timeName() << nl
+        << "# window [" << timeStart_ << ", " << timeEnd_ << "] s, "
+        << "sampleInterval " << sampleInterval_ << " DEM steps, "
+        << S << " particle samples, " << G << " gas samples, "
+        << nBatches_ << " batches" << nl
+        << "# area Lx*thickness " << tot.area() << " m2, topStress "
+        << topStress_ << " Pa" << nl
+        << "# each quantity: value, its standard error (batch means), its"
+        << " sample count (_n)" << nl
+        << "# u'v': number-weighted about the window mean of the bin"
+        << " (eqs 19-20); R_xy = -rho_m u'v' (eq 21)" << nl
+        << "# sigma_xy: x-force of the upper on the lower bodies of the"
+        << " contacts straddling h per area (tension-positive);"
+        << " sigma_yy: minus the y-force (compression-positive)" << nl
+        << "# R_xy_h: R_xy interpolated linearly between bin centres;"
+        << " total = tau_gas + R_xy_h + sigma_xy;"
+        << " dPdt: rate of x-momentum above h per area" << nl;
+
+    // Block 0: bins
+    os  << "# block 0: bins" << nl
+        << "# 1:y[m] 2:y_lo[m] 3:y_hi[m]";
+    label col = 4;
+    for (int r = 0; r < SPB::nBinResults; ++r)
+    {
+        const word n(SPB::binResultName(r));
+        os  << ' ' << col << ':' << n << '[' << SPB::binResultUnit(r) << ']'
+            << ' ' << col + 1 << ':' << n << "_se"
+            << ' ' << col + 2 << ':' << n << "_n";
+        col += 3;
+    }
+    os  << nl;
+    const int nb = tot.nBins(), ne = tot.nEdges();
+    for (int i = 0; i < nb; ++i)
+    {
+        os  << tot.centre(i) << ' ' << tot.edges()[i] << ' '
+            << tot.edges()[i+1];
+        for (int r = 0; r < SPB::nBinResults; ++r)
+        {
+            const SPB::Stat& s = br[std::size_t(r)*nb + i];
+            os  << ' ' << s.value << ' ' << s.stdErr << ' ' << s.n;
+        }
+        os  << nl;
+    }
+    os  << nl << nl;
+
+    // Block 1: edges
+    os  << "# block 1: planes (bin edges)" << nl
+        << "# 1:h[m]";
+    col = 2;
+    for (int r = 0; r < SPB::nEdgeResults; ++r)
+    {
+        const word n(SPB::edgeResultName(r));
+        os  << ' ' << col << ':' << n << '[' << SPB::edgeResultUnit(r) << ']'
+            << ' ' << col + 1 << ':' << n << "_se"
+            << ' ' << col + 2 << ':' << n << "_n";
+        col += 3;
+    }
+    os  << nl;
+    for (int k = 0; k < ne; ++k)
+    {
+        os  << tot.edges()[k];
+        for (int r = 0; r < SPB::nEdgeResults; ++r)
+        {
+            const SPB::Stat& s = er[std::size_t(r)*ne + k];
+            os  << ' ' << s.value << ' ' << s.stdErr << ' ' << s.n;
+        }
+        os  << nl;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::functionObjects::stressProfiles::stressProfiles
+(
+    const word& name,
+    const Time& runTime,
+    const dictionary& dict
+)
+:
+    fvMeshFunctionObject(name, runTime, dict),
+    cloudName_("cloud"),
+    UName_("U.air"),
+    nutName_("nut.air"),
+    rho_(1),
+    nu_(0),
+    timeStart_(-GREAT),
+    timeEnd_(GREAT),
+    sampleInterval_(10),
+    nBatches_(10),
+    topStress_(0),
+    cloud_(nullptr),
+    geometryDone_(false)
+{
+    read(dict);
+    restoreState();
+    findCloud();
+}
+
+
+Foam::functionObjects::stressProfiles::~stressProfiles()
+{
+    if (cloud_) cloud_->removeSampler(this);
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
+{
+    fvMeshFunctionObject::read(dict);
+
+    cloudName_ = dict.lookupOrDefault<word>("cloud", "cloud");
+    UName_ = dict.lookupOrDefault<word>("U", "U.air");
+    nutName_ = dict.lookupOrDefault<word>("nut", "nut.air");
+    timeStart_ = dict.lookupOrDefault<scalar>("timeStart", -GREAT);
+    timeEnd_ = dict.lookupOrDefault<scalar>("timeEnd", GREAT);
+    sampleInterval_ = dict.lookupOrDefault<label>("sampleInterval", 10);
+    nBatches_ = dict.lookupOrDefault<label>("nBatches", 10);
+    topStress_ = dict.lookupOrDefault<scalar>("topStress", 0);
+    if (sampleInterval_ < 1 || nBatches_ < 1)
+    {
+        FatalIOErrorInFunction(dict)
+            << "sampleInterval and nBatches must be >= 1"
+            << exit(FatalIOError);
+    }
+
+    if (dict.found("rho") && dict.found("nu"))
+    {
+        rho_ = dict.get<scalar>("rho");
+        nu_ = dict.get<scalar>("nu");
+    }
+    else
+    {
+        IOdictionary tp
+        (
+            IOobject
+            (
+                "transportProperties", time().constant(), mesh_,
+                IOobject::MUST_READ, IOobject::NO_WRITE, false
+            )
+        );
+        rho_ = dict.lookupOrDefault<scalar>("rho", tp.get<scalar>("rho.air"));
+        nu_ = dict.lookupOrDefault<scalar>("nu", tp.get<scalar>("nu"));
+    }
+
+    readBins(dict);
+    geometryDone_ = false;
+
+    Info<< type() << ' ' << name() << ": " << bins_->nBins() << " bins over ["
+        << bins_->edges().front() << ", " << bins_->edges().back()
+        << "] m, window [" << timeStart_ << ", " << timeEnd_ << "] s, every "
+        << sampleInterval_ << " DEM steps, " << nBatches_ << " batches"
+        << endl;
+    return true;
+}
+
+
+bool Foam::functionObjects::stressProfiles::execute()
+{
+    const scalar t = time().value();
+    if (t < timeStart_ || t > timeEnd_) return true;
+    if (!findCloud())
+    {
+        WarningInFunction
+            << name() << ": no aeolianCloud " << cloudName_ << endl;
+        return false;
+    }
+    buildGeometry();
+    setBatchOf(t);
+
+    const bool first = !bins_->batchHasGas();
+    bins_->countGas(t);
+
+    const volVectorField& U = lookupObject<volVectorField>(UName_);
+    const volScalarField& alpha = cloud_->alphac();
+    tmp<volScalarField> tnuEff;
+    if (foundObject<volScalarField>(nutName_))
+    {
+        tnuEff = lookupObject<volScalarField>(nutName_)
+          + dimensionedScalar("nu", dimViscosity, nu_);
+    }
+    else
+    {
+        tnuEff = volScalarField::New
+        (
+            "nuEff", mesh_, dimensionedScalar("nu", dimViscosity, nu_)
+        );
+    }
+    const surfaceScalarField nuf(fvc::interpolate(tnuEff()));
+    const surfaceScalarField alphaf(fvc::interpolate(alpha));
+    const surfaceVectorField Uf(fvc::interpolate(U));
+    const surfaceVectorField snGradU(fvc::snGrad(U));
+    const surfaceScalarField& magSf = mesh_.magSf();
+
+    // Gas shear and resolved flux per face height
+    scalarList tauL(levels_.size(), Zero), advL(levels_.size(), Zero);
+    forAll(ifFace_, j)
+    {
+        const label f = ifFace_[j];
+        const scalar a = alphaf[f]*magSf[f];
+        tauL[ifLevel_[j]] += rho_*a*nuf[f]*ifSign_[j]*snGradU[f].x();
+        advL[ifLevel_[j]] -= rho_*a*Uf[f].x()*Uf[f].y();
+    }
+    forAll(bfFace_, j)
+    {
+        const label p = bfPatch_[j], f = bfFace_[j];
+        const scalar a = alphaf.boundaryField()[p][f]*magSf.boundaryField()[p][f];
+        tauL[bfLevel_[j]] +=
+            rho_*a*nuf.boundaryField()[p][f]*bfSign_[j]
+           *snGradU.boundaryField()[p][f].x();
+        const vector& u = Uf.boundaryField()[p][f];
+        advL[bfLevel_[j]] -= rho_*a*u.x()*u.y();
+    }
+    for (int k = 0; k < bins_->nEdges(); ++k)
+    {
+        if (edgeL0_[k] < 0) continue;
+        const scalar w = edgeW_[k];
+        bins_->edgeSum(aeolian::StressProfileBins::eTau, k) +=
+            (1 - w)*tauL[edgeL0_[k]] + w*tauL[edgeL1_[k]];
+        bins_->edgeSum(aeolian::StressProfileBins::eAdv, k) +=
+            (1 - w)*advL[edgeL0_[k]] + w*advL[edgeL1_[k]];
+    }
+
+    // Drag force density on the particles (explicit + implicit parts),
+    // gas velocity and fluid fraction per bin
+    const scalarField& V = mesh_.V();
+    const vectorField fp
+    (
+        -cloud_->SUexplicit()().field()
+      + cloud_->SUimplicit()().field()*U.primitiveField()
+    );
+    forAll(cbCell_, j)
+    {
+        const label c = cbCell_[j], b = cbBin_[j];
+        const scalar wV = cbFrac_[j]*V[c];
+        bins_->binSum(aeolian::StressProfileBins::bDrag, b) += wV*fp[c].x();
+        bins_->binSum(aeolian::StressProfileBins::bUgas, b) += wV*U[c].x();
+        bins_->binSum(aeolian::StressProfileBins::bAlpha, b) += wV*alpha[c];
+    }
+
+    // x-momentum above each edge: gas (cells split by height) + particles
+    const std::vector<double>& e = bins_->edges();
+    const int ne = bins_->nEdges();
+    std::vector<double> P(ne, 0.0);
+    forAll(V, c)
+    {
+        const scalar pc = rho_*alpha[c]*U[c].x()*V[c];
+        const scalar lo = cellYmin_[c], hi = cellYmax_[c];
+        for (int k = 0; k < ne; ++k)
+        {
+            if (e[k] <= lo) P[k] += pc;
+            else if (e[k] < hi) P[k] += pc*(hi - e[k])/(hi - lo);
+        }
+    }
+    const aeolianCloud::engineType& eng = cloud_->engine();
+    std::vector<double> Pb(ne + 1, 0.0);
+    for (int i = 0; i < eng.nLocal(); ++i)
+    {
+        const double y = eng.x(i)[1];
+        // number of edges strictly below y
+        const int k = int(std::lower_bound(e.begin(), e.end(), y) - e.begin());
+        Pb[k] += eng.mass(i)*eng.v(i)[0];
+    }
+    // particle at y counts for edges k < index
+    double run = 0;
+    for (int k = ne; k >= 1; --k)
+    {
+        run += Pb[k];
+        P[k-1] += run;
+    }
+    bins_->momentumAbove(P, first);
+
+    return true;
+}
+
+
+void Foam::functionObjects::stressProfiles::beginSample
+(
+    const aeolian::dem::Engine<2>& eng
+)
+{
+    setBatchOf(time().value());
+    bins_->countSample();
+    const bool par = Pstream::parRun();
+    if (par) localIds_.clear();
+    for (int i = 0; i < eng.nLocal(); ++i)
+    {
+        bins_->particle(eng.x(i)[1], eng.mass(i), eng.v(i)[0], eng.v(i)[1]);
+        if (par) localIds_.insert(eng.id(i));
+    }
+}
+
+
+void Foam::functionObjects::stressProfiles::contact
+(
+    const aeolian::dem::ContactSample<2>& c
+)
+{
+    const aeolian::dem::Vec<2> F = c.fn + c.ft;
+    if (c.b < 0)
+    {
+        bins_->wallContact(c.xa[1], c.xb[1], F[0], F[1]);
+    }
+    else
+    {
+        double w = 1;
+        if (Pstream::parRun())
+        {
+            const bool la = localIds_.count(c.a) > 0;
+            const bool lb = localIds_.count(c.b) > 0;
+            if (!(la && lb)) w = 0.5;
+        }
+        // Contact point: midpoint of the centres (equal radii)
+        bins_->pairContact
+        (
+            c.xa[1], c.xb[1], 0.5*(c.xa[1] + c.xb[1]), F[0], F[1], w
+        );
+    }
+}
+
+
+bool Foam::functionObjects::stressProfiles::write()
+{
+    writeProfiles();
+    if (time().writeTime()) storeState();
+    return true;
+}
+
+
+bool Foam::functionObjects::stressProfiles::end()
+{
+    writeProfiles();
+    return true;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,185 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+
+Class
+    Foam::functionObjects::stressProfiles
+
+Description
+    Horizontally and time-averaged profiles of the stresses of a wind-blown
+    sand bed (the paper's section 3): per height bin particle count, rho_m,
+    u, v, u'v', R_xy = -rho_m u'v', mass flux, collision pairs, drag force
+    density, gas velocity and fluid fraction; per plane (bin edge) the
+    collision stress of the straddling contacts, the gas shear stress
+    alpha_f rho (nu + nu_t) dU_x/dy, and their sum with R_xy. Every mean
+    has a standard error from batch means and a sample count. The math is
+    in aeolian::StressProfileBins (mesh-free, unit tested).
+
+    Usage (system/controlDict functions, or #includeFunc-style file):
+    \verbatim
+    stressProfiles1
+    {
+        type            stressProfiles;
+        libs            ("libaeolianFunctionObjects.so");
+        writeControl    writeTime;      // profiles.dat at write times
+        cloud           cloud;          // name of the aeolianCloud
+        U               U.air;
+        nut             nut.air;        // absent: laminar
+        rho             1.2;            // default: rho.air, transportProperties
+        nu              1.4875e-5;      // default: nu, transportProperties
+        timeStart       3;
+        timeEnd         9;
+        sampleInterval  10;             // DEM steps between particle samples
+        nBatches        10;             // batches for the standard errors
+        topStress       14.7;           // [Pa] for the budget (header only)
+
+        // bins: one of
+        nBins 100; y0 0; y1 0.35;       // equal bins
+        // edges (0 1e-3 2e-3 ...);     // explicit
+        // grading geometric; firstHeight 1e-4; nBins 40; y0 0; y1 0.35;
+    }
+    \endverbatim
+
+    Sign conventions (see stressProfileBins.H): sigma_xy is the x-force of
+    the upper bodies on the lower ones per area (tension-positive, like the
+    gas shear stress); sigma_yy = minus the y-force of the upper on the
+    lower bodies per area (compression-positive: a resting bed gives its
+    weight above h). A wall is the lower body of its contacts.
+
+    Gas shear: on every mesh face with a y normal (internal faces and the
+    wall and top patches) tau_f = rho alpha_f,f (nu + nu_t,f) snGrad(U_x),
+    summed per face height; the profile is interpolated linearly in height
+    to the bin edges (clamped at the ends). R_gas = -rho alpha_f U_x U_y on
+    the same faces (the resolved gas momentum flux). dPdt: rate of change of
+    the x-momentum (gas and particles) above h per area, from the first and
+    last gas sample of each batch: in any state, not only the steady one,
+    topStress - dPdt = total + R_gas.
+
+    Drag per bin: force density on the particles, from the cloud's exchange
+    (explicit part UTrans/dt plus the implicit correction), cells split
+    among bins by their height overlap.
+
+    Output: postProcessing/<name>/<startTime>/profiles.dat: block 0 (bins)
+    and block 1 (edges), separated by two blank lines (gnuplot index).
+    Restart: the sums are kept in the functionObject state
+    (uniform/functionObjects/functionObjectProperties); the master keeps the
+    totals in parallel. Costs nothing when absent; when present, a pass over
+    the particles every sampleInterval DEM steps and over the contacts of
+    that step, and a pass over the faces per gas step.
+
+SourceFiles
+    stressProfiles.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef functionObjects_stressProfiles_H
+#define functionObjects_stressProfiles_H
+
+#include "fvMeshFunctionObject.H"
+#include "aeolianCloud.H"
+#include "stressProfileBins.H"
+#include <unordered_set>
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace functionObjects
+{
+
+class stressProfiles
+:
+    public fvMeshFunctionObject,
+    public aeolianSampler
+{
+    // Private data
+
+        word cloudName_, UName_, nutName_;
+        scalar rho_, nu_;
+        scalar timeStart_, timeEnd_;
+        label sampleInterval_;
+        label nBatches_;
+        scalar topStress_;
+
+        autoPtr<aeolian::StressProfileBins> bins_;
+
+        aeolianCloud* cloud_;
+
+        //- Horizontal faces: internal (face, level, sign) and boundary
+        //  (patch, face, level, sign)
+        labelList ifFace_, ifLevel_;
+        scalarList ifSign_;
+        labelList bfPatch_, bfFace_, bfLevel_;
+        scalarList bfSign_;
+        //- Global distinct face heights and the edge interpolation
+        scalarList levels_;
+        labelList edgeL0_, edgeL1_;
+        scalarList edgeW_;
+
+        //- Cell-bin overlaps (cell, bin, fraction of the cell)
+        labelList cbCell_, cbBin_;
+        scalarList cbFrac_;
+        //- Cell height extents
+        scalarList cellYmin_, cellYmax_;
+
+        //- Local global ids (parallel: pairs with a remote partner count
+        //  half on each side)
+        std::unordered_set<aeolian::dem::GlobalId> localIds_;
+
+        bool geometryDone_;
+
+
+    // Private member functions
+
+        void readBins(const dictionary&);
+        bool findCloud();
+        void buildGeometry();
+        void setBatchOf(const scalar t);
+        void writeProfiles();
+        void storeState();
+        void restoreState();
+
+        stressProfiles(const stressProfiles&) = delete;
+        void operator=(const stressProfiles&) = delete;
+
+
+public:
+
+    TypeName("stressProfiles");
+
+
+    stressProfiles
+    (
+        const word& name,
+        const Time& runTime,
+        const dictionary& dict
+    );
+
+    virtual ~stressProfiles();
+
+
+    // functionObject
+
+        virtual bool read(const dictionary&);
+        virtual bool execute();
+        virtual bool write();
+        virtual bool end();
+
+    // aeolianSampler
+
+        virtual label interval() const { return sampleInterval_; }
+        virtual bool active(const scalar t) const
+        {
+            return t >= timeStart_ && t <= timeEnd_;
+        }
+        virtual void beginSample(const aeolian::dem::Engine<2>&);
+        virtual void contact(const aeolian::dem::ContactSample<2>&);
+        virtual void endSample() {}
+};
+
+
+} // End namespace functionObjects
+} // End namespace Foam
+
+#endif
