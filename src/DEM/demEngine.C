@@ -882,15 +882,30 @@ void Engine<D>::integrate()
 
         if (drag_)
         {
-            // Exponential relaxation to the gas velocity; the coefficient
-            // is that of the slip at the start of the step
+            // Exact step of dv/dt = A + lambda (uf - v), with A the mean
+            // acceleration of all other forces over the step and lambda =
+            // beta/m from the slip at the start of the step: stable and
+            // exact in the limit of grains relaxing far faster than dt
             const Vec<D> ur = uf_[i] - v0;
-            const double beta =
-                drag_->beta(2*r_[i], alpha_[i], mag(ur));
-            const double f = 1 - std::exp(-beta*im*dt);
-            const Vec<D> dvd = f*(uf_[i] - v1);
+            const double beta = drag_->beta(2*r_[i], alpha_[i], mag(ur));
+            const double x = beta*im*dt;
+            const Vec<D> A = invDt*(v1 - v0);
+            double f, g1, g2;
+            if (x < 1e-3)
+            {
+                f = x*(1 - 0.5*x*(1 - x/3));
+                g1 = 0.5*x*(1 - x/3);
+                g2 = -x/6*(1 - 0.25*x);
+            }
+            else
+            {
+                f = 1 - std::exp(-x);
+                g1 = 1 - f/x;
+                g2 = g1/x - 0.5;
+            }
+            const Vec<D> dvd = f*ur - (dt*g1)*A;
             v1 += dvd;
-            x1 += (0.5*dt)*dvd;
+            x1 += (dt*g1)*ur + (dt*dt*g2)*A;
             dragImpulse_[i] += (1.0/im)*dvd;
         }
 

@@ -1,0 +1,151 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+
+Description
+    Tests of the drag models through the DEM engine: terminal settling
+    velocities against the closed-form balance m g = F_drag(v) of SPEC eqs
+    6-9 (solved here independently by bisection) and the SPEC's 2.58 m/s;
+    stability of the drag relaxation for grains whose relaxation time is
+    far below the step; bad model names refused.
+
+\*---------------------------------------------------------------------------*/
+
+#include "aeolianDragModel.H"
+#include "demEngine.H"
+#include "dictionary.H"
+#include "IStringStream.H"
+#include "error.H"
+
+#include <cstdio>
+#include <cmath>
+#include <string>
+
+using namespace Foam;
+using namespace aeolian::dem;
+
+static int nPass = 0, nFail = 0;
+
+static void report(const char* name, bool ok, const std::string& msg)
+{
+    if (ok) { std::printf("PASS %s\n", name); ++nPass; }
+    else { std::printf("FAIL %s: %s\n", name, msg.c_str()); ++nFail; }
+    std::fflush(stdout);
+}
+
+static const double rhoF = 1.2, muF = 1.785e-5, g0 = 9.81;
+
+// Di Felice drag force on a grain at slip speed u, fluid fraction a (SPEC)
+static double diFeliceForce(double d, double a, double u)
+{
+    const double Re = a*rhoF*d*u/muF;
+    const double Cd0 = Re < 1000 ? 24*(1 + 0.15*std::pow(Re, 0.687))/Re : 0.44;
+    const double chi = 3.7 - 0.65*std::exp(-std::pow(1.5 - std::log10(Re), 2)/2);
+    return Cd0/8*M_PI*d*d*rhoF*a*a*u*u*std::pow(a, -chi);
+}
+
+static double terminalAnalytic(double d, double rhoP, double a)
+{
+    const double mg = rhoP*M_PI*d*d*d/6*g0;
+    double lo = 1e-9, hi = 100;
+    for (int i = 0; i < 200; ++i)
+    {
+        const double mid = 0.5*(lo + hi);
+        (diFeliceForce(d, a, mid) < mg ? lo : hi) = mid;
+    }
+    return 0.5*(lo + hi);
+}
+
+// Drop one grain in still air; return its speed after 'time'
+static double drop(const aeolianDragModel& drag, double d, double rhoP,
+    double alpha, double dt, double time)
+{
+    Settings<2> s; s.dt = dt; s.g[0] = 0; s.g[1] = -g0;
+    Material m;
+    Engine<2> e(s, m, m);
+    e.setDrag(&drag);
+    const int sp = e.addSpecies(d, rhoP);
+    e.add(1, sp, Vec<2>::zero(), Vec<2>::zero(), 0.0);
+    e.setFluid(0, Vec<2>::zero(), alpha);
+    const long n = long(time/dt);
+    for (long i = 0; i < n; ++i) e.step();
+    return -e.v(0)[1];
+}
+
+static autoPtr<aeolianDragModel> model(const char* type)
+{
+    dictionary dict(IStringStream(std::string("type ") + type + ";")());
+    return aeolianDragModel::New(dict, rhoF, muF);
+}
+
+int main()
+{
+    {
+        // SPEC: 0.33 mm grain, 2650 kg/m3, still air: 2.58 m/s (Re ~ 57)
+        auto df = model("DiFelice");
+        const double vA = terminalAnalytic(0.33e-3, 2650, 1);
+        const double v = drop(df(), 0.33e-3, 2650, 1, 2e-6, 3.0);
+        const double Re = rhoF*0.33e-3*v/muF;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "v %.5f analytic %.5f Re %.1f", v, vA, Re);
+        report("settlingVelocityDiFelice", std::abs(v - vA) < 1e-3*vA
+            && std::abs(v - 2.58) < 0.01 && std::abs(Re - 57) < 1.5, buf);
+        std::printf("  %s\n", buf);
+    }
+    {
+        // At alpha = 1 Schiller-Naumann and Di Felice coincide
+        auto sn = model("SchillerNaumann");
+        const double v = drop(sn(), 0.33e-3, 2650, 1, 2e-6, 3.0);
+        const double vA = terminalAnalytic(0.33e-3, 2650, 1);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "v %.5f vs %.5f", v, vA);
+        report("settlingVelocitySchillerNaumann", std::abs(v - vA) < 1e-3*vA, buf);
+    }
+    {
+        // Hindered settling in a dense suspension (alpha 0.6): Di Felice's
+        // alpha^(2-chi) factor, against the independent balance
+        auto df = model("DiFelice");
+        const double vA = terminalAnalytic(0.33e-3, 2650, 0.6);
+        const double v = drop(df(), 0.33e-3, 2650, 0.6, 2e-6, 1.0);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "v %.5f vs %.5f", v, vA);
+        report("hinderedSettlingDiFelice", std::abs(v - vA) < 1e-3*vA, buf);
+    }
+    {
+        // Grains of 50, 10 and 5 um (relaxation times 2e-2, 8e-4 and
+        // 2e-4 s) at a coarse 2e-3 s step: the exact relaxation step stays
+        // stable and reaches the terminal velocity
+        auto df = model("DiFelice");
+        bool ok = true;
+        std::string msg;
+        for (double d : {50e-6, 10e-6, 5e-6})
+        {
+            const double vA = terminalAnalytic(d, 2650, 1);
+            const double v = drop(df(), d, 2650, 1, 2e-3, 1.0);
+            char buf[128];
+            std::snprintf(buf, sizeof buf, "d %g: v %.6g vs %.6g; ", d, v, vA);
+            msg += buf;
+            ok = ok && std::isfinite(v) && std::abs(v - vA) < 2e-3*vA;
+        }
+        report("smallGrainDragStable", ok, msg);
+    }
+    {
+        // An unknown model name is refused with the list of valid ones
+        FatalIOError.throwExceptions();
+        bool thrown = false;
+        std::string msg;
+        try { model("DiFeliceX"); }
+        catch (const Foam::IOerror& err)
+        {
+            thrown = true;
+            msg = err.message();
+        }
+        report("unknownDragModelRefused", thrown
+            && msg.find("DiFeliceX") != std::string::npos
+            && msg.find("SchillerNaumann") != std::string::npos, msg);
+    }
+
+    std::printf("%d passed, %d failed\n", nPass, nFail);
+    return nFail ? 1 : 0;
+}
