@@ -1,0 +1,302 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE).
+
+Application
+    testStressProfiles
+
+Description
+    Unit tests of aeolian::StressProfileBins (the math of the stressProfiles
+    functionObject): synthetic particles and contacts with known values give
+    the exact bin values; a static stack and a small periodic bed settled
+    under gravity with the DEM engine give a collision stress sigma_yy equal
+    to the weight above each plane per unit area (MercuryCG-style static
+    balance). Prints PASS/FAIL lines; exit code 1 on failure.
+
+\*---------------------------------------------------------------------------*/
+
+#include "stressProfileBins.H"
+#include "demEngine.H"
+
+#include <cstdio>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+#include <algorithm>
+
+using namespace aeolian;
+using namespace aeolian::dem;
+typedef StressProfileBins SPB;
+typedef Vec<2> V2;
+
+static int nPass = 0, nFail = 0;
+static std::string failMsg;
+
+#define CHECK(cond, ...)                                                     \
+    do {                                                                     \
+        if (!(cond)) {                                                       \
+            char buf_[512]; std::snprintf(buf_, sizeof buf_, __VA_ARGS__);   \
+            failMsg += std::string(buf_) + "; ";                             \
+        }                                                                    \
+    } while (0)
+
+static void run(const char* name, const std::function<void()>& f)
+{
+    failMsg.clear();
+    try { f(); }
+    catch (const std::exception& e) { failMsg += std::string("exception: ") + e.what(); }
+    if (failMsg.empty()) { std::printf("PASS %s\n", name); ++nPass; }
+    else { std::printf("FAIL %s: %s\n", name, failMsg.c_str()); ++nFail; }
+    std::fflush(stdout);
+}
+
+static bool near(double a, double b, double tol = 1e-12)
+{
+    return std::abs(a - b) <= tol*(1 + std::abs(b));
+}
+
+static V2 v2(double x, double y) { V2 r; r[0] = x; r[1] = y; return r; }
+
+struct Res
+{
+    std::vector<SPB::Stat> b, e;
+    int nb, ne;
+    const SPB::Stat& bin(int r, int i) const { return b[std::size_t(r)*nb + i]; }
+    const SPB::Stat& edge(int r, int k) const { return e[std::size_t(r)*ne + k]; }
+};
+
+static Res results(const SPB& s)
+{
+    Res r; r.nb = s.nBins(); r.ne = s.nEdges();
+    s.results(r.b, r.e);
+    return r;
+}
+
+// Forwards the engine's contacts to the bins
+struct Forward : public ContactSampler<2>
+{
+    SPB* bins;
+    virtual void contact(const ContactSample<2>& c)
+    {
+        const V2 F = c.fn + c.ft;
+        if (c.b < 0) bins->wallContact(c.xa[1], c.xb[1], F[0], F[1]);
+        else bins->pairContact(c.xa[1], c.xb[1], 0.5*(c.xa[1] + c.xb[1]), F[0], F[1]);
+    }
+};
+
+static const double d0 = 0.33e-3, rho0 = 2650;
+
+static Material law()
+{
+    Material m;
+    m.kn = 1500; m.etan = 0.002; m.kt = 1500; m.etat = 0.002; m.mu = 0.4;
+    return m;
+}
+
+// Settle an engine, then average nSample sampled steps into bins; returns
+// the weight above each edge per area
+static std::vector<double> settleAndSample
+(
+    Engine<2>& e, SPB& bins, int nSettle, int nSample
+)
+{
+    for (int n = 0; n < nSettle; ++n) e.step();
+    Forward fw; fw.bins = &bins;
+    e.setSampler(&fw);
+    for (int n = 0; n < nSample; ++n)
+    {
+        bins.countSample();
+        for (int i = 0; i < e.nLocal(); ++i)
+        {
+            bins.particle(e.x(i)[1], e.mass(i), e.v(i)[0], e.v(i)[1]);
+        }
+        e.step(true);
+    }
+    e.setSampler(nullptr);
+    std::vector<double> W(bins.nEdges(), 0.0);
+    for (int k = 0; k < bins.nEdges(); ++k)
+    {
+        for (int i = 0; i < e.nLocal(); ++i)
+        {
+            if (e.x(i)[1] > bins.edges()[k]) W[k] += e.mass(i)*9.81;
+        }
+        W[k] /= bins.area();
+    }
+    return W;
+}
+
+
+int main()
+{
+    run("binsUniformGradedAndLookup", [&]()
+    {
+        const std::vector<double> u = SPB::uniformEdges(0, 1, 4);
+        CHECK(u.size() == 5 && near(u[1], 0.25) && u[4] == 1, "uniform");
+        const std::vector<double> g = SPB::gradedEdges(0, 0.35, 1e-4, 30);
+        CHECK(g.size() == 31 && near(g[1], 1e-4) && g[30] == 0.35, "graded ends");
+        bool grows = true;
+        for (int i = 2; i < 31; ++i) grows = grows && (g[i] - g[i-1] > g[i-1] - g[i-2]);
+        CHECK(grows, "graded bins do not grow");
+        SPB s(u, 1.0, 1);
+        CHECK(s.bin(-0.1) == -1 && s.bin(0) == 0 && s.bin(0.25) == 1
+           && s.bin(0.99) == 3 && s.bin(1) == -1, "bin lookup");
+    });
+
+    run("particleMomentsExact", [&]()
+    {
+        // Two bins [0,1), [1,2), area 0.5; two samples
+        SPB s(SPB::uniformEdges(0, 2, 2), 0.5, 1);
+        struct P { double y, m, u, v; };
+        const std::vector<std::vector<P>> samples =
+        {
+            {{0.5, 2, 1, 0}, {0.2, 1, 3, 2}, {1.5, 1, 7, -1}},
+            {{0.7, 2, -1, 4}, {1.9, 3, 5, 1}}
+        };
+        for (const auto& sm : samples)
+        {
+            s.countSample();
+            for (const P& p : sm) s.particle(p.y, p.m, p.u, p.v);
+        }
+        const Res r = results(s);
+        // Direct two-pass evaluation of eqs 19-21 for each bin
+        for (int i = 0; i < 2; ++i)
+        {
+            std::vector<P> in;
+            for (const auto& sm : samples) for (const P& p : sm)
+                if (int(p.y) == i) in.push_back(p);
+            double U = 0, V = 0, M = 0, MU = 0;
+            for (const P& p : in) { U += p.u; V += p.v; M += p.m; MU += p.m*p.u; }
+            U /= in.size(); V /= in.size();
+            double uv = 0;
+            for (const P& p : in) uv += (p.u - U)*(p.v - V);
+            uv /= in.size();
+            const double rho = M/(2*0.5*1.0);   // 2 samples, bin volume 0.5
+            CHECK(near(r.bin(SPB::rCount, i).value, in.size()/2.0), "count %d", i);
+            CHECK(near(r.bin(SPB::rRho, i).value, rho), "rho %d", i);
+            CHECK(near(r.bin(SPB::rU, i).value, U), "u %d", i);
+            CHECK(near(r.bin(SPB::rV, i).value, V), "v %d", i);
+            CHECK(near(r.bin(SPB::rUVp, i).value, uv), "u'v' %d: %g vs %g",
+                i, r.bin(SPB::rUVp, i).value, uv);
+            CHECK(near(r.bin(SPB::rRxy, i).value, -rho*uv), "R_xy %d", i);
+            CHECK(near(r.bin(SPB::rFlux, i).value, MU/(2*0.5)), "q %d", i);
+            CHECK(r.bin(SPB::rU, i).n == in.size(), "n %d", i);
+        }
+    });
+
+    run("straddlingContactsExactAndSigns", [&]()
+    {
+        // Edges 0, 1, 2, 3; area 2; one sample
+        SPB s(SPB::uniformEdges(0, 3, 3), 2.0, 1);
+        s.countSample();
+        // a below b, straddling h = 1 and h = 2; force on a (lower) by b
+        s.pairContact(0.5, 2.5, 1.5, 2.0, -3.0);
+        // same pair seen with a above: force on a is minus the above
+        s.pairContact(2.5, 0.5, 1.5, -2.0, 3.0);
+        // pair inside bin 0: straddles nothing
+        s.pairContact(0.2, 0.8, 0.5, 5.0, 5.0);
+        // wall contact: particle at 1.2, contact at 0, force on it (1, 4)
+        s.wallContact(1.2, 0.0, 1.0, 4.0);
+        const Res r = results(s);
+        // h = 1, 2: two copies of upper-on-lower (2, -3) -> sigma_xy 4/2,
+        // sigma_yy = +6/2; the wall adds -1 and +4 at h = 0 and h = 1
+        CHECK(near(r.edge(SPB::rSxy, 0).value, -1.0/2), "sxy0 %g", r.edge(SPB::rSxy, 0).value);
+        CHECK(near(r.edge(SPB::rSyy, 0).value, 4.0/2), "syy0 %g", r.edge(SPB::rSyy, 0).value);
+        CHECK(near(r.edge(SPB::rSxy, 1).value, (4.0 - 1)/2), "sxy1 %g", r.edge(SPB::rSxy, 1).value);
+        CHECK(near(r.edge(SPB::rSyy, 1).value, (6.0 + 4)/2), "syy1 %g", r.edge(SPB::rSyy, 1).value);
+        CHECK(near(r.edge(SPB::rSxy, 2).value, 4.0/2), "sxy2");
+        CHECK(near(r.edge(SPB::rSyy, 2).value, 6.0/2), "syy2");
+        CHECK(near(r.edge(SPB::rSxy, 3).value, 0), "sxy3");
+        CHECK(near(r.edge(SPB::rNstraddle, 0).value, 1)
+           && near(r.edge(SPB::rNstraddle, 1).value, 3)
+           && near(r.edge(SPB::rNstraddle, 2).value, 2), "nStraddle");
+        CHECK(near(r.bin(SPB::rPairs, 0).value, 1) && near(r.bin(SPB::rPairs, 1).value, 2)
+           && near(r.bin(SPB::rWall, 0).value, 1), "pairs per bin");
+    });
+
+    run("batchMeansStandardError", [&]()
+    {
+        // Batch values 1 and 3 of a per-sample quantity: SE = |3-1|/2
+        SPB s(SPB::uniformEdges(0, 1, 1), 1.0, 2);
+        s.setBatch(0); s.countSample(); s.pairContact(0.2, 0.8, 0.5, 0, 0);
+        s.setBatch(1); s.countSample();
+        s.pairContact(0.2, 0.8, 0.5, 0, 0); s.pairContact(0.2, 0.8, 0.5, 0, 0);
+        s.pairContact(0.2, 0.8, 0.5, 0, 0);
+        const Res r = results(s);
+        CHECK(near(r.bin(SPB::rPairs, 0).value, 2), "mean %g", r.bin(SPB::rPairs, 0).value);
+        CHECK(near(r.bin(SPB::rPairs, 0).stdErr, 1), "se %g", r.bin(SPB::rPairs, 0).stdErr);
+        // Gas: tau sums per batch 2 and 4 (one gas step each), area 1
+        s.setBatch(0); s.countGas(0.0); s.edgeSum(SPB::eTau, 0) += 2;
+        s.momentumAbove(std::vector<double>(2, 0.0), true);
+        s.countGas(1.0); s.momentumAbove(std::vector<double>(2, 1.0), false);
+        const Res r2 = results(s);
+        // batch 0 has two gas steps: tau mean over 2 steps -> 1
+        CHECK(near(r2.edge(SPB::rTau, 0).value, 1), "tau %g", r2.edge(SPB::rTau, 0).value);
+        CHECK(near(r2.edge(SPB::rStorage, 0).value, 1), "dPdt %g", r2.edge(SPB::rStorage, 0).value);
+    });
+
+    run("staticColumnCollisionStressEqualsWeight", [&]()
+    {
+        // Three grains on the wall (MercuryCG's self-test): sigma_yy at
+        // each plane = weight above it / area, sigma_xy = 0
+        Settings<2> st; st.dt = 2e-6; st.skin = 0.1e-3; st.g = v2(0, -9.81);
+        Engine<2> e(st, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        for (int i = 0; i < 3; ++i)
+            e.add(i + 1, sp, v2(0, 0.5*d0 + i*1.01*d0 + 1e-6), v2(0, 0), 0);
+        // planes: below the first centre, between centres, above the top
+        const std::vector<double> edges = {0, 0.1e-3, 0.4e-3, 0.7e-3, 1.0e-3, 1.2e-3};
+        SPB s(edges, d0*d0, 1);
+        const std::vector<double> W = settleAndSample(e, s, 200000, 10);
+        const Res r = results(s);
+        for (int k = 0; k < s.nEdges(); ++k)
+        {
+            CHECK(std::abs(r.edge(SPB::rSyy, k).value - W[k]) <= 1e-6*W[0],
+                "h %g: sigma_yy %.9g vs weight %.9g", edges[k],
+                r.edge(SPB::rSyy, k).value, W[k]);
+            CHECK(std::abs(r.edge(SPB::rSxy, k).value) <= 1e-9*W[0], "sxy %g",
+                r.edge(SPB::rSxy, k).value);
+        }
+        std::printf("  column: sigma_yy(0) = %.6g Pa, weight/area = %.6g Pa\n",
+            r.edge(SPB::rSyy, 0).value, W[0]);
+    });
+
+    run("staticPeriodicBedCollisionStressEqualsWeight", [&]()
+    {
+        // 48 grains dropped from a jittered lattice into a periodic box
+        // (12 d wide) on a wall, settled: sigma_yy at every plane equals
+        // the weight above it per area (Lx * d)
+        const double Lx = 12*d0;
+        Settings<2> st; st.dt = 2e-6; st.skin = 0.1e-3; st.g = v2(0, -9.81);
+        st.periodic[0] = true; st.lo = v2(0, 0); st.hi = v2(Lx, 0);
+        Engine<2> e(st, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        int id = 1;
+        for (int row = 0; row < 4; ++row)
+            for (int c = 0; c < 12; ++c)
+            {
+                const double x = (c + 0.5 + 0.25*(row % 2) + 0.03*((c*7 + row*3) % 5 - 2))*d0;
+                e.add(id++, sp, v2(x, (0.6 + 1.15*row)*d0), v2(0, 0), 0);
+            }
+        SPB s(SPB::uniformEdges(0, 6*d0, 24), Lx*d0, 1);
+        const std::vector<double> W = settleAndSample(e, s, 150000, 50);
+        const Res r = results(s);
+        double vmax = 0;
+        for (int i = 0; i < e.nLocal(); ++i) vmax = std::max(vmax, mag(e.v(i)));
+        double worst = 0;
+        for (int k = 0; k < s.nEdges(); ++k)
+        {
+            worst = std::max(worst, std::abs(r.edge(SPB::rSyy, k).value - W[k]));
+        }
+        CHECK(worst <= 1e-4*W[0], "max |sigma_yy - weight| %g Pa of %g Pa (vmax %g)",
+            worst, W[0], vmax);
+        std::printf("  periodic bed: weight/area at h=0 %.6g Pa, max deviation %.3g Pa, "
+            "vmax %.3g m/s\n", W[0], worst, vmax);
+    });
+
+    std::printf("%d passed, %d failed\n", nPass, nFail);
+    return nFail ? 1 : 0;
+}
