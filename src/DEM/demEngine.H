@@ -86,6 +86,8 @@ struct Settings
     double dt = 2e-6;                   // DEM time step [s]
     double skin = 0.1e-3;               // neighbour-list skin [m]
     double minStepsPerContact = 5;      // stability guard
+    double dragTolerance = 1e-3;        // relative slip change to re-evaluate drag
+    double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
     Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
     bool periodic[D] = {};              // periodic directions
     Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
@@ -209,6 +211,7 @@ private:
     std::vector<Vec<D>> uf_;
     std::vector<double> alpha_;
     std::vector<Vec<D>> dragImpulse_;
+    std::vector<double> dragBeta_, dragUr_;     // drag law cache
 
     // Travel bound within the step (all particles)
     std::vector<double> reach_;
@@ -279,7 +282,7 @@ public:
         void addReflector(const Vec<D>& p, const Vec<D>& n, const std::string&);
         void setExchange(GhostExchange<D>* e) { exchange_ = e; needBuild_ = true; }
         void setSampler(ContactSampler<D>* s) { sampler_ = s; }
-        void setDrag(const DragLaw* d) { drag_ = d; }
+        void setDrag(const DragLaw* d) { drag_ = d; resetDragCache(); }
 
         //- Refuse a time step that resolves a contact too coarsely;
         //  throws std::invalid_argument with the numbers and the fix
@@ -334,7 +337,14 @@ public:
 
         void setFluid(int i, const Vec<D>& uf, double alpha)
         {
-            uf_[i] = uf; alpha_[i] = alpha;
+            uf_[i] = uf;
+            if (alpha != alpha_[i]) { alpha_[i] = alpha; dragUr_[i] = -1; }
+        }
+
+        //- Drop the cached drag coefficients (after a change of drag law)
+        void resetDragCache()
+        {
+            std::fill(dragUr_.begin(), dragUr_.end(), -1.0);
         }
         const Vec<D>& dragImpulse(int i) const { return dragImpulse_[i]; }
         void resetDragImpulse();

@@ -119,11 +119,11 @@ Foam::aeolianCloud::aeolianCloud
     (
         IOobject
         (
-            IOobject::groupName("alpha", "air"),
+            cloudName + ":alpha",
             Uc.mesh().time().timeName(),
             Uc.mesh(),
             IOobject::NO_READ,
-            IOobject::AUTO_WRITE
+            IOobject::NO_WRITE
         ),
         Uc.mesh(),
         dimensionedScalar("one", dimless, 1.0),
@@ -218,11 +218,16 @@ void Foam::aeolianCloud::buildEngine()
     s.dt = dtGas/nSubSteps_;
     s.g = toV2(g_);
     s.minStepsPerContact = d.getOrDefault<scalar>("minStepsPerContact", 5);
+    s.dragTolerance = d.getOrDefault<scalar>("dragTolerance", 1e-3);
 
     const dictionary& partDict = d.subDict("particle");
     const scalar dRef = positive(partDict, "d");
     positive(partDict, "rho");
     s.skin = dRef*d.getOrDefault<scalar>("skin", 0.3);
+    // Below Re = 1e-4 the drag coefficient is Stokes' to 3e-4 and Di
+    // Felice's exponent is constant: the slip speed of that Re
+    s.dragSlipFloor = 1e-4*muc_.value()/(rhoc_.value()*dRef);
+
 
     // Periodic directions from the cyclic patches
     const boundBox& bb = mesh_.bounds();
@@ -730,9 +735,10 @@ void Foam::aeolianCloud::writeLogLine()
     const label n = e.nLocal();
 
     // Bed surface: the height where the horizontally averaged solid
-    // fraction drops below half of that of the packed bed (bins d/2 thick)
+    // fraction, in bins two diameters thick, falls below half of its
+    // maximum (inside the bed), interpolated between bin centres
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
-    const scalar h = 0.5*dRef;
+    const scalar h = 2*dRef;
     const scalar Ly = mesh_.bounds().span().y();
     const label nb = label(Ly/h) + 1;
     scalarField phi(nb, 0);
@@ -747,13 +753,17 @@ void Foam::aeolianCloud::writeLogLine()
         vmax = max(vmax, dem::mag(e.v(i)));
     }
     phi /= Lx_*h*thickness_;
-    // The densest bin lies inside the bed; scan upwards from it
     const label bMax = findMax(phi);
-    const scalar phiBed = n ? phi[bMax] : 0;
+    const scalar thr = n ? 0.5*phi[bMax] : 0;
     scalar surface = 0;
-    for (label b = bMax; n && b < nb; ++b)
+    for (label b = bMax + 1; n && b < nb; ++b)
     {
-        if (phi[b] < 0.5*phiBed) { surface = b*h; break; }
+        if (phi[b] < thr)
+        {
+            const scalar w = (phi[b - 1] - thr)/(phi[b - 1] - phi[b]);
+            surface = (b - 0.5 + w)*h;
+            break;
+        }
     }
     scalar airborne = 0;
     for (label i = 0; i < n; ++i)

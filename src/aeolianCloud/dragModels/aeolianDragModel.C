@@ -32,13 +32,17 @@ public:
 
     virtual double beta(double d, double alpha, double magUr) const
     {
-        // Cd0 |ur| pi d^2 rho/8 = CdRe mu pi d/(8 alpha)
+        // Cd0 |ur| pi d^2 rho/8 = CdRe mu pi d/(8 alpha); one logarithm
+        // of Re serves Re^0.687 and log10(Re)
         const scalar Re = max(alpha*rhoc_*d*magUr/muc_, 1e-12);
-        const scalar l = 1.5 - std::log10(Re);
+        const scalar lnRe = std::log(Re);
+        const scalar CdRe =
+            Re < 1000 ? 24*(1 + 0.15*std::exp(0.687*lnRe)) : 0.44*Re;
+        const scalar l = 1.5 - lnRe/std::log(10.0);
         const scalar chi = 3.7 - 0.65*std::exp(-0.5*l*l);
-        return
-            CdRe(Re)*muc_*constant::mathematical::pi*d/(8*alpha)
-           *std::pow(alpha, 2 - chi);
+        const scalar alphaPow =
+            alpha == 1 ? 1 : std::exp((2 - chi)*std::log(alpha));
+        return CdRe*muc_*constant::mathematical::pi*d/(8*alpha)*alphaPow;
     }
 };
 
