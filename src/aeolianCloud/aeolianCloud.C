@@ -728,42 +728,52 @@ Foam::label Foam::aeolianCloud::nParticles() const
 }
 
 
+Foam::scalar Foam::aeolianCloud::bedSurface() const
+{
+    const engineType& e = engine_();
+    const label n = e.nLocal();
+    const scalar pi = constant::mathematical::pi;
+    const scalar dRef = dict_.subDict("particle").get<scalar>("d");
+    const scalar h = 2*dRef;
+    const scalar y0 = mesh_.bounds().min().y();
+    const label nb = label(mesh_.bounds().span().y()/h) + 1;
+    scalarField phi(nb, 0);
+    for (label i = 0; i < n; ++i)
+    {
+        const scalar d = 2*e.radius(i);
+        const label b = min(nb - 1, max(label(0), label((e.x(i)[1] - y0)/h)));
+        phi[b] += pi*d*d*d/6;
+    }
+    reduce(phi, sumOp<scalarField>());
+    phi /= Lx_*h*thickness_;
+    const label bMax = findMax(phi);
+    const scalar thr = 0.5*phi[bMax];
+    for (label b = bMax + 1; thr > 0 && b < nb; ++b)
+    {
+        if (phi[b] < thr)
+        {
+            const scalar w = (phi[b - 1] - thr)/(phi[b - 1] - phi[b]);
+            return y0 + (b - 0.5 + w)*h;
+        }
+    }
+    return y0;
+}
+
+
 void Foam::aeolianCloud::writeLogLine()
 {
     const engineType& e = engine_();
     const scalar pi = constant::mathematical::pi;
     const label n = e.nLocal();
 
-    // Bed surface: the height where the horizontally averaged solid
-    // fraction, in bins two diameters thick, falls below half of its
-    // maximum (inside the bed), interpolated between bin centres
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
-    const scalar h = 2*dRef;
-    const scalar Ly = mesh_.bounds().span().y();
-    const label nb = label(Ly/h) + 1;
-    scalarField phi(nb, 0);
+    const scalar surface = bedSurface();
     scalar mass = 0, Q = 0, vmax = 0;
     for (label i = 0; i < n; ++i)
     {
-        const scalar d = 2*e.radius(i);
-        const label b = min(nb - 1, max(label(0), label(e.x(i)[1]/h)));
-        phi[b] += pi*d*d*d/6;
         mass += e.mass(i);
         Q += e.mass(i)*e.v(i)[0];
         vmax = max(vmax, dem::mag(e.v(i)));
-    }
-    phi /= Lx_*h*thickness_;
-    const label bMax = findMax(phi);
-    const scalar thr = n ? 0.5*phi[bMax] : 0;
-    scalar surface = 0;
-    for (label b = bMax + 1; n && b < nb; ++b)
-    {
-        if (phi[b] < thr)
-        {
-            const scalar w = (phi[b - 1] - thr)/(phi[b - 1] - phi[b]);
-            surface = (b - 0.5 + w)*h;
-            break;
-        }
     }
     scalar airborne = 0;
     for (label i = 0; i < n; ++i)

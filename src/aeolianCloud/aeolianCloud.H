@@ -243,6 +243,11 @@ public:
         //- Number of particles (global)
         label nParticles() const;
 
+        //- Bed surface height: where the horizontally averaged solid
+        //  fraction (bins two diameters thick) falls below half of its
+        //  maximum, interpolated between bin centres
+        scalar bedSurface() const;
+
         //- Particles lost (left the mesh) so far
         label nLost() const { return nLost_; }
 

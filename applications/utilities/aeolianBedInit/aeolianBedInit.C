@@ -20,6 +20,17 @@ Description
             jitter      0.05;    // random x offset / d
             seed        1;
             settleTime  0.1;     // [s]
+
+            // Optional: start the wind from the log law above the settled
+            // bed surface y_s instead of from rest (the gas needs ~20 s to
+            // develop from rest). Above y_s: U = uStar/kappa ln((y-y_s+z0)/z0),
+            // k = uStar^2/sqrt(Cmu), epsilon = uStar^3/(kappa (y-y_s+z0)),
+            // nut = kappa uStar (y-y_s+z0); below: U = 0.
+            initialWind
+            {
+                uStar   3.5;     // [m/s]
+                z0      1.1e-5;  // [m], default d/30
+            }
         }
 
 \*---------------------------------------------------------------------------*/
@@ -27,6 +38,21 @@ Description
 #include "fvCFD.H"
 #include "aeolianCloud.H"
 #include "Random.H"
+
+//- Boundary values from the adjacent cells (uncoupled patches)
+template<class FieldType>
+static void patchValues(FieldType& fld)
+{
+    auto& bf = fld.boundaryFieldRef();
+    forAll(bf, patchi)
+    {
+        if (!bf[patchi].coupled())
+        {
+            bf[patchi] == bf[patchi].patchInternalField();
+        }
+    }
+}
+
 
 int main(int argc, char *argv[])
 {
@@ -115,6 +141,54 @@ int main(int argc, char *argv[])
     cloud.reload();
     cloud.settle(settleTime);
     cloud.write();
+
+    const scalar ys = cloud.bedSurface();
+    Info<< "Bed surface after settling: " << ys << " m" << nl << endl;
+
+    if (bd.found("initialWind"))
+    {
+        const dictionary& wd = bd.subDict("initialWind");
+        const scalar uStar = wd.get<scalar>("uStar");
+        const scalar z0 = wd.getOrDefault<scalar>("z0", d/30);
+        const scalar kappa = wd.getOrDefault<scalar>("kappa", 0.41);
+        const scalar Cmu = wd.getOrDefault<scalar>("Cmu", 0.09);
+        if (!(uStar >= 0) || !(z0 > 0))
+        {
+            FatalIOErrorInFunction(wd)
+                << "initialWind needs uStar >= 0 and z0 > 0." << exit(FatalIOError);
+        }
+
+        auto readField = [&](const word& name)
+        {
+            return IOobject
+            (
+                IOobject::groupName(name, phase), runTime.timeName(), mesh,
+                IOobject::MUST_READ, IOobject::NO_WRITE
+            );
+        };
+        volVectorField U(readField("U"), mesh);
+        volScalarField k(readField("k"), mesh);
+        volScalarField epsilon(readField("epsilon"), mesh);
+        volScalarField nut(readField("nut"), mesh);
+
+        const vectorField& C = mesh.C().primitiveField();
+        forAll(C, celli)
+        {
+            const scalar eta = max(C[celli].y() - ys, 0.0) + z0;
+            U[celli] =
+                vector(C[celli].y() > ys ? uStar/kappa*std::log(eta/z0) : 0, 0, 0);
+            k[celli] = sqr(uStar)/std::sqrt(Cmu);
+            epsilon[celli] = pow3(uStar)/(kappa*eta);
+            nut[celli] = kappa*uStar*eta;
+        }
+        // The boundary conditions need the turbulence model (the solver
+        // evaluates them); their stored values are set from the adjacent
+        // cells, so that e.g. fixedShearStress starts from the right nu_t
+        patchValues(U); patchValues(k); patchValues(epsilon); patchValues(nut);
+        U.write(); k.write(); epsilon.write(); nut.write();
+        Info<< "Initial wind: log law with u* " << uStar << " m/s, z0 " << z0
+            << " m above y_s = " << ys << " m" << nl << endl;
+    }
 
     Info<< "End\n" << endl;
     return 0;
