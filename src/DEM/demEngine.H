@@ -88,6 +88,8 @@ struct Settings
     double minStepsPerContact = 5;      // stability guard
     double dragTolerance = 1e-3;        // relative slip change to re-evaluate drag
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
+    double overlapWarn = 0.1;           // max overlap/d that is reported
+    double overlapAbort = 0.4;          // max overlap/d that stops the run
     Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
     bool periodic[D] = {};              // periodic directions
     Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
@@ -150,6 +152,20 @@ public:
 
 template<int D> class Engine;
 
+//- Receives the run-time guard reports of the engine (the coupling turns
+//  them into its own warnings and errors). Without a handler, or when
+//  error() returns, the engine throws std::runtime_error with the message;
+//  warnings are then dropped.
+class GuardHandler
+{
+public:
+    virtual ~GuardHandler() {}
+    virtual void warning(const std::string&) {}
+    virtual void error(const std::string&) {}
+    //- Called at the end of every step (checks of the coupling's own)
+    virtual void afterStep() {}
+};
+
 //- Hook for ghosts of particles owned by other processors
 template<int D>
 class GhostExchange
@@ -160,6 +176,9 @@ public:
     virtual void build(Engine<D>&, double range) = 0;
     //- Refresh the ghosts' state after a step
     virtual void forward(Engine<D>&) = 0;
+    //- Global 'or' of a flag (builds exchange ghosts, so every processor
+    //  builds when one needs to)
+    virtual bool reduceOr(bool) = 0;
 };
 
 
@@ -179,6 +198,7 @@ public:
         long nRebuilds = 0;             // neighbour-list builds so far
         long nReflections = 0;          // specular reflections so far
         long nSteps = 0;
+        long nOverlapWarnings = 0;      // steps with overlap/d > overlapWarn
     };
 
 private:
@@ -240,6 +260,8 @@ private:
 
     GhostExchange<D>* exchange_ = nullptr;
     ContactSampler<D>* sampler_ = nullptr;
+    GuardHandler* guard_ = nullptr;
+    double overlapReported_ = 0;        // largest overlap/d warned about
 
     Stats stats_;
 
@@ -265,6 +287,21 @@ private:
 
         void integrate();
 
+        // Run-time guards (step())
+
+            //- Report to the guard handler, then throw
+            void guardError(const std::string& msg) const;
+
+            //- The contact of the largest overlap/d (this step's positions):
+            //  its description (ids, positions, overlap/d)
+            std::string describeMaxOverlap() const;
+
+            //- Warn above overlapWarn, stop above overlapAbort
+            void checkOverlap();
+
+            //- Stop at a non-finite position, velocity or spin
+            void checkFinite() const;
+
         int target(int j) const
         {
             return j < nLocal_ ? j : ghostSrc_[j - nLocal_];
@@ -283,6 +320,7 @@ public:
         void setExchange(GhostExchange<D>* e) { exchange_ = e; needBuild_ = true; }
         void setSampler(ContactSampler<D>* s) { sampler_ = s; }
         void setDrag(const DragLaw* d) { drag_ = d; resetDragCache(); }
+        void setGuard(GuardHandler* h) { guard_ = h; }
 
         //- Refuse a time step that resolves a contact too coarsely;
         //  throws std::invalid_argument with the numbers and the fix

@@ -178,6 +178,9 @@ void Foam::aeolianCloud::readSettings()
 {
     const dictionary& d = dict_;
 
+    // A misspelt entry would otherwise be ignored silently
+    checkSettingsKeys();
+
     nSubSteps_ = d.getOrDefault<label>("nSubSteps", 10);
     if (nSubSteps_ < 1)
     {
@@ -193,6 +196,24 @@ void Foam::aeolianCloud::readSettings()
             << "Entry 'alphaMin' in " << d.name() << " (floor of the fluid"
             << " fraction) must lie in (0, 1); it is " << alphaMin_ << "."
             << exit(FatalIOError);
+    }
+
+    maxLost_ = d.getOrDefault<label>("maxLost", 0);
+    if (maxLost_ < -1)
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'maxLost' in " << d.name() << " (particles allowed to"
+            << " leave the mesh before the run stops) must be >= 0, or -1"
+            << " for no limit; it is " << maxLost_ << "." << exit(FatalIOError);
+    }
+    alphaFloorWarn_ = d.getOrDefault<scalar>("alphaFloorWarn", 0.05);
+    if (!(alphaFloorWarn_ > 0 && alphaFloorWarn_ <= 1))
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'alphaFloorWarn' in " << d.name() << " (fraction of"
+            << " the cells holding grains that may sit at alphaMin before"
+            << " the log warns) must lie in (0, 1]; it is " << alphaFloorWarn_
+            << "." << exit(FatalIOError);
     }
 
     // The scene must be 2D with z empty
@@ -217,13 +238,30 @@ void Foam::aeolianCloud::buildEngine()
     dem::Settings<2> s;
     s.dt = dtGas/nSubSteps_;
     s.g = toV2(g_);
-    s.minStepsPerContact = d.getOrDefault<scalar>("minStepsPerContact", 5);
+    s.minStepsPerContact = positive(d, "minStepsPerContact", 5);
     s.dragTolerance = d.getOrDefault<scalar>("dragTolerance", 1e-3);
+    if (!(s.dragTolerance >= 0 && s.dragTolerance < 1))
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'dragTolerance' in " << d.name() << " (relative slip"
+            << " change before the drag law is re-evaluated) must lie in"
+            << " [0, 1); it is " << s.dragTolerance << "." << exit(FatalIOError);
+    }
+    s.overlapWarn = positive(d, "overlapWarn", 0.1);
+    s.overlapAbort = positive(d, "overlapAbort", 0.4);
+    if (!(s.overlapWarn <= s.overlapAbort && s.overlapAbort < 1))
+    {
+        FatalIOErrorInFunction(d)
+            << "Entries 'overlapWarn' (" << s.overlapWarn << ") and"
+            << " 'overlapAbort' (" << s.overlapAbort << ") in " << d.name()
+            << " are thresholds of the maximum overlap/d: they need"
+            << " 0 < overlapWarn <= overlapAbort < 1." << exit(FatalIOError);
+    }
 
     const dictionary& partDict = d.subDict("particle");
     const scalar dRef = positive(partDict, "d");
     positive(partDict, "rho");
-    s.skin = dRef*d.getOrDefault<scalar>("skin", 0.3);
+    s.skin = dRef*positive(d, "skin", 0.3);
     // Below Re = 1e-4 the drag coefficient is Stokes' to 3e-4 and Di
     // Felice's exponent is constant: the slip speed of that Re
     s.dragSlipFloor = 1e-4*muc_.value()/(rhoc_.value()*dRef);
@@ -263,7 +301,17 @@ void Foam::aeolianCloud::buildEngine()
     const dem::Material wall =
         d.found("wallContact") ? readMaterial(d.subDict("wallContact")) : pair;
 
-    engine_.reset(new engineType(s, pair, wall));
+    try
+    {
+        engine_.reset(new engineType(s, pair, wall));
+    }
+    catch (const std::exception& ex)
+    {
+        FatalIOErrorInFunction(d)
+            << "The DEM engine refuses the settings of " << d.name() << ": "
+            << ex.what() << "." << exit(FatalIOError);
+    }
+    engine_->setGuard(&guard_);
 
     // Walls and reflecting planes from named patches
     auto planar = [&](const word& name, V2& p, V2& n, const word& what)
@@ -361,6 +409,23 @@ void Foam::aeolianCloud::loadParcels()
                 << " has a non-finite velocity " << p.U() << " or spin "
                 << p.omega() << "." << exit(FatalError);
         }
+        // A grain inside a wall would be shot out by the stored spring
+        for (const dem::Wall<2>& w : e.walls())
+        {
+            const scalar ratio =
+                (0.5*p.d() - dem::dot(toV2(x) - w.p, w.n))/p.d();
+            if (ratio > e.settings().overlapWarn)
+            {
+                FatalIOErrorInFunction(dict_)
+                    << "Particle " << p.id() << " at " << x << " (d = "
+                    << p.d() << " m) lies inside wall '" << w.name
+                    << "' at the start: overlap/d = " << ratio << ", more"
+                    << " than overlapWarn = " << e.settings().overlapWarn
+                    << " of " << dict_.name() << ". The contact spring would"
+                    << " shoot it out; start from grains clear of the walls"
+                    << " (bedInit: firstRow >= 0)." << exit(FatalIOError);
+            }
+        }
         const label sp = speciesOf(p.d(), p.rho());
         const int k = e.add(p.id(), sp, toV2(x), toV2(p.U()), p.omega().z());
         e.setAPrev(k, toV2(p.aPrev()));
@@ -390,6 +455,7 @@ void Foam::aeolianCloud::loadParcels()
             << "; entries 'nSubSteps', 'contact' and 'minStepsPerContact'"
             << " in " << dict_.name() << ")" << exit(FatalIOError);
     }
+    checkDamping();
 }
 
 
@@ -836,4 +902,205 @@ bool Foam::aeolianCloud::writeObject
 {
     const_cast<aeolianCloud&>(*this).storeParcels();
     return Cloud<aeolianParcel>::writeObject(fmt, ver, cmp, valid);
+}
+
+
+// * * * * * * * * * * * * Input and run-time checks * * * * * * * * * * * * //
+
+void Foam::aeolianCloud::checkKeys
+(
+    const dictionary& dict,
+    const wordList& allowed
+)
+{
+    // Edit distance, for a "did you mean" hint
+    auto distance = [](const word& a, const word& b)
+    {
+        labelList prev(b.size() + 1), cur(b.size() + 1);
+        forAll(prev, j) prev[j] = j;
+        for (label i = 1; i <= label(a.size()); ++i)
+        {
+            cur[0] = i;
+            for (label j = 1; j <= label(b.size()); ++j)
+            {
+                const bool same =
+                    std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+                cur[j] = min(min(prev[j], cur[j - 1]) + 1, prev[j - 1] + !same);
+            }
+            prev = cur;
+        }
+        return prev[b.size()];
+    };
+
+    for (const word& key : dict.toc())
+    {
+        if (key == "FoamFile" || allowed.found(key)) continue;
+
+        word hint;
+        label best = 3;
+        for (const word& a : allowed)
+        {
+            const label dist = distance(key, a);
+            if (dist < best) { best = dist; hint = a; }
+        }
+        FatalIOErrorInFunction(dict)
+            << "Unknown entry '" << key << "' in " << dict.name() << "."
+            << (hint.size() ? " Did you mean '" + hint + "'?" : std::string())
+            << nl << "    Allowed entries here: " << flatOutput(allowed)
+            << nl << "    (unknown entries are refused: a misspelt one would"
+            << " otherwise be ignored and its default used)"
+            << exit(FatalIOError);
+    }
+}
+
+
+void Foam::aeolianCloud::checkSettingsKeys() const
+{
+    const dictionary& d = dict_;
+
+    // Every entry the cloud (and aeolianBedInit) reads: extend these lists
+    // together with the code that reads a new entry
+    checkKeys
+    (
+        d,
+        wordList
+        ({
+            "nSubSteps", "minStepsPerContact", "alphaMin", "skin",
+            "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
+            "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
+            "reflectors", "drag", "bedInit"
+        })
+    );
+
+    const wordList material
+    ({
+        "kn", "etan", "kt", "etat", "mu", "clampNormal"
+    });
+    auto sub = [&](const word& name, const wordList& allowed)
+    {
+        const dictionary* sd = d.findDict(name);
+        if (sd) checkKeys(*sd, allowed);
+    };
+    sub("particle", wordList({"d", "rho"}));
+    sub("contact", material);
+    sub("wallContact", material);
+    sub("drag", wordList({"type"}));
+    sub
+    (
+        "bedInit",
+        wordList
+        ({
+            "nParticles", "spacing", "firstRow", "jitter", "seed",
+            "settleTime", "initialWind"
+        })
+    );
+    if (d.findDict("bedInit"))
+    {
+        const dictionary* wd = d.subDict("bedInit").findDict("initialWind");
+        if (wd) checkKeys(*wd, wordList({"uStar", "z0", "kappa", "Cmu"}));
+    }
+}
+
+
+void Foam::aeolianCloud::checkDamping() const
+{
+    const engineType& e = engine_();
+    if (e.species().empty()) return;
+
+    // The lightest species gives the most damped contacts
+    scalar m = GREAT;
+    for (const auto& sp : e.species()) m = min(m, scalar(sp.mass()));
+
+    auto check = [&](const dem::Material& mat, scalar meff, const word& what)
+    {
+        const scalar etaCrit = 2*std::sqrt(mat.kn*meff);
+        if (mat.etan < etaCrit) return;
+        WarningInFunction
+            << "The " << what << " contact of " << dict_.name()
+            << " is over-damped: etan = " << mat.etan << " N s/m >= critical "
+            << "2 sqrt(kn m*) = " << etaCrit << " N s/m (m* = " << meff
+            << " kg), so a collision does not rebound." << nl;
+        if (!mat.clampNormal)
+        {
+            Warning
+                << "    With the paper's normal force (clampNormal false) an"
+                << " over-damped contact never releases by itself: the"
+                << " overlap decays as exp(-t kn/etan) (time constant "
+                << mat.etan/mat.kn << " s) and the dashpot pulls the grains"
+                << " together (attractive normal force) until other forces"
+                << " part them; such pairs stay glued and are counted as"
+                << " contacts. Set clampNormal true to release a contact when"
+                << " its normal force reaches zero." << nl;
+        }
+        Warning<< endl;
+    };
+    check(e.pairMaterial(), 0.5*m, "particle-particle");
+    if (!e.walls().empty()) check(e.wallMaterial(), m, "particle-wall");
+}
+
+
+void Foam::aeolianCloud::checkRunGuards()
+{
+    const Time& t = mesh_.time();
+    if (maxLost_ >= 0 && nLost_ > maxLost_)
+    {
+        FatalErrorInFunction
+            << nLost_ << " particles have left the mesh by time "
+            << t.timeName() << " s, more than maxLost = " << maxLost_
+            << " (" << dict_.name() << "). Likely causes: grains passing"
+            << " through a wall (impacts too fast for the contact stiffness:"
+            << " see max overlap/d in the log), a boundary patch missing from"
+            << " 'walls' or 'reflectors', or an open boundary. Raise maxLost"
+            << " to allow losses (-1: no limit)." << exit(FatalError);
+    }
+
+    // alpha_f at its floor: counted once per change of the count
+    if (nAlphaFloor_ == guard_.alphaFloorChecked) return;
+    guard_.alphaFloorChecked = nAlphaFloor_;
+    if (nAlphaFloor_ <= 3*guard_.alphaFloorReported/2) return;
+
+    label nOccupied = 0;
+    for (const scalar a : alphac_.primitiveField())
+    {
+        if (a < 1) ++nOccupied;
+    }
+    if (nAlphaFloor_ >= max(scalar(1), alphaFloorWarn_*nOccupied))
+    {
+        guard_.alphaFloorReported = nAlphaFloor_;
+        WarningInFunction
+            << "At time " << t.timeName() << " s the fluid fraction alpha_f"
+            << " is at its floor alphaMin = " << alphaMin_ << " in "
+            << nAlphaFloor_ << " of the " << nOccupied << " cells holding"
+            << " grains (warning above alphaFloorWarn = " << alphaFloorWarn_
+            << " of them; reported again if the count grows by half). There"
+            << " the grains are packed denser than 1 - alphaMin, and drag and"
+            << " gas see alphaMin instead. Likely causes: a compacted bed or"
+            << " overlapping grains (see max overlap/d), alphaMin set above"
+            << " the bed's fluid fraction (~0.4), or gas cells smaller than a"
+            << " few grain diameters." << endl;
+    }
+}
+
+
+void Foam::aeolianCloud::GuardReporter::warning(const std::string& msg)
+{
+    WarningInFunction
+        << "DEM at time " << cloud.mesh_.time().timeName() << " s: "
+        << msg.c_str() << endl;
+}
+
+
+void Foam::aeolianCloud::GuardReporter::error(const std::string& msg)
+{
+    FatalErrorInFunction
+        << "DEM at time " << cloud.mesh_.time().timeName() << " s: "
+        << msg.c_str() << nl << "    (run-time guard of the DEM engine;"
+        << " overlap thresholds: overlapWarn, overlapAbort in "
+        << cloud.dict_.name() << ")" << exit(FatalError);
+}
+
+
+void Foam::aeolianCloud::GuardReporter::afterStep()
+{
+    cloud.checkRunGuards();
 }

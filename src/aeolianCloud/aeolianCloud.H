@@ -153,6 +153,28 @@ private:
         label nLost_;
         label nAlphaFloor_;
 
+        //- Run-time guards: the engine's reports as OpenFOAM warnings and
+        //  errors, and the cloud's own checks after every DEM step
+        struct GuardReporter
+        :
+            public aeolian::dem::GuardHandler
+        {
+            aeolianCloud& cloud;
+            label alphaFloorReported = 0;
+            label alphaFloorChecked = 0;
+            explicit GuardReporter(aeolianCloud& c) : cloud(c) {}
+            virtual void warning(const std::string& msg);
+            virtual void error(const std::string& msg);
+            virtual void afterStep();
+        };
+        GuardReporter guard_{*this};
+
+        //- Lost particles allowed before the run stops (-1: no limit)
+        label maxLost_ = -1;
+
+        //- Fraction of the cells at alphaMin above which the log warns
+        scalar alphaFloorWarn_ = 0.05;
+
         //- Log
         autoPtr<OFstream> logFile_;
         scalar cpuDEM_, cpuCoupling_;
@@ -167,6 +189,25 @@ private:
         void computeAlpha();
         void storeParcels();
         void writeLogLine();
+
+        // Input and run-time checks (robustness)
+
+            //- Refuse keys of the settings dictionary that are not in the
+            //  allowed list (a misspelt entry would be silently ignored)
+            static void checkKeys
+            (
+                const dictionary& dict, const wordList& allowed
+            );
+
+            //- All the keys of the settings and its sub-dictionaries
+            void checkSettingsKeys() const;
+
+            //- Warn about an over-damped contact law (no release)
+            void checkDamping() const;
+
+            //- Stop above maxLost lost particles; warn about alpha_f at
+            //  its floor in many cells (called after every DEM step)
+            void checkRunGuards();
 
 
 public:
