@@ -176,8 +176,10 @@ void Engine<D>::checkTimeStep() const
         {
             os  << "DEM time step " << dt << " s resolves a " << what
                 << " contact (k = " << m.kn << " N/m, eta = " << m.etan
-                << " N s/m, effective mass " << meff << " kg, contact"
-                << " duration " << tc << " s) in " << steps
+                << " N s/m, effective mass " << meff << " kg, "
+                << (w0 > gam ? "contact duration " : "over-damped: fastest"
+                    " relaxation time ")
+                << tc << " s) in " << steps
                 << " steps, fewer than minStepsPerContact = "
                 << set_.minStepsPerContact << ". Reduce the DEM time step"
                 << " to at most " << tc/set_.minStepsPerContact

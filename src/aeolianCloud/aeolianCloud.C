@@ -402,12 +402,24 @@ void Foam::aeolianCloud::loadParcels()
                 << exit(FatalError);
         }
         const vector x = p.position();
-        if (!std::isfinite(mag(p.U())) || !std::isfinite(mag(p.omega())))
+        // Component by component: mag() of a huge value would overflow
+        // and trap (FOAM_SIGFPE) before any check
+        bool finite = true;
+        for (direction k = 0; k < vector::nComponents; ++k)
+        {
+            finite = finite
+                && std::isfinite(p.U()[k]) && std::abs(p.U()[k]) < 1e4
+                && std::isfinite(p.omega()[k]) && std::abs(p.omega()[k]) < 1e9;
+        }
+        if (!finite)
         {
             FatalErrorInFunction
                 << "Particle " << p.id() << " at " << x
-                << " has a non-finite velocity " << p.U() << " or spin "
-                << p.omega() << "." << exit(FatalError);
+                << " has a non-finite or absurd velocity " << p.U()
+                << " [m/s] or spin " << p.omega() << " [1/s] (allowed: finite,"
+                << " components below 1e4 m/s and 1e9 1/s). Check the"
+                << " lagrangian U and omega files of the start time."
+                << exit(FatalError);
         }
         // A grain inside a wall would be shot out by the stored spring
         for (const dem::Wall<2>& w : e.walls())
@@ -418,7 +430,7 @@ void Foam::aeolianCloud::loadParcels()
             {
                 FatalIOErrorInFunction(dict_)
                     << "Particle " << p.id() << " at " << x << " (d = "
-                    << p.d() << " m) lies inside wall '" << w.name
+                    << p.d() << " m) lies inside wall '" << w.name.c_str()
                     << "' at the start: overlap/d = " << ratio << ", more"
                     << " than overlapWarn = " << e.settings().overlapWarn
                     << " of " << dict_.name() << ". The contact spring would"
@@ -943,10 +955,11 @@ void Foam::aeolianCloud::checkKeys
             const label dist = distance(key, a);
             if (dist < best) { best = dist; hint = a; }
         }
+        const std::string didYouMean =
+            hint.size() ? " Did you mean '" + hint + "'?" : "";
         FatalIOErrorInFunction(dict)
             << "Unknown entry '" << key << "' in " << dict.name() << "."
-            << (hint.size() ? " Did you mean '" + hint + "'?" : std::string())
-            << nl << "    Allowed entries here: " << flatOutput(allowed)
+            << didYouMean.c_str() << nl << "    Allowed entries here: " << flatOutput(allowed)
             << nl << "    (unknown entries are refused: a misspelt one would"
             << " otherwise be ignored and its default used)"
             << exit(FatalIOError);
