@@ -7,6 +7,8 @@
 #include "aeolianCloud.H"
 #include "fvm.H"
 #include "cyclicPolyPatch.H"
+#include "processorCyclicPolyPatch.H"
+#include "aeolianGhostExchange.H"
 #include "wallPolyPatch.H"
 #include "clockTime.H"
 #include "mathematicalConstants.H"
@@ -114,7 +116,11 @@ Foam::aeolianCloud::aeolianCloud
     thickness_(0),
     zMid_(0),
     Lx_(0),
+    Ly_(0),
+    width_(0),
     x0_(0),
+    y0_(0),
+    rangeEstimate_(0),
     alphac_
     (
         IOobject
@@ -267,11 +273,17 @@ void Foam::aeolianCloud::buildEngine()
     s.dragSlipFloor = 1e-4*muc_.value()/(rhoc_.value()*dRef);
 
 
-    // Periodic directions from the cyclic patches
-    const boundBox& bb = mesh_.bounds();
+    // Periodic directions from the cyclic patches (on a processor mesh a
+    // cyclic split between processors becomes processorCyclic patches)
+    const boundBox bb(mesh_.points(), true);   // the whole domain
+    bool periodic[2] = {false, false};
     for (const polyPatch& pp : mesh_.boundaryMesh())
     {
-        if (isA<cyclicPolyPatch>(pp) && pp.size())
+        if
+        (
+            (isA<cyclicPolyPatch>(pp) || isA<processorCyclicPolyPatch>(pp))
+         && pp.size()
+        )
         {
             const vector n = pp.faceNormals()[0];
             const direction k = findMax(cmptMag(n));
@@ -281,21 +293,23 @@ void Foam::aeolianCloud::buildEngine()
                     << "Cyclic patch " << pp.name() << " is not normal to x"
                     << " or y." << exit(FatalError);
             }
-            s.periodic[k] = true;
-            s.lo[k] = bb.min()[k];
-            s.hi[k] = bb.max()[k];
+            periodic[k] = true;
         }
     }
-    if (Pstream::parRun())
+    for (direction k = 0; k < 2; ++k)
     {
-        // Each processor's x-range is bounded by processor patches; the
-        // periodic images across a cyclic that is split over processors
-        // would need the ghost exchange of the parallel issue.
-        FatalErrorInFunction
-            << "aeolianCloud does not run in parallel yet." << exit(FatalError);
+        reduce(periodic[k], orOp<bool>());
+        // In parallel the exchange makes the periodic images
+        s.periodic[k] = periodic[k] && !Pstream::parRun();
+        s.lo[k] = bb.min()[k];
+        s.hi[k] = bb.max()[k];
     }
-    Lx_ = bb.span().x();
+    width_ = bb.span().x();
+    Lx_ = periodic[0] ? bb.span().x() : 0;
+    Ly_ = periodic[1] ? bb.span().y() : 0;
     x0_ = bb.min().x();
+    y0_ = bb.min().y();
+    rangeEstimate_ = 3*dRef + s.skin;
 
     const dem::Material pair = readMaterial(d.subDict("contact"));
     const dem::Material wall =
@@ -312,6 +326,19 @@ void Foam::aeolianCloud::buildEngine()
             << ex.what() << "." << exit(FatalIOError);
     }
     engine_->setGuard(&guard_);
+
+    if (Pstream::parRun())
+    {
+        // This processor's region; neighbours found once from all regions
+        exchange_.reset
+        (
+            new aeolianGhostExchange
+            (
+                boundBox(mesh_.points(), false), Lx_, Ly_, rangeEstimate_
+            )
+        );
+        engine_->setExchange(exchange_.get());
+    }
 
     // Walls and reflecting planes from named patches
     auto planar = [&](const word& name, V2& p, V2& n, const word& what)
@@ -452,6 +479,12 @@ void Foam::aeolianCloud::loadParcels()
         }
         cellOf_[i++] = p.cell();
     }
+    if (exchange_.valid())
+    {
+        // A pair across processors is stored once (with its lower id):
+        // give the neighbours the entries, the build keeps those it needs
+        exchange_->shareHistory(hist);
+    }
     e.importHistory(hist);
 
     try
@@ -509,6 +542,69 @@ void Foam::aeolianCloud::locate()
         cellOf_[i] = found;
     }
 
+    // In parallel the engine does not wrap periodic positions: do it here
+    // (a particle that stays on this processor across the boundary)
+    if (exchange_.valid() && Lx_ > 0)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            V2 x = e.x(i);
+            const scalar xw = x[0] - Lx_*std::floor((x[0] - x0_)/Lx_);
+            if (xw != x[0] && cellOf_[i] >= 0)
+            {
+                x[0] = xw;
+                e.setState(int(i), x, e.v(i), e.w(i));
+            }
+        }
+    }
+
+    if (exchange_.valid())
+    {
+        // Particles that left this processor's cells move to a neighbour
+        labelList leaving;
+        {
+            DynamicList<label> l;
+            forAll(cellOf_, i) if (cellOf_[i] < 0) l.append(i);
+            leaving = l;
+        }
+        const scalar z = zMid_;
+        const fvMesh& mesh = mesh_;
+        const label lost = exchange_->migrate
+        (
+            e, leaving,
+            [&mesh, z](const aeolianGhostExchange::V2& x)
+            {
+                return mesh.findCell(point(x[0], x[1], z)) >= 0;
+            }
+        );
+        // Mirror the engine's removals (the last takes the index) and
+        // locate the arrivals
+        labelList sorted(leaving);
+        Foam::sort(sorted);
+        forAllReverse(sorted, j)
+        {
+            const label i = sorted[j];
+            cellOf_[i] = cellOf_[cellOf_.size() - 1];
+            cellOf_.setSize(cellOf_.size() - 1);
+        }
+        const label n0 = cellOf_.size();
+        cellOf_.setSize(e.nLocal(), -1);
+        for (label i = n0; i < e.nLocal(); ++i)
+        {
+            cellOf_[i] =
+                mesh_.findCell(point(e.x(i)[0], e.x(i)[1], zMid_));
+        }
+        if (lost)
+        {
+            WarningInFunction
+                << lost << " particle(s) left the mesh at time "
+                << mesh_.time().timeName() << ": removed and counted."
+                << endl;
+        }
+        nLost_ += lost;
+        return;
+    }
+
     // Particles outside the mesh are removed, counted and reported
     for (label i = n - 1; i >= 0; --i)
     {
@@ -557,28 +653,11 @@ void Foam::aeolianCloud::computeAlpha()
 
 void Foam::aeolianCloud::storeParcels()
 {
-    // Bring the parcels up to date with the engine: same order, same ids
+    // Rebuild the parcel list from the engine (particles may have been
+    // removed, or have moved between processors, since the last write)
     const engineType& e = engine_();
-    if (label(e.nLocal()) != label(size()))
-    {
-        // Particles were removed from the engine: rebuild the parcel list
-        clear();
-        for (label i = 0; i < e.nLocal(); ++i)
-        {
-            const point x(e.x(i)[0], e.x(i)[1], zMid_);
-            addParticle
-            (
-                new aeolianParcel
-                (
-                    mesh_, x, -1, 2*e.radius(i),
-                    e.species()[e.speciesOf(i)].rho, e.id(i)
-                )
-            );
-        }
-    }
-
-    label i = 0;
-    for (aeolianParcel& p : *this)
+    clear();
+    for (label i = 0; i < e.nLocal(); ++i)
     {
         point x(e.x(i)[0], e.x(i)[1], zMid_);
         if (Lx_ > 0) x.x() -= Lx_*std::floor((x.x() - x0_)/Lx_);
@@ -587,7 +666,19 @@ void Foam::aeolianCloud::storeParcels()
         {
             c = mesh_.findCell(x);
         }
-        p.relocate(x, c);
+        addParticle
+        (
+            new aeolianParcel
+            (
+                mesh_, x, c, 2*e.radius(i),
+                e.species()[e.speciesOf(i)].rho, e.id(i)
+            )
+        );
+    }
+
+    label i = 0;
+    for (aeolianParcel& p : *this)
+    {
         p.setState
         (
             vector(e.v(i)[0], e.v(i)[1], 0),
@@ -823,7 +914,7 @@ Foam::scalar Foam::aeolianCloud::bedSurface() const
         phi[b] += pi*d*d*d/6;
     }
     reduce(phi, sumOp<scalarField>());
-    phi /= Lx_*h*thickness_;
+    phi /= width_*h*thickness_;
     const label bMax = findMax(phi);
     const scalar thr = 0.5*phi[bMax];
     for (label b = bMax + 1; thr > 0 && b < nb; ++b)
@@ -841,24 +932,26 @@ Foam::scalar Foam::aeolianCloud::bedSurface() const
 void Foam::aeolianCloud::writeLogLine()
 {
     const engineType& e = engine_();
-    const scalar pi = constant::mathematical::pi;
-    const label n = e.nLocal();
+    const label nLocal = e.nLocal();
 
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
     const scalar surface = bedSurface();
-    scalar mass = 0, Q = 0, vmax = 0;
-    for (label i = 0; i < n; ++i)
+    scalar Q = 0, vmax = 0, airborne = 0;
+    for (label i = 0; i < nLocal; ++i)
     {
-        mass += e.mass(i);
         Q += e.mass(i)*e.v(i)[0];
         vmax = max(vmax, dem::mag(e.v(i)));
-    }
-    scalar airborne = 0;
-    for (label i = 0; i < n; ++i)
-    {
         if (e.x(i)[1] > surface + dRef) airborne += e.mass(i);
     }
-    const scalar area = Lx_*thickness_;
+    // Global values
+    const label n = returnReduce(nLocal, sumOp<label>());
+    reduce(Q, sumOp<scalar>());
+    reduce(airborne, sumOp<scalar>());
+    reduce(vmax, maxOp<scalar>());
+    const scalar maxOverlap =
+        returnReduce(e.stats().maxOverlapRatio, maxOp<scalar>());
+    const label nFloor = returnReduce(nAlphaFloor_, sumOp<label>());
+    const scalar area = width_*thickness_;
     const Time& t = mesh_.time();
 
     if (!logFile_.valid() && Pstream::master())
@@ -880,18 +973,18 @@ void Foam::aeolianCloud::writeLogLine()
         logFile_()
             << t.value() << ' ' << n << ' ' << nLost_ << ' '
             << airborne/area << ' ' << surface << ' ' << Q/area << ' '
-            << e.stats().maxOverlapRatio << ' ' << vmax << ' ' << aMin
-            << ' ' << nAlphaFloor_ << nl;
+            << maxOverlap << ' ' << vmax << ' ' << aMin
+            << ' ' << nFloor << nl;
     }
 
     Info<< "Cloud: n " << n << "  lost " << nLost_
         << "  airborne " << airborne/area << " kg/m2  bed " << surface
         << " m  Q " << Q/area << " kg/m/s  max overlap/d "
-        << e.stats().maxOverlapRatio << "  max |v| " << vmax
+        << maxOverlap << "  max |v| " << vmax
         << " m/s  alpha min " << aMin;
-    if (nAlphaFloor_)
+    if (nFloor)
     {
-        Info<< "  (" << nAlphaFloor_ << " cells at the floor " << alphaMin_
+        Info<< "  (" << nFloor << " cells at the floor " << alphaMin_
             << ")";
     }
     // Progress and estimated time to the end

@@ -40,6 +40,7 @@ SourceFiles
 #include "OFstream.H"
 #include "aeolianDragModel.H"
 #include "demEngine.H"
+#include "aeolianGhostExchange.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -109,8 +110,14 @@ private:
         //- Mesh extent in the empty direction: slab thickness, mid-plane
         scalar thickness_, zMid_;
 
-        //- Periodic length and origin in x
-        scalar Lx_, x0_;
+        //- Periodic lengths (0: not periodic) and origin of the domain
+        scalar Lx_, Ly_, width_, x0_, y0_;
+
+        //- Interaction range used to find neighbouring processors
+        scalar rangeEstimate_;
+
+        //- Ghosts and migration between processors (parallel runs)
+        autoPtr<aeolianGhostExchange> exchange_;
 
         //- The engine and the parcel <-> engine index map
         autoPtr<engineType> engine_;

@@ -100,9 +100,11 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
     // Optional: absent in a bed written by hand
     IOobject aIO(c.fieldIOobject("aPrev", IOobject::READ_IF_PRESENT));
     IOField<vector> aPrev(aIO, valid && aIO.typeHeaderOk<IOField<vector>>(true));
+    // (existence only: in ASCII the compact field's header names the
+    // plain field-of-fields class)
     IOobject ciIO(c.fieldIOobject("contactIds", IOobject::READ_IF_PRESENT));
     const bool hasContacts =
-        valid && ciIO.typeHeaderOk<CompactIOField<Field<label>, label>>(true);
+        valid && ciIO.typeHeaderOk<CompactIOField<Field<label>, label>>(false);
     CompactIOField<Field<label>, label> cIds(ciIO, hasContacts);
     CompactIOField<Field<scalar>, scalar> cState
     (

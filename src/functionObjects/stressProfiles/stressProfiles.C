@@ -68,6 +68,21 @@ void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
     }
 
     const boundBox& bb = mesh_.bounds();
+    const scalar tol = 1e-9*bb.span().y();
+    if
+    (
+        e.size() < 2
+     || e.front() < bb.min().y() - tol
+     || e.back() > bb.max().y() + tol
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "The bins of " << dict.name() << " (entries y0/y1 or edges)"
+            << " span [" << (e.size() ? e.front() : 0) << ", "
+            << (e.size() ? e.back() : 0) << "] m; they must lie inside the"
+            << " mesh, y in [" << bb.min().y() << ", " << bb.max().y()
+            << "] m, with at least one bin." << exit(FatalIOError);
+    }
     const scalar thickness = bb.span().z();
     const scalar area = bb.span().x()*thickness;
     try

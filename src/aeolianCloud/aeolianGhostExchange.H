@@ -1,0 +1,146 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+
+Class
+    Foam::aeolianGhostExchange
+
+Description
+    Ghosts and migration between processors for the DEM engine.
+
+    Each processor's region is its bounding box in x-y. Two processors are
+    neighbours (for a periodic shift s, 0 included) when one's box shifted
+    by s comes within the interaction range of the other's; a processor can
+    be its own neighbour across a periodic boundary. The neighbour set is
+    fixed at set-up (one gather of the boxes); afterwards messages go only
+    to neighbours:
+      - at each neighbour-list build, every local particle within range of a
+        neighbour's shifted box is sent to it as plain data (id, species,
+        position in the receiver's frame, velocity, spin, last acceleration)
+        and becomes a ghost there;
+      - at every other DEM step the same ghosts are refreshed, in the same
+        order, with their position, velocity, spin and acceleration;
+      - once per gas step, particles that left the processor's cells move to
+        the neighbour whose box contains them, with their contact histories
+        (keyed by global id).
+    Pairs with a ghost are evaluated on both processors in the canonical
+    orientation (lower id first), so both compute bit-identical forces and
+    each keeps its own particle's share: no pair is missed, none counted
+    twice, and no reverse communication is needed.
+
+    The engine's rebuild decision is made global (any processor that needs
+    a build makes all build), since builds exchange ghosts.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianGhostExchange_H
+#define aeolianGhostExchange_H
+
+#include "demEngine.H"
+#include "boundBox.H"
+#include "DynamicList.H"
+#include "labelList.H"
+#include "vector2D.H"
+#include <functional>
+#include <vector>
+
+namespace Foam
+{
+
+class aeolianGhostExchange
+:
+    public aeolian::dem::GhostExchange<2>
+{
+public:
+
+    typedef aeolian::dem::Engine<2> engineType;
+    typedef aeolian::dem::Vec<2> V2;
+
+    //- A neighbouring processor (possibly this one, across a periodic
+    //  boundary) and the shifts that bring its region next to ours: a
+    //  particle of ours at x appears to it at x - shift
+    struct Link
+    {
+        label proc;
+        List<V2> shifts;
+        //- Local indices sent at the last build, per shift
+        List<DynamicList<label>> sendIdx;
+        //- Ghost indices received at the last build, in received order
+        DynamicList<label> recvGhost;
+    };
+
+private:
+
+        //- Per-processor regions in x-y
+        List<boundBox> boxes_;
+
+        //- Periodic lengths (0: not periodic)
+        scalar Lx_, Ly_;
+
+        List<Link> links_;
+
+        //- Print the links at the first build (AEOLIAN_DEBUG_EXCHANGE set)
+        mutable bool debugBuild_;
+
+        //- Traffic of the last build and of the last forward (this rank)
+        label nMsgBuild_, nBytesBuild_, nMsgForward_, nBytesForward_;
+
+        //- Exchange one buffer per link; sizes are sent first unless known
+        template<class T>
+        void exchange
+        (
+            const List<DynamicList<T>>& send,
+            List<List<T>>& recv,
+            const bool sizesKnown,
+            label& nMsg,
+            label& nBytes
+        ) const;
+
+        //- Whether point x lies within r of box b
+        static bool near(const boundBox& b, const V2& x, scalar r);
+
+
+public:
+
+    //- Set up from this processor's region and the periodic lengths;
+    //  range: the largest interaction range the engine will use
+    aeolianGhostExchange
+    (
+        const boundBox& myBox, scalar Lx, scalar Ly, scalar range
+    );
+
+    virtual ~aeolianGhostExchange() = default;
+
+    // GhostExchange interface
+
+        virtual void build(engineType&, double range);
+        virtual void forward(engineType&);
+        virtual bool reduceOr(bool);
+
+    //- Move the local particles listed in 'leaving' to the neighbours
+    //  whose region contains them, with their contact histories; the
+    //  receiver keeps a particle if accept(position) says it lies in its
+    //  cells. Removes the leavers from e; returns the global number of
+    //  leavers that found no owner.
+    label migrate
+    (
+        engineType& e,
+        const labelList& leaving,
+        const std::function<bool(const V2&)>& accept
+    );
+
+    //- Append the neighbours' contact history entries to h
+    void shareHistory(std::vector<aeolian::dem::HistoryEntry<2>>& h) const;
+
+    const List<Link>& links() const { return links_; }
+
+    label nMsgBuild() const { return nMsgBuild_; }
+    label nBytesBuild() const { return nBytesBuild_; }
+    label nMsgForward() const { return nMsgForward_; }
+    label nBytesForward() const { return nBytesForward_; }
+};
+
+} // End namespace Foam
+
+#endif
