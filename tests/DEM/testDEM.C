@@ -533,6 +533,40 @@ int main(int argc, char* argv[])
         CHECK(std::abs(e3 - eP) < 1e-6, "e %g", e3);
     });
 
+    run("nonFiniteStateGuard", [&]()
+    {
+        // A NaN gas velocity handed to a grain: the step that makes its
+        // state non-finite is stopped with the particle id, position and
+        // step in the message (guard tripped through a handler too)
+        struct ConstDrag : public DragLaw
+        {
+            double beta(double, double, double) const { return 1e-6; }
+        } drag;
+        struct Handler : public GuardHandler
+        {
+            std::string last;
+            void error(const std::string& m) { last = m; }
+        } handler;
+        Settings<2> s; s.dt = 2e-6;
+        Engine<2> e(s, law(), law());
+        e.setDrag(&drag);
+        e.setGuard(&handler);
+        const int sp = e.addSpecies(d0, rho0);
+        e.add(42, sp, v2(0.01, 0.02), v2(0, 0), 0);
+        e.add(43, sp, v2(0.02, 0.02), v2(0, 0), 0);
+        e.step();   // finite: passes
+        e.setFluid(1, v2(std::nan(""), 0), 1.0);
+        bool thrown = false; std::string msg;
+        try { e.step(); }
+        catch (const std::runtime_error& ex) { thrown = true; msg = ex.what(); }
+        CHECK(thrown, "a NaN state was not stopped");
+        CHECK(msg.find("particle 43") != std::string::npos
+           && msg.find("step") != std::string::npos
+           && msg.find("position") != std::string::npos,
+            "message: %s", msg.c_str());
+        CHECK(handler.last == msg, "handler not called: '%s'", handler.last.c_str());
+    });
+
     std::printf("%d passed, %d failed\n", nPass, nFail);
     return nFail ? 1 : 0;
 }
