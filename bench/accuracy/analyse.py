@@ -37,18 +37,34 @@ def planes(run, w):
     fs = glob.glob(os.path.join(work, run, 'postProcessing/profiles_w%d/*/profiles.dat' % w))
     if not fs:
         return None
-    rows, cols, blk = [], None, -1
+    rows, bins, cols, blk = [], [], None, -1
     for line in open(fs[0]):
         if line.startswith('# 1:'):
             blk += 1
             cols = [c.split(':', 1)[1].split('[')[0] for c in line[2:].split()]
-        elif line.strip() and not line.startswith('#') and blk == 1:
-            rows.append(dict(zip(cols, map(float, line.split()))))
+        elif line.strip() and not line.startswith('#') and blk in (0, 1):
+            (bins if blk == 0 else rows).append(dict(zip(cols, map(float, line.split()))))
+    # closure with the particles' mean-flow momentum flux -rho_m u v (bin
+    # means, interpolated linearly between bin centres like R_xy_h), which the
+    # storage form of stressProfiles/stressBudget leaves out
+    yc = [b['y'] for b in bins]
+    fm = [-b['rho_m']*b['u']*b['v'] for b in bins]
+    def interp(h):
+        if h <= yc[0]:
+            return fm[0]
+        for i in range(1, len(yc)):
+            if h <= yc[i]:
+                w = (h - yc[i-1])/(yc[i] - yc[i-1])
+                return (1 - w)*fm[i-1] + w*fm[i]
+        return fm[-1]
+    top = 14.7
+    corr = max(abs(r['total'] + r['R_gas'] + r['dPdt'] + interp(r['h']) - top)/top
+               for r in rows)*100
     out = subprocess.run([os.path.join(root, 'bin', 'stressBudget'), fs[0], '--storage'],
                          capture_output=True, text=True).stdout
     m = re.search(r'Largest relative deficit: (\S+)% ± (\S+)% at h = (\S+) mm', out)
     clos = (abs(float(m.group(1))), float(m.group(2)), float(m.group(3))) if m else (math.nan,)*3
-    return rows, clos
+    return rows, clos + (corr,)
 
 
 def metrics(run, w=1):
@@ -81,9 +97,10 @@ dem = [('6.5 st/contact (n10)', 'base')] + [
 demref = [r for _, r in dem if r in ok][-1]
 add('dem', dem, demref)
 gas = [('dt 2e-5 (n10)', 'base')] + [('dt %s (n%s)' % (d, n), 'gas_dt' + d)
-       for d, n in (('4e-5', 20), ('8e-5', 40), ('1.6e-4', 80))]
+       for d, n in (('3e-5', 15), ('4e-5', 20), ('8e-5', 40), ('1.6e-4', 80))]
 add('gas', gas, 'base')
-mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine 12x120', 'mesh_fine')]
+mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine-x 12x60', 'mesh_finex'),
+        ('fine 12x120', 'mesh_fine')]
 meshref = [r for _, r in mesh if r in ok][-1]
 add('mesh', mesh, meshref)
 add('noise', [('default', 'base'), ('bed seed 2', 'noise')], 'base')
@@ -93,13 +110,14 @@ if 'base' in ok:
         win = (T - T0)/w
         lad.append(('window', 'last %.4g s' % win, 'base', w, wb*(T0 + win)/T, 'base'))
 
-hdr = ('%-7s %-22s %8s %9s %9s %9s %8s %11s %s' % ('axis', 'setting', 'wall s', 'tot L2',
-       'sig_bed', 'Q', 'bed mm', 'closure %', 'Q[kg/m/s] bed[mm] sig_bed[Pa]'))
+hdr = ('%-7s %-22s %8s %9s %9s %9s %8s %11s %7s %s' % ('axis', 'setting', 'wall s', 'tot L2',
+       'sig_bed', 'Q', 'bed mm', 'closure %', 'corr %', 'Q[kg/m/s] bed[mm] sig_bed[Pa]'))
 print('Accuracy ladder: x = 0.03 m, 900 grains, run [0, %g] s, statistics over [%g, %g] s' % (T, T0, T))
 print('errors against the reference of each axis (marked *): relative L2 of the total stress')
 print('profile over the 41 planes, relative error of the collision stress at h = 0 and of the')
 print('mean Q, absolute error of the mean bed surface; closure = the run\'s own largest')
-print('|deficit| of bin/stressBudget --storage (%% of 14.7 Pa, then /its standard error)')
+print('|deficit| of bin/stressBudget --storage (% of 14.7 Pa, then /its standard error);')
+print('corr = the same with the particles\' mean-flow flux -rho_m u v added (see README)')
 print(hdr)
 data = {}
 for axis, label, run, w, wall, ref in lad:
@@ -108,8 +126,8 @@ for axis, label, run, w, wall, ref in lad:
         continue
     e = err(m, r)
     star = '*' if (run == ref and w == 1) else ' '
-    print('%-7s %-22s %8.1f %9.3g %9.3g %9.3g %8.3f %6.0f ±%4.0f   %.4g %.4g %.4g' % (
-        axis, label + star, wall, e[0], e[1], e[2], e[3], m['clos'][0], m['clos'][1],
+    print('%-7s %-22s %8.1f %9.3g %9.3g %9.3g %8.3f %6.0f ±%4.0f %7.1f   %.4g %.4g %.4g' % (
+        axis, label + star, wall, e[0], e[1], e[2], e[3], m['clos'][0], m['clos'][1], m['clos'][3],
         m['Q'], m['bed']*1e3, m['sig0']))
     if star == ' ':
         data.setdefault(axis, []).append((wall,) + e)
@@ -148,7 +166,7 @@ for col, name in ((2, 'total-stress profile, relative L2'), (3, 'collision stres
            'plot ' + ', '.join('"%s/ladder_%s.dat" u 1:%d w lp pt 7 t "%s"' % (work, a, col, a)
                                for a in sorted(data))]
 if os.path.exists(dc):
-    gp += ['set output "%s/err_dem.png"' % work, 'set xlabel "DEM steps per contact (cost per collision)"',
+    gp += ['set key inside center right', 'set output "%s/err_dem.png"' % work, 'set xlabel "DEM steps per contact (cost per collision)"',
            'set ylabel "relative error"', 'set yrange [1e-16:1]',
            'set title "Pair contact: ours (exact normal oscillator) vs reference velocity Verlet"',
            'plot "%s/dem_ours.dat" u 1:3 w lp pt 7 t "ours, restitution (max)", '
