@@ -680,6 +680,32 @@ void Engine<D>::build()
 
 // * * * * * * * * * * * * * * * * Contacts  * * * * * * * * * * * * * * * * //
 
+namespace
+{
+    //- Tangential spring-dashpot of a contact over its time in contact tIn
+    //  this step: the spring takes the slip, the force is capped by
+    //  Coulomb's mu |f_n| and, when sliding, the spring is scaled back to
+    //  the cap (not reset). Returns the force on the first body.
+    template<class Tangent, class K>
+    inline Tangent tangentialForce
+    (
+        const Material& m, Tangent& dT, const Tangent& vt, double tIn,
+        double fnAbs
+    )
+    {
+        dT += vt*tIn;
+        Tangent ft = -m.kt*dT - m.etat*vt;
+        const double cap = m.mu*fnAbs;
+        const double mft = K::magT(ft);
+        if (mft > cap)
+        {
+            ft *= (mft > 0 ? cap/mft : 0.0);
+            dT = (-1.0/m.kt)*(ft + m.etat*vt);
+        }
+        return ft;
+    }
+}
+
 template<int D>
 template<bool Friction, bool Sample>
 void Engine<D>::computeContacts()
@@ -753,11 +779,11 @@ void Engine<D>::computeContacts()
         const double fn = res.J*invDt;
         // Accumulation targets (a sink slot for other processors' ghosts)
         const int ta = pta_[c], tb = ptb_[c];
-        imp_[ta] -= res.J*n; mom_[ta] -= res.P*n;
-        imp_[tb] += res.J*n; mom_[tb] += res.P*n;
         maxRatio = std::max(maxRatio, delta*pairInvDsum_[spc_[a]*ns + spc_[b]]);
         ++nContacts;
 
+        // Impulse and position moment on a (b gets the opposite)
+        Vec<D> I = (-res.J)*n, M = (-res.P)*n;
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
@@ -766,27 +792,21 @@ void Engine<D>::computeContacts()
             Tangent& dT = pDt_[c];
             K::rotateHistory(dT, n);
             const Tangent vt = K::slip(dv, n, w_[a], la, w_[b], lb);
-            // The tangential spring acts while the normal contact does
             const double tIn = res.tIn;
-            dT += vt*tIn;
-            Tangent ft = -pm.kt*dT - pm.etat*vt;
-            const double cap = pm.mu*std::abs(tIn == dt ? fn : res.J/tIn);
-            const double mft = K::magT(ft);
-            if (mft > cap)
-            {
-                // Sliding: scale the spring to the Coulomb limit
-                ft *= (mft > 0 ? cap/mft : 0.0);
-                dT = (-1.0/pm.kt)*(ft + pm.etat*vt);
-            }
-            ftVec = (tIn*invDt)*K::vector(ft, n);
-            const Vec<D> Ft = dt*ftVec;
-            const Vec<D> Mt = (0.5*dt)*Ft;
-            imp_[ta] += Ft; mom_[ta] += Mt;
+            const Tangent ft = tangentialForce<Tangent, K>
+            (
+                pm, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+            );
+            const Vec<D> Ft = tIn*K::vector(ft, n);
+            I += Ft;
+            M += (0.5*dt)*Ft;
             timp_[ta] += tIn*K::torque(la, n, ft);
-            imp_[tb] -= Ft; mom_[tb] -= Mt;
             timp_[tb] += tIn*K::torque(lb, n, ft);
+            ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
+        imp_[ta] += I; mom_[ta] += M;
+        imp_[tb] -= I; mom_[tb] -= M;
         pFn_[c] = res.active ? fn : 0;
 
         if (Sample)
@@ -826,11 +846,10 @@ void Engine<D>::computeContacts()
             continue;
         }
         const double fn = res.J*invDt;
-        imp_[i] -= res.J*n;
-        mom_[i] -= res.P*n;
         maxRatio = std::max(maxRatio, 0.5*delta/r_[i]);
         ++nContacts;
 
+        Vec<D> I = (-res.J)*n, M = (-res.P)*n;
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
@@ -839,22 +858,19 @@ void Engine<D>::computeContacts()
             K::rotateHistory(dT, n);
             const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
             const double tIn = res.tIn;
-            dT += vt*tIn;
-            Tangent ft = -wm.kt*dT - wm.etat*vt;
-            const double cap = wm.mu*std::abs(tIn == dt ? fn : res.J/tIn);
-            const double mft = K::magT(ft);
-            if (mft > cap)
-            {
-                ft *= (mft > 0 ? cap/mft : 0.0);
-                dT = (-1.0/wm.kt)*(ft + wm.etat*vt);
-            }
-            ftVec = (tIn*invDt)*K::vector(ft, n);
-            const Vec<D> Ft = dt*ftVec;
-            imp_[i] += Ft;
-            mom_[i] += (0.5*dt)*Ft;
+            const Tangent ft = tangentialForce<Tangent, K>
+            (
+                wm, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+            );
+            const Vec<D> Ft = tIn*K::vector(ft, n);
+            I += Ft;
+            M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
+            ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
+        imp_[i] += I;
+        mom_[i] += M;
         wFn_[c] = res.active ? fn : 0;
 
         if (Sample)
