@@ -172,8 +172,19 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     omega.write(np > 0);
     id.write(np > 0);
     aPrev.write(np > 0);
-    cIds.write(np > 0);
-    cState.write(np > 0);
+    // The contact lists are always written in binary: in ASCII their class
+    // reads as a plain field of fields, which v1912's reconstructPar skips
+    // (it would lose the histories)
+    cIds.writeObject
+    (
+        IOstream::BINARY, IOstream::currentVersion,
+        c.time().writeCompression(), np > 0
+    );
+    cState.writeObject
+    (
+        IOstream::BINARY, IOstream::currentVersion,
+        c.time().writeCompression(), np > 0
+    );
 }
 
 
