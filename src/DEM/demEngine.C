@@ -389,6 +389,7 @@ std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
 template<int D>
 void Engine<D>::importHistory(const std::vector<HistoryEntry<D>>& h)
 {
+    if (h.empty()) return;
     for (const HistoryEntry<D>& e : h)
     {
         pending_[key(e.a, e.b)] = e;

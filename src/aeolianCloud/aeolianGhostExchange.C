@@ -44,7 +44,11 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
     nMsgBuild_(0),
     nBytesBuild_(0),
     nMsgForward_(0),
-    nBytesForward_(0)
+    nBytesForward_(0),
+    nBuilds_(0),
+    nForwards_(0),
+    totMsg_(0),
+    totBytes_(0)
 {
     // One gather of the regions at set-up; nothing global afterwards but
     // the rebuild flag and the lost-particle count
@@ -191,6 +195,21 @@ void Foam::aeolianGhostExchange::exchange
 
 // * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
 
+Foam::aeolianGhostExchange::~aeolianGhostExchange()
+{
+    const label steps = nBuilds_ + nForwards_;
+    if (steps)
+    {
+        label nbr = 0;
+        for (const Link& l : links_) if (l.proc != Pstream::myProcNo()) ++nbr;
+        Pout<< "Ghost exchange: " << nbr << " neighbour processor(s), "
+            << steps << " DEM steps (" << nBuilds_ << " builds): "
+            << totMsg_/steps << " messages and " << totBytes_/steps
+            << " bytes sent per DEM step" << endl;
+    }
+}
+
+
 bool Foam::aeolianGhostExchange::reduceOr(bool b)
 {
     return returnReduce(b, orOp<bool>());
@@ -236,6 +255,9 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
     List<List<scalar>> recvS;
     exchange(sendL, recvL, false, nMsgBuild_, nBytesBuild_);
     exchange(sendS, recvS, false, nMsgBuild_, nBytesBuild_);
+    ++nBuilds_;
+    totMsg_ += nMsgBuild_;
+    totBytes_ += nBytesBuild_;
 
     forAll(links_, k)
     {
@@ -304,6 +326,9 @@ void Foam::aeolianGhostExchange::forward(engineType& e)
         recvS[k].setSize(nGhostScalars*links_[k].recvGhost.size());
     }
     exchange(sendS, recvS, true, nMsgForward_, nBytesForward_);
+    ++nForwards_;
+    totMsg_ += nMsgForward_;
+    totBytes_ += nBytesForward_;
 
     forAll(links_, k)
     {

@@ -86,6 +86,10 @@ private:
         //- Traffic of the last build and of the last forward (this rank)
         label nMsgBuild_, nBytesBuild_, nMsgForward_, nBytesForward_;
 
+        //- Totals over the run (this rank): builds, forwards, messages, bytes
+        label nBuilds_, nForwards_;
+        double totMsg_, totBytes_;
+
         //- Exchange one buffer per link; sizes are sent first unless known
         template<class T>
         void exchange
@@ -110,7 +114,8 @@ public:
         const boundBox& myBox, scalar Lx, scalar Ly, scalar range
     );
 
-    virtual ~aeolianGhostExchange() = default;
+    //- Prints this rank's traffic per DEM step (messages, bytes, links)
+    virtual ~aeolianGhostExchange();
 
     // GhostExchange interface
 
