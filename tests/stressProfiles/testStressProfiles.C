@@ -180,9 +180,70 @@ int main()
             CHECK(near(r.bin(SPB::rUVp, i).value, uv), "u'v' %d: %g vs %g",
                 i, r.bin(SPB::rUVp, i).value, uv);
             CHECK(near(r.bin(SPB::rRxy, i).value, -rho*uv), "R_xy %d", i);
+            CHECK(near(r.bin(SPB::rRmean, i).value, -rho*U*V), "R_mean %d", i);
             CHECK(near(r.bin(SPB::rFlux, i).value, MU/(2*0.5)), "q %d", i);
             CHECK(r.bin(SPB::rU, i).n == in.size(), "n %d", i);
         }
+    });
+
+    run("meanFlowFluxUniformMotion", [&]()
+    {
+        // Grains all moving with the same (u, v) != 0 (a uniform eroding or
+        // settling sheet): no fluctuation, so R_xy = 0, and the whole
+        // momentum flux is the mean-flow part R_mean = -rho_m u v, at the
+        // bins and, interpolated, at the planes. Without R_mean the
+        // any-state budget misses -rho_m u v at every plane.
+        const double u = 2.5, v = 0.3, m = 1.5e-7, A = 2e-4;
+        SPB s(SPB::uniformEdges(0, 3e-3, 3), A, 3);
+        // 3 particles in bin 0, 3 in bin 1, none in bin 2; 6 samples in 3
+        // batches, the same in each: batch values equal, SE 0
+        for (int k = 0; k < 3; ++k)
+        {
+            s.setBatch(k);
+            for (int n = 0; n < 2; ++n)
+            {
+                s.countSample();
+                for (int j = 0; j < 3; ++j)
+                {
+                    s.particle(0.2e-3 + 0.3e-3*j, m, u, v);
+                    s.particle(1.1e-3 + 0.4e-3*j, m, u, v);
+                }
+            }
+        }
+        const Res r = results(s);
+        const double V = A*1e-3, rho = 3*m/V;   // per sample, per bin volume
+        for (int i = 0; i < 2; ++i)
+        {
+            CHECK(near(r.bin(SPB::rRho, i).value, rho), "rho %d", i);
+            CHECK(std::abs(r.bin(SPB::rRxy, i).value) <= 1e-12*rho*u*v,
+                "R_xy %d = %g, expected 0", i, r.bin(SPB::rRxy, i).value);
+            CHECK(near(r.bin(SPB::rRmean, i).value, -rho*u*v),
+                "R_mean %d = %g, expected %g", i, r.bin(SPB::rRmean, i).value,
+                -rho*u*v);
+            CHECK(std::abs(r.bin(SPB::rRmean, i).stdErr) <= 1e-12*rho*u*v,
+                "R_mean se %d = %g", i, r.bin(SPB::rRmean, i).stdErr);
+            CHECK(r.bin(SPB::rRmean, i).n == 18, "R_mean n %d", i);
+        }
+        CHECK(r.bin(SPB::rRmean, 2).value == 0, "R_mean empty bin");
+        // Planes: 0 (bin 0's value), 1 (between two full bins), 2 (halfway
+        // between the centres 1.5 mm, full, and 2.5 mm, empty), 3 (bin 2's)
+        const double Rm = -rho*u*v;
+        const double expect[4] = {Rm, Rm, 0.5*Rm, 0};
+        for (int k = 0; k < 4; ++k)
+        {
+            CHECK(near(r.edge(SPB::rRmeanEdge, k).value, expect[k]),
+                "R_mean_h %d = %g, expected %g", k,
+                r.edge(SPB::rRmeanEdge, k).value, expect[k]);
+            CHECK(std::abs(r.edge(SPB::rRxyEdge, k).value) <= 1e-12*rho*u*v,
+                "R_xy_h %d = %g", k, r.edge(SPB::rRxyEdge, k).value);
+        }
+        // The particle x-momentum flux -sum m u v/(S V) equals R_xy + R_mean
+        const double direct = -(3*2*3*m*u*v)/(6*V);
+        CHECK(near(r.bin(SPB::rRxy, 0).value + r.bin(SPB::rRmean, 0).value,
+            direct), "R_xy + R_mean != -sum m u v/(S V)");
+        CHECK(std::string(SPB::binResultName(SPB::rRmean)) == "R_mean"
+           && std::string(SPB::edgeResultName(SPB::rRmeanEdge)) == "R_mean_h",
+            "column names");
     });
 
     run("straddlingContactsExactAndSigns", [&]()

@@ -271,11 +271,14 @@ void StressProfileBins::evaluate
                 setB(rVVp, i, vv);
                 setB(rUVp, i, uv);
                 setB(rRxy, i, -(sumB(bM, i)/(S*V))*uv);
+                // Mean-flow flux from these samples' own means
+                setB(rRmean, i, -(sumB(bM, i)/(S*V))*u*v);
             }
             else
             {
-                // No particle: no Reynolds stress
+                // No particle: no Reynolds stress, no flux
                 setB(rRxy, i, 0.0);
+                setB(rRmean, i, 0.0);
             }
         }
         if (G > 0)
@@ -286,23 +289,23 @@ void StressProfileBins::evaluate
         }
     }
 
-    // R_xy at the edges: linear between bin centres, the end bins' values
-    // at the outer edges
-    auto Rbin = [&](int i) { return br[std::size_t(rRxy)*nb + i]; };
+    // R_xy and R_mean at the edges: linear between bin centres, the end
+    // bins' values at the outer edges
+    auto atEdge = [&](int r, int e)
+    {
+        auto Rbin = [&](int i) { return br[std::size_t(r)*nb + i]; };
+        if (e == 0) return Rbin(0);
+        if (e == nb) return Rbin(nb - 1);
+        const double c0 = centre(e-1), c1 = centre(e);
+        const double f = (edges_[e] - c0)/(c1 - c0);
+        return (1 - f)*Rbin(e-1) + f*Rbin(e);
+    };
     for (int e = 0; e < ne; ++e)
     {
         if (S > 0)
         {
-            double R;
-            if (e == 0) R = Rbin(0);
-            else if (e == nb) R = Rbin(nb - 1);
-            else
-            {
-                const double c0 = centre(e-1), c1 = centre(e);
-                const double f = (edges_[e] - c0)/(c1 - c0);
-                R = (1 - f)*Rbin(e-1) + f*Rbin(e);
-            }
-            setE(rRxyEdge, e, R);
+            setE(rRxyEdge, e, atEdge(rRxy, e));
+            setE(rRmeanEdge, e, atEdge(rRmean, e));
             setE(rSxy, e, sumE(eSx, e)/(S*area_));
             setE(rSyy, e, sumE(eSy, e)/(S*area_));
             setE(rNstraddle, e, sumE(eNs, e)/S);
@@ -433,7 +436,7 @@ const char* StressProfileBins::binResultName(int r)
     static const char* n[] =
     {
         "count", "rho_m", "u", "v", "uu'", "vv'", "uv'", "R_xy", "q_x",
-        "nPairs", "nWall", "f_drag_x", "U_gas", "alpha_f"
+        "nPairs", "nWall", "f_drag_x", "U_gas", "alpha_f", "R_mean"
     };
     return n[r];
 }
@@ -444,7 +447,7 @@ const char* StressProfileBins::binResultUnit(int r)
     static const char* u[] =
     {
         "1", "kg/m3", "m/s", "m/s", "m2/s2", "m2/s2", "m2/s2", "Pa",
-        "kg/m2/s", "1", "1", "N/m3", "m/s", "1"
+        "kg/m2/s", "1", "1", "N/m3", "m/s", "1", "Pa"
     };
     return u[r];
 }
@@ -455,7 +458,7 @@ const char* StressProfileBins::edgeResultName(int r)
     static const char* n[] =
     {
         "sigma_xy", "sigma_yy", "nStraddle", "tau_gas", "R_gas", "R_xy_h",
-        "total", "dPdt"
+        "total", "dPdt", "R_mean_h"
     };
     return n[r];
 }
@@ -465,7 +468,7 @@ const char* StressProfileBins::edgeResultUnit(int r)
 {
     static const char* u[] =
     {
-        "Pa", "Pa", "1", "Pa", "Pa", "Pa", "Pa", "Pa"
+        "Pa", "Pa", "1", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa"
     };
     return u[r];
 }

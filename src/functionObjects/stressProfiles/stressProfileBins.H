@@ -22,6 +22,12 @@ Description
                   bin over the whole window (eq 20), computed as
                   sum uv/N - U sum v/N - V sum u/N + U V
       R_xy      = -rho_m u'v'              (eq 21)
+      R_mean    = -rho_m u v               the grains' mean-flow momentum
+                  flux (u, v the bin means): with R_xy the whole particle
+                  x-momentum flux through a plane, -sum m u v/(S V) for
+                  grains of equal mass. It vanishes in a steady state
+                  (v = 0) and is left out of the paper's budget; the
+                  any-state budget needs it (an eroding bed has v > 0)
       q         = sum m u / (S V)          (horizontal mass flux density)
       nPairs    = pairs whose contact point lies in the bin, per sample
     Per edge h (plane), from the contacts whose two bodies straddle h
@@ -31,6 +37,8 @@ Description
                   carries the wind stress down as sigma_xy > 0
       sigma_yy  = -sum F_y(upper on lower) / (S A)  compression-positive:
                   a static bed gives the weight above h per unit area
+      R_xy_h, R_mean_h: R_xy, R_mean interpolated linearly between bin
+                  centres (the end bins' values at the outer edges)
     Gas quantities are added by the caller once per gas step (G steps).
 
     Standard errors: the window is cut into nBatches batches (by time, the
@@ -85,13 +93,16 @@ public:
     enum BinResult
     {
         rCount, rRho, rU, rV, rUUp, rVVp, rUVp, rRxy, rFlux, rPairs, rWall,
-        rDrag, rUgas, rAlpha, nBinResults
+        rDrag, rUgas, rAlpha,
+        rRmean,     // -rho_m u v (last: the older columns keep their numbers)
+        nBinResults
     };
 
     //- Results per edge
     enum EdgeResult
     {
         rSxy, rSyy, rNstraddle, rTau, rAdv, rRxyEdge, rTotal, rStorage,
+        rRmeanEdge, // R_mean at the plane (last, as rRmean)
         nEdgeResults
     };
 

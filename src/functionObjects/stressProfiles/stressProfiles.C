@@ -374,9 +374,13 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
         << "# sigma_xy: x-force of the upper on the lower bodies of the"
         << " contacts straddling h per area (tension-positive);"
         << " sigma_yy: minus the y-force (compression-positive)" << nl
-        << "# R_xy_h: R_xy interpolated linearly between bin centres;"
-        << " total = tau_gas + R_xy_h + sigma_xy;"
-        << " dPdt: rate of x-momentum above h per area" << nl;
+        << "# R_mean = -rho_m u v: the grains' mean-flow x-momentum flux"
+        << " (u, v the bin means; zero in a steady state, v = 0)" << nl
+        << "# R_xy_h, R_mean_h: R_xy, R_mean interpolated linearly between"
+        << " bin centres;"
+        << " total = tau_gas + R_xy_h + sigma_xy (the paper's steady budget);"
+        << " dPdt: rate of x-momentum above h per area" << nl
+        << "# any state: total + R_gas + R_mean_h + dPdt = the top stress" << nl;
 
     // Block 0: bins
     os  << "# block 0: bins" << nl

@@ -9,7 +9,8 @@ Class
 Description
     Horizontally and time-averaged profiles of the stresses of a wind-blown
     sand bed (the paper's section 3): per height bin particle count, rho_m,
-    u, v, u'v', R_xy = -rho_m u'v', mass flux, collision pairs, drag force
+    u, v, u'v', R_xy = -rho_m u'v', R_mean = -rho_m u v (the grains'
+    mean-flow momentum flux), mass flux, collision pairs, drag force
     density, gas velocity and fluid fraction; per plane (bin edge) the
     collision stress of the straddling contacts, the gas shear stress
     alpha_f rho (nu + nu_t) dU_x/dy, and their sum with R_xy. Every mean
@@ -54,7 +55,12 @@ Description
     the same faces (the resolved gas momentum flux). dPdt: rate of change of
     the x-momentum (gas and particles) above h per area, from the first and
     last gas sample of each batch: in any state, not only the steady one,
-    topStress - dPdt = total + R_gas.
+    topStress - dPdt = total + R_gas + R_mean_h, where R_mean_h is the
+    grains' mean-flow flux -rho_m u v at the plane (the particle analogue of
+    R_gas; R_xy holds only the fluctuations about each bin's window mean).
+    In a steady state v = 0, R_mean_h and dPdt vanish and the paper's
+    budget total = topStress remains. (Not included: the x pressure
+    gradient alpha_f dp/dx, zero on average in a periodic channel.)
 
     Drag per bin: force density on the particles, from the cloud's exchange
     (explicit part UTrans/dt plus the implicit correction), cells split
