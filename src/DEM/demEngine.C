@@ -407,6 +407,17 @@ void Engine<D>::resetDragImpulse()
 
 // * * * * * * * * * * * * * * * Neighbour list * * * * * * * * * * * * * * //
 
+namespace
+{
+    template<class T>
+    void permuteList(std::vector<T>& v, const std::vector<std::size_t>& order)
+    {
+        std::vector<T> w(v.size());
+        for (std::size_t k = 0; k < order.size(); ++k) w[k] = v[order[k]];
+        v.swap(w);
+    }
+}
+
 template<int D>
 void Engine<D>::makePeriodicGhosts(double range)
 {
@@ -673,6 +684,24 @@ void Engine<D>::build()
         pending_.clear();
     }
 
+    // Pairs in contact at the last step first: until the next build the
+    // contact test then takes the same branch for long runs of pairs
+    {
+        std::vector<std::size_t> order;
+        order.reserve(pa_.size());
+        for (std::size_t c = 0; c < pa_.size(); ++c)
+        {
+            if (pFn_[c] != 0) order.push_back(c);
+        }
+        for (std::size_t c = 0; c < pa_.size(); ++c)
+        {
+            if (pFn_[c] == 0) order.push_back(c);
+        }
+        permuteList(pa_, order); permuteList(pb_, order);
+        permuteList(pta_, order); permuteList(ptb_, order);
+        permuteList(pDt_, order); permuteList(pFn_, order);
+    }
+
     x0_.assign(x_.begin(), x_.begin() + nLocal_);
     needBuild_ = false;
     ++stats_.nRebuilds;
@@ -708,7 +737,7 @@ namespace
 }
 
 template<int D>
-template<bool Friction, bool Sample>
+template<bool Friction, bool Sample, bool Mono>
 void Engine<D>::computeContacts()
 {
     typedef Kinematics<D> K;
@@ -736,6 +765,13 @@ void Engine<D>::computeContacts()
         reach_[i] = (vs + as*dt)*dt;
     }
 
+    // One species (the paper's case): the law's constants stay in
+    // registers instead of being looked up per pair
+    const NormalOscillator osc0 = pairOsc_[0];
+    const double r0 = ns ? 0.5*species_[0].d : 0;
+    const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
+    const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
+
     // Pairs
     const std::size_t np = pa_.size();
     for (std::size_t c = 0; c < np; ++c)
@@ -743,7 +779,7 @@ void Engine<D>::computeContacts()
         const int a = pa_[c], b = pb_[c];
         const Vec<D> dx = x_[b] - x_[a];
         const double dist2 = magSqr(dx);
-        const double rs = r_[a] + r_[b];
+        const double rs = Mono ? 2*r0 : r_[a] + r_[b];
 
         // Quick rejection without a square root: apart by more than the
         // distance both can travel within the step
@@ -760,12 +796,14 @@ void Engine<D>::computeContacts()
         const Vec<D> dv = v_[a] - v_[b];
         const double delta = rs - dist;
         const double ddelta = dot(dv, n);
-        const NormalOscillator& osc = pairOsc_[spc_[a]*ns + spc_[b]];
+        const NormalOscillator& osc =
+            Mono ? osc0 : pairOsc_[spc_[a]*ns + spc_[b]];
         const double meff = osc.meff();
 
         // Other forces on the pair, predicted from the previous step
         const double ao =
-            dot(aPrev_[a] - aPrev_[b], n) + pFn_[c]*(invM_[a] + invM_[b]);
+            dot(aPrev_[a] - aPrev_[b], n)
+          + pFn_[c]*(Mono ? invMsum0 : invM_[a] + invM_[b]);
 
         const NormalOscillator::Result res =
             osc.step(delta, ddelta, meff*ao);
@@ -780,7 +818,11 @@ void Engine<D>::computeContacts()
         const double fn = res.J*invDt;
         // Accumulation targets (a sink slot for other processors' ghosts)
         const int ta = pta_[c], tb = ptb_[c];
-        maxRatio = std::max(maxRatio, delta*pairInvDsum_[spc_[a]*ns + spc_[b]]);
+        maxRatio = std::max
+        (
+            maxRatio,
+            delta*(Mono ? invDsum0 : pairInvDsum_[spc_[a]*ns + spc_[b]])
+        );
         ++nContacts;
 
         // Impulse and position moment on a (b gets the opposite)
@@ -788,8 +830,8 @@ void Engine<D>::computeContacts()
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
-            const double la = r_[a] - 0.5*std::max(delta, 0.0);
-            const double lb = r_[b] - 0.5*std::max(delta, 0.0);
+            const double la = (Mono ? r0 : r_[a]) - 0.5*std::max(delta, 0.0);
+            const double lb = (Mono ? r0 : r_[b]) - 0.5*std::max(delta, 0.0);
             Tangent& dT = pDt_[c];
             K::rotateHistory(dT, n);
             const Tangent vt = K::slip(dv, n, w_[a], la, w_[b], lb);
@@ -992,15 +1034,20 @@ void Engine<D>::step(bool sample)
 
     const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
     const bool s = sample && sampler_;
+    const bool mono = species_.size() == 1;
     if (friction)
     {
-        if (s) computeContacts<true, true>();
-        else computeContacts<true, false>();
+        if (s) mono ? computeContacts<true, true, true>()
+                    : computeContacts<true, true, false>();
+        else mono ? computeContacts<true, false, true>()
+                  : computeContacts<true, false, false>();
     }
     else
     {
-        if (s) computeContacts<false, true>();
-        else computeContacts<false, false>();
+        if (s) mono ? computeContacts<false, true, true>()
+                    : computeContacts<false, true, false>();
+        else mono ? computeContacts<false, false, true>()
+                  : computeContacts<false, false, false>();
     }
 
     checkOverlap();

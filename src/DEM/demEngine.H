@@ -282,7 +282,7 @@ private:
         void forwardGhosts();
         bool moved() const;
 
-        template<bool Friction, bool Sample>
+        template<bool Friction, bool Sample, bool Mono>
         void computeContacts();
 
         void integrate();
