@@ -351,25 +351,42 @@ void Foam::aeolianCloud::buildEngine()
                 << d.name() << " does not exist. Patches: "
                 << mesh_.boundaryMesh().names() << exit(FatalIOError);
         }
+        // The plane from the processors that hold faces of the patch (in
+        // parallel a processor may hold none)
         const polyPatch& pp = mesh_.boundaryMesh()[patchi];
-        if (!pp.size())
+        const label nFaces = returnReduce(pp.size(), sumOp<label>());
+        if (!nFaces)
         {
             FatalIOErrorInFunction(d)
                 << "Patch '" << name << "' has no faces." << exit(FatalIOError);
         }
         const vectorField nf(pp.faceNormals());
+        const scalar has = pp.size() ? 1 : 0;
+        vector nSum = pp.size() ? nf[0] : Zero;
+        vector pSum = pp.size() ? pp.faceCentres()[0] : Zero;
+        scalar count = has;
+        reduce(nSum, sumOp<vector>());
+        reduce(pSum, sumOp<vector>());
+        reduce(count, sumOp<scalar>());
+        const vector n0 = nSum/mag(nSum);
+        bool planarPatch = true;
         for (const vector& ni : nf)
         {
-            if ((ni & nf[0]) < 1 - 1e-6)
-            {
-                FatalIOErrorInFunction(d)
-                    << "Patch '" << name << "' in '" << what << "' of "
-                    << d.name() << " is not planar: walls and reflectors are"
-                    << " planes." << exit(FatalIOError);
-            }
+            if ((ni & n0) < 1 - 1e-6) planarPatch = false;
         }
-        p = toV2(pp.faceCentres()[0]);
-        n = toV2(-nf[0]);
+        if (pp.size() && mag((pp.faceCentres()[0] - pSum/count) & n0) > 1e-9)
+        {
+            planarPatch = false;
+        }
+        if (!returnReduce(planarPatch, andOp<bool>()))
+        {
+            FatalIOErrorInFunction(d)
+                << "Patch '" << name << "' in '" << what << "' of "
+                << d.name() << " is not planar: walls and reflectors are"
+                << " planes." << exit(FatalIOError);
+        }
+        p = toV2(pSum/count);
+        n = toV2(-n0);
     };
 
     for (const word& name : d.get<wordList>("walls"))
