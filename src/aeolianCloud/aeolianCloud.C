@@ -163,6 +163,7 @@ Foam::aeolianCloud::aeolianCloud
     ),
     UcSeen_(Uc.mesh().nCells(), Zero),
     demStep_(0),
+    exchangeMismatch_(0),
     nLost_(0),
     nAlphaFloor_(0),
     cpuDEM_(0),
@@ -839,13 +840,30 @@ void Foam::aeolianCloud::correctCoupling()
     // implicit part, so the exchange closes exactly
     engineType& e = engine_();
     const scalar dtGas = mesh_.time().deltaTValue();
+    vector toParticles(Zero);
     for (label i = 0; i < e.nLocal(); ++i)
     {
         const label c = cellOf_[i];
         const vector du = Uc_[c] - UcSeen_[c];
         const scalar f = betaEff_[i]*dtGas/e.mass(i);
         e.kick(int(i), toV2(f*du));
+        // Momentum given to the grain by the gas over this gas step
+        const V2& I = e.dragImpulse(int(i));
+        toParticles += vector(I[0], I[1], 0) + e.mass(i)*f*du;
     }
+
+    // The same exchange seen by the gas: its momentum source with the
+    // final gas velocity, integrated over the cells and the step
+    const vectorField toGas
+    (
+        (SUexplicit()().field() - SUimplicit()().field()*Uc_.primitiveField())
+       *mesh_.V().field()*dtGas
+    );
+    vector gasSum = sum(toGas);
+    reduce(toParticles, sumOp<vector>());
+    reduce(gasSum, sumOp<vector>());
+    const scalar scale = mag(toParticles) + mag(gasSum);
+    exchangeMismatch_ = scale > 0 ? mag(toParticles + gasSum)/scale : 0;
 }
 
 
@@ -1004,6 +1022,10 @@ void Foam::aeolianCloud::writeLogLine()
         Info<< "  (" << nFloor << " cells at the floor " << alphaMin_
             << ")";
     }
+    // Momentum exchange of the previous gas step: what the grains took
+    // against what the gas gave, relative (round-off when consistent)
+    Info<< nl << "Cloud exchange: momentum mismatch " << exchangeMismatch_;
+
     // Progress and estimated time to the end
     const scalar t0 = t.startTime().value(), t1 = t.endTime().value();
     const scalar frac = t1 > t0 ? (t.value() - t0)/(t1 - t0) : 1;

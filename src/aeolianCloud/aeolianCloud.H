@@ -156,6 +156,10 @@ private:
         //- DEM steps done by this cloud
         label demStep_;
 
+        //- Relative mismatch of the momentum exchanged in the last gas
+        //  step (grains' gain + gas's gain)/(|gains|)
+        scalar exchangeMismatch_;
+
         //- Counters
         label nLost_;
         label nAlphaFloor_;
@@ -295,6 +299,9 @@ public:
         //  fraction (bins two diameters thick) falls below half of its
         //  maximum, interpolated between bin centres
         scalar bedSurface() const;
+
+        //- Relative mismatch of the momentum exchanged in the last gas step
+        scalar exchangeMismatch() const { return exchangeMismatch_; }
 
         //- Particles lost (left the mesh) so far
         label nLost() const { return nLost_; }
