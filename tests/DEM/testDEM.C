@@ -11,6 +11,7 @@ Description
 \*---------------------------------------------------------------------------*/
 
 #include "demEngine.H"
+#include "aeolianTest.H"
 
 #include <cstdio>
 #include <cmath>
@@ -26,26 +27,6 @@ using namespace aeolian::dem;
 typedef Vec<2> V2;
 typedef Vec<3> V3;
 
-static int nPass = 0, nFail = 0;
-static std::string failMsg;
-
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
-            char buf_[512]; std::snprintf(buf_, sizeof buf_, __VA_ARGS__);   \
-            failMsg += std::string(buf_) + "; ";                             \
-        }                                                                    \
-    } while (0)
-
-static void run(const char* name, const std::function<void()>& f)
-{
-    failMsg.clear();
-    try { f(); }
-    catch (const std::exception& e) { failMsg += std::string("exception: ") + e.what(); }
-    if (failMsg.empty()) { std::printf("PASS %s\n", name); ++nPass; }
-    else { std::printf("FAIL %s: %s\n", name, failMsg.c_str()); ++nFail; }
-    std::fflush(stdout);
-}
 
 static V2 v2(double x, double y) { V2 r; r[0] = x; r[1] = y; return r; }
 static V3 v3(double x, double y, double z) { V3 r; r[0] = x; r[1] = y; r[2] = z; return r; }
@@ -567,6 +548,5 @@ int main(int argc, char* argv[])
         CHECK(handler.last == msg, "handler not called: '%s'", handler.last.c_str());
     });
 
-    std::printf("%d passed, %d failed\n", nPass, nFail);
-    return nFail ? 1 : 0;
+    return aeolianTest::summary();
 }

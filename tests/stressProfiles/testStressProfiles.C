@@ -18,6 +18,7 @@ Description
 
 #include "stressProfileBins.H"
 #include "demEngine.H"
+#include "aeolianTest.H"
 
 #include <cstdio>
 #include <cmath>
@@ -31,26 +32,6 @@ using namespace aeolian::dem;
 typedef StressProfileBins SPB;
 typedef Vec<2> V2;
 
-static int nPass = 0, nFail = 0;
-static std::string failMsg;
-
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
-            char buf_[512]; std::snprintf(buf_, sizeof buf_, __VA_ARGS__);   \
-            failMsg += std::string(buf_) + "; ";                             \
-        }                                                                    \
-    } while (0)
-
-static void run(const char* name, const std::function<void()>& f)
-{
-    failMsg.clear();
-    try { f(); }
-    catch (const std::exception& e) { failMsg += std::string("exception: ") + e.what(); }
-    if (failMsg.empty()) { std::printf("PASS %s\n", name); ++nPass; }
-    else { std::printf("FAIL %s: %s\n", name, failMsg.c_str()); ++nFail; }
-    std::fflush(stdout);
-}
 
 static bool near(double a, double b, double tol = 1e-12)
 {
@@ -358,6 +339,5 @@ int main()
             "vmax %.3g m/s\n", W[0], worst, vmax);
     });
 
-    std::printf("%d passed, %d failed\n", nPass, nFail);
-    return nFail ? 1 : 0;
+    return aeolianTest::summary();
 }
