@@ -240,8 +240,19 @@ private:
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;
 
-    // Pair list with history; accumulation targets of each pair
-    std::vector<int> pa_, pb_, pta_, ptb_;
+    // Pair list with history; accumulation targets of each pair; the
+    // local particle whose search generated it
+    std::vector<int> pa_, pb_, pta_, ptb_, pown_;
+
+    // Histories of the last build by generating particle (compressed rows)
+    std::vector<int> hStart_;
+    std::vector<GlobalId> hGid_;
+    std::vector<Tangent> hDt_;
+    std::vector<double> hFn_;
+    bool hValid_ = false;
+
+    // Local indices unchanged since the last build (no add/remove)
+    bool indicesStable_ = false;
     std::vector<Tangent> pDt_;
     std::vector<double> pFn_;
 
@@ -276,6 +287,7 @@ private:
 
         void buildLaws();
         void collectHistory();
+        void collectHistoryByOwner();
         void dropGhosts();
         void build();
         void makePeriodicGhosts(double range);
