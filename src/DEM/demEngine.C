@@ -8,6 +8,7 @@
 #include "demEngine.H"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <limits>
@@ -636,51 +637,95 @@ void Engine<D>::build()
         for (int i = 0; i < n; ++i) order[fill[binOf[i]]++] = i;
     }
 
-    // Pairs: local-local once (j > i); local-image once (i < source);
-    // local-remote always (each processor keeps its own side)
+    // Pairs, each unordered pair of particles visited once: the particles
+    // after it in its own bin and all those of the forward half of the
+    // neighbouring bins. Kept: local-local; local-image of local k once
+    // (when the local index is below k); local-remote always (each
+    // processor keeps its own side). Owner: the lower local index.
     pa_.clear(); pb_.clear(); pown_.clear();
-    for (int i = 0; i < nLocal_; ++i)
+
+    // Positions and radii in bin order, for a sequential scan
+    std::vector<Vec<D>> bx(n);
+    std::vector<double> br(n);
+    for (int s = 0; s < n; ++s) { bx[s] = x_[order[s]]; br[s] = r_[order[s]]; }
+
+    // Forward half of the stencil: offsets whose most significant nonzero
+    // component is positive
+    std::vector<std::array<int, D>> fwd;
     {
-        int c[D];
-        {
-            long b = binOf[i];
-            for (int k = 0; k < D; ++k) { c[k] = int(b % nb[k]); b /= nb[k]; }
-        }
-        int lo[D], hi[D];
-        for (int k = 0; k < D; ++k)
-        {
-            lo[k] = std::max(c[k] - 1, 0);
-            hi[k] = std::min(c[k] + 1, nb[k] - 1);
-        }
-        int cc[D];
-        for (int k = 0; k < D; ++k) cc[k] = lo[k];
+        int o[D];
+        for (int k = 0; k < D; ++k) o[k] = -1;
         while (true)
         {
-            long b = 0;
-            for (int k = D - 1; k >= 0; --k) b = b*nb[k] + cc[k];
-            for (int s = start[b]; s < start[b + 1]; ++s)
+            int k = D - 1;
+            while (k >= 0 && o[k] == 0) --k;
+            if (k >= 0 && o[k] > 0)
             {
-                const int j = order[s];
-                if (j < nLocal_)
-                {
-                    if (j <= i) continue;
-                }
-                else
-                {
-                    const int src = ghostSrc_[j - nLocal_];
-                    if (src >= 0 && src <= i) continue;
-                }
-                const double rc = r_[i] + r_[j] + set_.skin;
-                if (magSqr(x_[j] - x_[i]) < rc*rc)
-                {
-                    if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
-                    else { pa_.push_back(j); pb_.push_back(i); }
-                    pown_.push_back(i);
-                }
+                std::array<int, D> a;
+                for (int q = 0; q < D; ++q) a[q] = o[q];
+                fwd.push_back(a);
             }
-            int k = 0;
-            while (k < D && ++cc[k] > hi[k]) { cc[k] = lo[k]; ++k; }
-            if (k == D) break;
+            int q = 0;
+            while (q < D && ++o[q] > 1) { o[q] = -1; ++q; }
+            if (q == D) break;
+        }
+    }
+
+    auto consider = [&](int sp, int sq)
+    {
+        int i = order[sp], j = order[sq];
+        const bool li = i < nLocal_, lj = j < nLocal_;
+        if (!li && !lj) return;
+        if (!li) std::swap(i, j);           // i local
+        if (j < nLocal_)
+        {
+            if (j < i) std::swap(i, j);     // owner: the lower local index
+        }
+        else
+        {
+            const int src = ghostSrc_[j - nLocal_];
+            if (src >= 0 && src <= i) return;
+        }
+        const double rc = br[sp] + br[sq] + set_.skin;
+        if (magSqr(bx[sq] - bx[sp]) < rc*rc)
+        {
+            if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
+            else { pa_.push_back(j); pb_.push_back(i); }
+            pown_.push_back(i);
+        }
+    };
+
+    for (long b = 0; b < nBins; ++b)
+    {
+        const int s0 = start[b], s1 = start[b + 1];
+        if (s0 == s1) continue;
+        int c[D];
+        {
+            long bb = b;
+            for (int k = 0; k < D; ++k) { c[k] = int(bb % nb[k]); bb /= nb[k]; }
+        }
+        // Same bin
+        for (int sp = s0; sp < s1; ++sp)
+        {
+            for (int sq = sp + 1; sq < s1; ++sq) consider(sp, sq);
+        }
+        // Forward neighbours
+        for (const std::array<int, D>& o : fwd)
+        {
+            long nbIdx = 0;
+            bool inside = true;
+            for (int k = D - 1; k >= 0; --k)
+            {
+                const int ck = c[k] + o[k];
+                if (ck < 0 || ck >= nb[k]) { inside = false; break; }
+                nbIdx = nbIdx*nb[k] + ck;
+            }
+            if (!inside) continue;
+            const int t0 = start[nbIdx], t1 = start[nbIdx + 1];
+            for (int sp = s0; sp < s1; ++sp)
+            {
+                for (int sq = t0; sq < t1; ++sq) consider(sp, sq);
+            }
         }
     }
 
