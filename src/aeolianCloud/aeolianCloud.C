@@ -527,8 +527,6 @@ void Foam::aeolianCloud::locate()
     engineType& e = engine_();
     const label n = e.nLocal();
     cellOf_.setSize(n, -1);
-    const cellList& cells = mesh_.cells();
-    (void)cells;
 
     for (label i = 0; i < n; ++i)
     {
