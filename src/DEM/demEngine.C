@@ -854,18 +854,17 @@ namespace
     template<class Tangent, class K>
     inline Tangent tangentialForce
     (
-        const Material& m, Tangent& dT, const Tangent& vt, double tIn,
-        double fnAbs
+        const Material& m, double invKt, Tangent& dT, const Tangent& vt,
+        double tIn, double fnAbs
     )
     {
         dT += vt*tIn;
         Tangent ft = -m.kt*dT - m.etat*vt;
         const double cap = m.mu*fnAbs;
-        const double mft = K::magT(ft);
-        if (mft > cap)
+        if (K::magT(ft) > cap)
         {
-            ft *= (mft > 0 ? cap/mft : 0.0);
-            dT = (-1.0/m.kt)*(ft + m.etat*vt);
+            K::scaleTo(ft, cap);
+            dT = (-invKt)*(ft + m.etat*vt);
         }
         return ft;
     }
@@ -881,6 +880,7 @@ void Engine<D>::computeContacts()
     const int ns = int(species_.size());
     const Material& pm = pairMat_;
     const Material& wm = wallMat_;
+    const double invKtPair = 1.0/pm.kt, invKtWall = 1.0/wm.kt;
 
     double maxRatio = 0;
     long nContacts = 0;
@@ -973,7 +973,7 @@ void Engine<D>::computeContacts()
             const double tIn = res.tIn;
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                pm, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+                pm, invKtPair, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
@@ -1038,7 +1038,7 @@ void Engine<D>::computeContacts()
             const double tIn = res.tIn;
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                wm, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+                wm, invKtWall, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
@@ -1284,14 +1284,18 @@ void Engine<D>::checkOverlap()
 template<int D>
 void Engine<D>::checkFinite() const
 {
-    // One sum per particle: a NaN or Inf anywhere makes it non-finite
-    double sum = 0;
+    // A classification of each value (no arithmetic that could trap, no
+    // dependency chain between particles)
+    bool ok = true;
     for (int i = 0; i < nLocal_; ++i)
     {
-        sum += Kinematics<D>::magT(w_[i]);
-        for (int k = 0; k < D; ++k) sum += x_[i][k] + v_[i][k];
+        ok &= std::isfinite(Kinematics<D>::magT(w_[i]));
+        for (int k = 0; k < D; ++k)
+        {
+            ok &= std::isfinite(x_[i][k]) & std::isfinite(v_[i][k]);
+        }
     }
-    if (std::isfinite(sum)) return;
+    if (ok) return;
 
     for (int i = 0; i < nLocal_; ++i)
     {

@@ -152,6 +152,9 @@ template<> struct Kinematics<2>
     static double torque(double l, const Vec<2>&, double ft) { return l*ft; }
 
     static double magT(double t) { return std::abs(t); }
+
+    //- Scale a nonzero tangential force to magnitude cap
+    static void scaleTo(double& t, double cap) { t = std::copysign(cap, t); }
 };
 
 template<> struct Kinematics<3>
@@ -197,6 +200,13 @@ template<> struct Kinematics<3>
     }
 
     static double magT(const Vec<3>& t) { return mag(t); }
+
+    //- Scale a nonzero tangential force to magnitude cap
+    static void scaleTo(Vec<3>& t, double cap)
+    {
+        const double m = mag(t);
+        t *= (m > 0 ? cap/m : 0.0);
+    }
 };
 
 } // End namespace dem
