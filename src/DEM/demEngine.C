@@ -124,29 +124,6 @@ void Engine<D>::buildLaws()
 
 
 template<int D>
-double Engine<D>::pairContactTime(int s1, int s2) const
-{
-    const double m1 = species_.at(s1).mass(), m2 = species_.at(s2).mass();
-    return NormalOscillator
-    (
-        pairMat_.kn, pairMat_.etan, m1*m2/(m1 + m2), set_.dt,
-        pairMat_.clampNormal
-    ).contactTime();
-}
-
-
-template<int D>
-double Engine<D>::wallContactTime(int s) const
-{
-    return NormalOscillator
-    (
-        wallMat_.kn, wallMat_.etan, species_.at(s).mass(), set_.dt,
-        wallMat_.clampNormal
-    ).contactTime();
-}
-
-
-template<int D>
 void Engine<D>::checkTimeStep() const
 {
     const double dt = set_.dt;

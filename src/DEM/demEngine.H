@@ -338,10 +338,6 @@ public:
         //  throws std::invalid_argument with the numbers and the fix
         void checkTimeStep() const;
 
-        //- Isolated-contact duration and restitution of the stiffest
-        //  (smallest effective mass) pair and wall contacts
-        double pairContactTime(int s1 = 0, int s2 = 0) const;
-        double wallContactTime(int s = 0) const;
 
     // Particles
 
@@ -425,7 +421,6 @@ public:
         const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
         double radius(int i) const { return r_[i]; }
         double mass(int i) const { return 1.0/invM_[i]; }
-        int ghostSource(int g) const { return ghostSrc_[g - nLocal_]; }
 
         void setState(int i, const Vec<D>& x, const Vec<D>& v, const Spin& w)
         {

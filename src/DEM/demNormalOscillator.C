@@ -6,7 +6,6 @@
 \*---------------------------------------------------------------------------*/
 
 #include "demNormalOscillator.H"
-#include <limits>
 #include <algorithm>
 
 namespace aeolian
@@ -83,36 +82,6 @@ double NormalOscillator::releaseTime
     return std::min(std::max(t, 0.0), tEnd);
 }
 
-
-double NormalOscillator::contactTime() const
-{
-    // Isolated contact from onset with unit approach speed: scan for the
-    // release by whole steps of a fine clock, then refine.
-    const double wRef = std::sqrt(w0sqr_) + gamma_;
-    const double h = 0.05/wRef;
-    double t = 0, d = 0, v = 1;
-    for (int i = 0; i < 100000; ++i)
-    {
-        double u1, v1;
-        evolve(d, v, h, u1, v1);
-        if (releaseFunction(u1, v1) <= 0)
-        {
-            return t + releaseTime(d, v, 0, h);
-        }
-        d = u1; v = v1; t += h;
-    }
-    return std::numeric_limits<double>::infinity();
-}
-
-
-double NormalOscillator::restitution() const
-{
-    const double tc = contactTime();
-    if (!(tc < std::numeric_limits<double>::infinity())) return 0;
-    double u, v;
-    evolve(0, 1, tc, u, v);
-    return -v;
-}
 
 } // End namespace dem
 } // End namespace aeolian

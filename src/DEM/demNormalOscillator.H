@@ -100,16 +100,7 @@ public:
     //  with the predicted external relative force Fe = m* a_o
     Result step(double d0, double v0, double Fe) const;
 
-    //- Duration of an isolated contact (no external force), from contact
-    //  onset to release; infinite if the pair never separates
-    double contactTime() const;
-
-    //- Normal restitution coefficient of an isolated contact
-    double restitution() const;
-
     double meff() const { return meff_; }
-    double k() const { return k_; }
-    double eta() const { return eta_; }
 };
 
 

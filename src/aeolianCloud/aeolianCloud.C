@@ -873,13 +873,6 @@ void Foam::aeolianCloud::removeSampler(aeolianSampler* s)
 }
 
 
-Foam::tmp<Foam::volScalarField> Foam::aeolianCloud::theta() const
-{
-    tmp<volScalarField> t(new volScalarField("theta", 1 - alphac_));
-    return t;
-}
-
-
 Foam::tmp<Foam::volVectorField::Internal>
 Foam::aeolianCloud::SUexplicit() const
 {

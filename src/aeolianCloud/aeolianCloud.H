@@ -261,9 +261,6 @@ public:
         //- Fluid fraction alpha_f (floored at alphaMin)
         const volScalarField& alphac() const { return alphac_; }
 
-        //- Particle volume fraction 1 - alpha_f (not floored)
-        tmp<volScalarField> theta() const;
-
         //- Gas momentum source [N] as a matrix (semi-implicit)
         tmp<fvVectorMatrix> SU(volVectorField& U) const;
 
@@ -278,15 +275,6 @@ public:
         //- Register / unregister a sampler
         void addSampler(aeolianSampler* s) { samplers_.append(s); }
         void removeSampler(aeolianSampler* s);
-
-        //- Cell of engine particle i (located at the start of the step)
-        const labelList& cellOf() const { return cellOf_; }
-
-        //- Gas velocity per cell seen by the particles this step
-        const vectorField& UcSeen() const { return UcSeen_; }
-
-        //- Momentum the particles took from the gas this step, per cell
-        const volVectorField::Internal& UTrans() const { return UTrans_; }
 
         //- The engine (for samplers, tests)
         const engineType& engine() const { return engine_(); }

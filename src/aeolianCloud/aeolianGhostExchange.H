@@ -138,12 +138,6 @@ public:
     //- Append the neighbours' contact history entries to h
     void shareHistory(std::vector<aeolian::dem::HistoryEntry<2>>& h) const;
 
-    const List<Link>& links() const { return links_; }
-
-    label nMsgBuild() const { return nMsgBuild_; }
-    label nBytesBuild() const { return nBytesBuild_; }
-    label nMsgForward() const { return nMsgForward_; }
-    label nBytesForward() const { return nBytesForward_; }
 };
 
 } // End namespace Foam
