@@ -522,6 +522,19 @@ void Foam::aeolianCloud::loadParcels()
 }
 
 
+Foam::scalar Foam::aeolianCloud::wrapX(const scalar x) const
+{
+    return Lx_ > 0 ? x - Lx_*std::floor((x - x0_)/Lx_) : x;
+}
+
+
+Foam::point Foam::aeolianCloud::meshPoint(const label i) const
+{
+    const V2& x = engine_->x(int(i));
+    return point(wrapX(x[0]), x[1], zMid_);
+}
+
+
 void Foam::aeolianCloud::locate()
 {
     engineType& e = engine_();
@@ -530,12 +543,8 @@ void Foam::aeolianCloud::locate()
 
     for (label i = 0; i < n; ++i)
     {
-        point x(e.x(i)[0], e.x(i)[1], zMid_);
-        // The engine wraps periodic positions only at its rebuilds
-        if (Lx_ > 0)
-        {
-            x.x() -= Lx_*std::floor((x.x() - x0_)/Lx_);
-        }
+        // (the engine wraps periodic positions only at its rebuilds)
+        const point x(meshPoint(i));
         label c = cellOf_[i];
         if (c >= 0 && mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
         {
@@ -565,7 +574,7 @@ void Foam::aeolianCloud::locate()
         for (label i = 0; i < n; ++i)
         {
             V2 x = e.x(i);
-            const scalar xw = x[0] - Lx_*std::floor((x[0] - x0_)/Lx_);
+            const scalar xw = wrapX(x[0]);
             if (xw != x[0] && cellOf_[i] >= 0)
             {
                 x[0] = xw;
@@ -607,8 +616,7 @@ void Foam::aeolianCloud::locate()
         cellOf_.setSize(e.nLocal(), -1);
         for (label i = n0; i < e.nLocal(); ++i)
         {
-            cellOf_[i] =
-                mesh_.findCell(point(e.x(i)[0], e.x(i)[1], zMid_));
+            cellOf_[i] = mesh_.findCell(meshPoint(i));
         }
         if (lost)
         {
@@ -675,8 +683,7 @@ void Foam::aeolianCloud::storeParcels()
     clear();
     for (label i = 0; i < e.nLocal(); ++i)
     {
-        point x(e.x(i)[0], e.x(i)[1], zMid_);
-        if (Lx_ > 0) x.x() -= Lx_*std::floor((x.x() - x0_)/Lx_);
+        const point x(meshPoint(i));
         label c = i < cellOf_.size() ? cellOf_[i] : -1;
         if (c < 0 || !mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
         {

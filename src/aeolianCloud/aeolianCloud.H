@@ -196,6 +196,12 @@ private:
         void readSettings();
         void buildEngine();
         void loadParcels();
+        //- x wrapped into the periodic domain (unchanged if not periodic)
+        scalar wrapX(const scalar x) const;
+
+        //- Position of engine particle i in the mesh (wrapped, mid-plane)
+        point meshPoint(const label i) const;
+
         void locate();
         void computeAlpha();
         void storeParcels();

@@ -24,6 +24,34 @@ namespace
 
     // Per-particle scalar record of a ghost: x - shift, v, w, aPrev
     const int nGhostScalars = 7;
+
+    struct State { V2 x, v; Foam::scalar w; V2 a; };
+
+    //- Append the record of local particle i, seen through shift s
+    void packState
+    (
+        Foam::DynamicList<Foam::scalar>& S,
+        const aeolian::dem::Engine<2>& e, Foam::label i, const V2& s
+    )
+    {
+        const V2 x = e.x(i) - s;
+        S.append(x[0]); S.append(x[1]);
+        S.append(e.v(i)[0]); S.append(e.v(i)[1]);
+        S.append(e.w(i));
+        S.append(e.aPrev(i)[0]); S.append(e.aPrev(i)[1]);
+    }
+
+    //- Read the record at S[ps] and advance ps past it
+    State unpackState(const Foam::List<Foam::scalar>& S, Foam::label& ps)
+    {
+        State st;
+        st.x = mk(S[ps], S[ps + 1]);
+        st.v = mk(S[ps + 2], S[ps + 3]);
+        st.w = S[ps + 4];
+        st.a = mk(S[ps + 5], S[ps + 6]);
+        ps += nGhostScalars;
+        return st;
+    }
 }
 
 
@@ -242,11 +270,7 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
             {
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
-                const V2 x = e.x(i) - s;
-                sendS[k].append(x[0]); sendS[k].append(x[1]);
-                sendS[k].append(e.v(i)[0]); sendS[k].append(e.v(i)[1]);
-                sendS[k].append(e.w(i));
-                sendS[k].append(e.aPrev(i)[0]); sendS[k].append(e.aPrev(i)[1]);
+                packState(sendS[k], e, i, s);
             }
         }
     }
@@ -273,12 +297,8 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
             for (label c = 0; c < cnt; ++c)
             {
                 const label id = L[pl++], sp = L[pl++];
-                const V2 x = mk(S[ps], S[ps + 1]);
-                const V2 v = mk(S[ps + 2], S[ps + 3]);
-                const scalar w = S[ps + 4];
-                const V2 a = mk(S[ps + 5], S[ps + 6]);
-                ps += nGhostScalars;
-                l.recvGhost.append(e.addGhost(id, sp, x, v, w, a));
+                const State g = unpackState(S, ps);
+                l.recvGhost.append(e.addGhost(id, sp, g.x, g.v, g.w, g.a));
             }
         }
     }
@@ -312,11 +332,7 @@ void Foam::aeolianGhostExchange::forward(engineType& e)
             const V2& s = l.shifts[si];
             for (const label i : l.sendIdx[si])
             {
-                const V2 x = e.x(i) - s;
-                sendS[k].append(x[0]); sendS[k].append(x[1]);
-                sendS[k].append(e.v(i)[0]); sendS[k].append(e.v(i)[1]);
-                sendS[k].append(e.w(i));
-                sendS[k].append(e.aPrev(i)[0]); sendS[k].append(e.aPrev(i)[1]);
+                packState(sendS[k], e, i, s);
             }
         }
     }
@@ -336,12 +352,8 @@ void Foam::aeolianGhostExchange::forward(engineType& e)
         label ps = 0;
         for (const label g : links_[k].recvGhost)
         {
-            e.setGhost
-            (
-                g, mk(S[ps], S[ps + 1]), mk(S[ps + 2], S[ps + 3]), S[ps + 4],
-                mk(S[ps + 5], S[ps + 6])
-            );
-            ps += nGhostScalars;
+            const State st = unpackState(S, ps);
+            e.setGhost(g, st.x, st.v, st.w, st.a);
         }
     }
 }
@@ -371,10 +383,7 @@ Foam::label Foam::aeolianGhostExchange::migrate
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
                 sendL[k].append(label(hist.size()));
-                sendS[k].append(x[0]); sendS[k].append(x[1]);
-                sendS[k].append(e.v(i)[0]); sendS[k].append(e.v(i)[1]);
-                sendS[k].append(e.w(i));
-                sendS[k].append(e.aPrev(i)[0]); sendS[k].append(e.aPrev(i)[1]);
+                packState(sendS[k], e, i, l.shifts[si]);
                 for (const auto& h : hist)
                 {
                     sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
@@ -407,16 +416,12 @@ Foam::label Foam::aeolianGhostExchange::migrate
         while (pl < L.size())
         {
             const label id = L[pl++], sp = L[pl++], nh = L[pl++];
-            const V2 x = mk(S[ps], S[ps + 1]);
-            const V2 v = mk(S[ps + 2], S[ps + 3]);
-            const scalar w = S[ps + 4];
-            const V2 a = mk(S[ps + 5], S[ps + 6]);
-            ps += nGhostScalars;
-            const bool mine = accept(x);
+            const State st = unpackState(S, ps);
+            const bool mine = accept(st.x);
             if (mine)
             {
-                const int j = e.add(id, sp, x, v, w);
-                e.setAPrev(j, a);
+                const int j = e.add(id, sp, st.x, st.v, st.w);
+                e.setAPrev(j, st.a);
                 ++kept;
             }
             for (label h = 0; h < nh; ++h)
