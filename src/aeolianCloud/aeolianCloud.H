@@ -126,9 +126,6 @@ private:
         //- Cell of each engine particle (located once per gas step)
         labelList cellOf_;
 
-        //- Gas velocity per cell that the particles saw in the sub-steps
-        vectorField UcSeen_;
-
         //- Effective implicit drag coefficient per engine particle [kg/s]
         scalarField betaEff_;
 
@@ -136,6 +133,9 @@ private:
         volScalarField alphac_;
         volVectorField::Internal UTrans_;   // momentum to particles [kg m/s]
         volScalarField::Internal UCoeff_;   // implicit coefficient [kg/s]
+
+        //- Gas velocity per cell that the particles saw in the sub-steps
+        vectorField UcSeen_;
 
         //- Forwards the contacts of a sampled step to several samplers
         struct MultiSampler
