@@ -86,7 +86,7 @@ struct Settings
     double dt = 2e-6;                   // DEM time step [s]
     double skin = 0.1e-3;               // neighbour-list skin [m]
     double minStepsPerContact = 5;      // stability guard
-    double dragTolerance = 1e-3;        // relative slip change to re-evaluate drag
+    double dragTolerance = 0.02;        // relative slip change to re-evaluate drag
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
     double overlapWarn = 0.1;           // max overlap/d that is reported
     double overlapAbort = 0.4;          // max overlap/d that stops the run
@@ -148,6 +148,23 @@ public:
     //- Drag coefficient beta [kg/s] for a grain of diameter d in gas of
     //  fraction alpha, at slip speed magUr
     virtual double beta(double d, double alpha, double magUr) const = 0;
+
+    //- beta and its slope dbeta/d|ur| [kg s/m]: between two evaluations
+    //  the engine follows the law's tangent. The default differentiates
+    //  numerically (central, relative step 1e-5); laws override it with
+    //  the closed form.
+    virtual double betaAndSlope
+    (
+        double d, double alpha, double magUr, double& slope
+    ) const
+    {
+        const double b = beta(d, alpha, magUr);
+        const double h = 1e-5*magUr;
+        slope = h > 0
+          ? (beta(d, alpha, magUr + h) - beta(d, alpha, magUr - h))/(2*h)
+          : 0;
+        return b;
+    }
 };
 
 template<int D> class Engine;
@@ -231,7 +248,7 @@ private:
     std::vector<Vec<D>> uf_;
     std::vector<double> alpha_;
     std::vector<Vec<D>> dragImpulse_;
-    std::vector<double> dragBeta_, dragUr_;     // drag law cache
+    std::vector<double> dragBeta_, dragUr_, dragSlope_;     // drag law cache
 
     // Travel bound within the step (all particles)
     std::vector<double> reach_;
@@ -383,8 +400,11 @@ public:
 
         void setFluid(int i, const Vec<D>& uf, double alpha)
         {
+            // The drag cache starts afresh with every new gas state (the
+            // same beta on a restart or on another processor)
             uf_[i] = uf;
-            if (alpha != alpha_[i]) { alpha_[i] = alpha; dragUr_[i] = -1; }
+            alpha_[i] = alpha;
+            dragUr_[i] = -1;
         }
 
         //- Drop the cached drag coefficients (after a change of drag law)

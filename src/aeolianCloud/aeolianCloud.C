@@ -246,7 +246,7 @@ void Foam::aeolianCloud::buildEngine()
     s.dt = dtGas/nSubSteps_;
     s.g = toV2(g_);
     s.minStepsPerContact = positive(d, "minStepsPerContact", 5);
-    s.dragTolerance = d.getOrDefault<scalar>("dragTolerance", 1e-3);
+    s.dragTolerance = d.getOrDefault<scalar>("dragTolerance", 0.02);
     if (!(s.dragTolerance >= 0 && s.dragTolerance < 1))
     {
         FatalIOErrorInFunction(d)

@@ -8,7 +8,8 @@ Description
     velocities against the closed-form balance m g = F_drag(v) of SPEC eqs
     6-9 (solved here independently by bisection) and the SPEC's 2.58 m/s;
     stability of the drag relaxation for grains whose relaxation time is
-    far below the step; bad model names refused.
+    far below the step; the closed-form drag slopes and the drag cache that
+    follows them against Runge-Kutta; bad model names refused.
 
 \*---------------------------------------------------------------------------*/
 
@@ -58,10 +59,11 @@ static double terminalAnalytic(double d, double rhoP, double a)
 }
 
 // Drop one grain in still air; return its speed after 'time'
-static double drop(const aeolianDragModel& drag, double d, double rhoP,
-    double alpha, double dt, double time)
+static double drop(const DragLaw& drag, double d, double rhoP,
+    double alpha, double dt, double time, double tol = 0.02)
 {
     Settings<2> s; s.dt = dt; s.g[0] = 0; s.g[1] = -g0;
+    s.dragTolerance = tol;
     Material m;
     Engine<2> e(s, m, m);
     e.setDrag(&drag);
@@ -71,6 +73,37 @@ static double drop(const aeolianDragModel& drag, double d, double rhoP,
     const long n = long(time/dt);
     for (long i = 0; i < n; ++i) e.step();
     return -e.v(0)[1];
+}
+
+// A law that hides its slope: the engine then holds beta frozen between
+// evaluations (the scheme before the tangent was followed)
+struct FrozenLaw : public DragLaw
+{
+    const DragLaw& law;
+    explicit FrozenLaw(const DragLaw& l) : law(l) {}
+    double beta(double d, double a, double u) const { return law.beta(d, a, u); }
+    double betaAndSlope(double d, double a, double u, double& s) const
+    {
+        s = 0;
+        return law.beta(d, a, u);
+    }
+};
+
+// Speed after 'time' of a grain falling from rest, dv/dt = g - F(v)/m, by
+// classical Runge-Kutta on the closed-form force (independent of the engine)
+static double dropRK4(double d, double rhoP, double a, double time)
+{
+    const double m = rhoP*M_PI*d*d*d/6;
+    auto f = [&](double v) { return g0 - (v > 0 ? diFeliceForce(d, a, v)/m : 0); };
+    const double h = 1e-6;
+    double v = 0;
+    for (long i = 0, n = long(time/h + 0.5); i < n; ++i)
+    {
+        const double k1 = f(v), k2 = f(v + 0.5*h*k1), k3 = f(v + 0.5*h*k2),
+            k4 = f(v + h*k3);
+        v += h/6*(k1 + 2*k2 + 2*k3 + k4);
+    }
+    return v;
 }
 
 static autoPtr<aeolianDragModel> model(const char* type)
@@ -129,6 +162,66 @@ int main()
             ok = ok && std::isfinite(v) && std::abs(v - vA) < 2e-3*vA;
         }
         report("smallGrainDragStable", ok, msg);
+    }
+    {
+        // The closed-form slopes dbeta/d|ur| the engine follows between two
+        // evaluations, against central differences of the test's own
+        // Di Felice force (beta = F/|ur|) and of Schiller-Naumann (Di Felice
+        // at alpha 1), over Re 1e-4..3e3 and alpha 0.3..1
+        auto df = model("DiFelice");
+        auto sn = model("SchillerNaumann");
+        const double d = 0.33e-3;
+        double worst = 0;
+        for (double a : {0.3, 0.45, 0.7, 0.9, 1.0})
+        {
+            for (int k = -50; k <= 15; ++k)
+            {
+                const double u = std::pow(10.0, k/10.0);
+                const double Re = a*rhoF*d*u/muF;
+                if (std::abs(Re/1000 - 1) < 0.02) continue;   // Cd kink
+                const double h = 1e-5*u;
+                const double fd =
+                    (diFeliceForce(d, a, u + h)/(u + h)
+                   - diFeliceForce(d, a, u - h)/(u - h))/(2*h);
+                double sl = 0;
+                df->betaAndSlope(d, a, u, sl);
+                worst = std::max(worst, std::abs(sl - fd)/std::abs(fd));
+                if (a == 1.0)
+                {
+                    sn->betaAndSlope(d, a, u, sl);
+                    worst = std::max(worst, std::abs(sl - fd)/std::abs(fd));
+                }
+            }
+        }
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "max relative slope error %.2e", worst);
+        report("dragSlopeClosedForm", worst < 1e-6, buf);
+    }
+    {
+        // A grain accelerating from rest for 0.15 s (slip 0 -> 1.6 m/s,
+        // Re 0 -> 35): the engine with the default dragTolerance (0.02,
+        // beta following the law's tangent, beta error <= 1e-5) against
+        // re-evaluating at every step, and both against RK4 on the
+        // closed-form force: the speed error stays below 1e-5. The frozen
+        // beta at the same tolerance is shown to fail the bound, so the
+        // test can tell the two schemes apart.
+        auto df = model("DiFelice");
+        const double d = 0.33e-3, T = 0.15;
+        const double vRef = dropRK4(d, 2650, 1, T);
+        const double vEvery = drop(df(), d, 2650, 1, 2e-6, T, 0);
+        const double vTan = drop(df(), d, 2650, 1, 2e-6, T, 0.02);
+        FrozenLaw frozen(df());
+        const double vFrozen = drop(frozen, d, 2650, 1, 2e-6, T, 0.02);
+        const double eTan = std::abs(vTan - vEvery)/vEvery;
+        const double eFrozen = std::abs(vFrozen - vEvery)/vEvery;
+        const double eRef = std::abs(vEvery - vRef)/vRef;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "v %.7f (every step %.7f, RK4 %.7f):"
+            " tangent %.2e, frozen %.2e, every-step vs RK4 %.2e",
+            vTan, vEvery, vRef, eTan, eFrozen, eRef);
+        report("dragCacheFollowsTangent",
+            eTan < 1e-5 && eFrozen > 1e-4 && eRef < 1e-5, buf);
+        std::printf("  %s\n", buf);
     }
     {
         // An unknown model name is refused with the list of valid ones

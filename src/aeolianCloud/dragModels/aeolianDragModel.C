@@ -22,6 +22,45 @@ class DiFelice
 :
     public aeolianDragModel
 {
+    //- beta and, with slope, dbeta/d|ur|. Re is proportional to |ur|, so
+    //  dbeta/d|ur| = beta/|ur| dln(beta)/dln(Re), with
+    //  dln(beta)/dln(Re) = dln(Cd0 Re)/dln(Re) - ln(alpha) dchi/dln(Re)
+    double eval(double d, double alpha, double magUr, double* slope) const
+    {
+        // Cd0 |ur| pi d^2 rho/8 = CdRe mu pi d/(8 alpha); one logarithm
+        // of Re serves Re^0.687 and log10(Re)
+        const scalar Re0 = alpha*rhoc_*d*magUr/muc_;
+        const scalar Re = max(Re0, 1e-12);
+        const scalar lnRe = std::log(Re);
+        const scalar ln10 = std::log(10.0);
+        scalar CdRe, dlnCdRe;
+        if (Re < 1000)
+        {
+            const scalar c = 0.15*std::exp(0.687*lnRe);
+            CdRe = 24*(1 + c);
+            dlnCdRe = 0.687*c/(1 + c);
+        }
+        else
+        {
+            CdRe = 0.44*Re;
+            dlnCdRe = 1;
+        }
+        const scalar l = 1.5 - lnRe/ln10;
+        const scalar g = 0.65*std::exp(-0.5*l*l);
+        const scalar chi = 3.7 - g;
+        const scalar lnAlpha = alpha == 1 ? 0 : std::log(alpha);
+        const scalar alphaPow = alpha == 1 ? 1 : std::exp((2 - chi)*lnAlpha);
+        const scalar b = CdRe*muc_*constant::mathematical::pi*d/(8*alpha)*alphaPow;
+        if (slope)
+        {
+            // dchi/dln(Re) = -g l/ln(10)
+            *slope = Re0 > 1e-12
+              ? b/magUr*(dlnCdRe + lnAlpha*g*l/ln10)
+              : 0;
+        }
+        return b;
+    }
+
 public:
     TypeName("DiFelice");
 
@@ -32,17 +71,15 @@ public:
 
     virtual double beta(double d, double alpha, double magUr) const
     {
-        // Cd0 |ur| pi d^2 rho/8 = CdRe mu pi d/(8 alpha); one logarithm
-        // of Re serves Re^0.687 and log10(Re)
-        const scalar Re = max(alpha*rhoc_*d*magUr/muc_, 1e-12);
-        const scalar lnRe = std::log(Re);
-        const scalar CdRe =
-            Re < 1000 ? 24*(1 + 0.15*std::exp(0.687*lnRe)) : 0.44*Re;
-        const scalar l = 1.5 - lnRe/std::log(10.0);
-        const scalar chi = 3.7 - 0.65*std::exp(-0.5*l*l);
-        const scalar alphaPow =
-            alpha == 1 ? 1 : std::exp((2 - chi)*std::log(alpha));
-        return CdRe*muc_*constant::mathematical::pi*d/(8*alpha)*alphaPow;
+        return eval(d, alpha, magUr, nullptr);
+    }
+
+    virtual double betaAndSlope
+    (
+        double d, double alpha, double magUr, double& slope
+    ) const
+    {
+        return eval(d, alpha, magUr, &slope);
     }
 };
 
@@ -64,6 +101,23 @@ public:
         const scalar Re = max(rhoc_*d*magUr/muc_, 1e-12);
         return CdRe(Re)*muc_*constant::mathematical::pi*d/8;
     }
+
+    virtual double betaAndSlope
+    (
+        double d, double alpha, double magUr, double& slope
+    ) const
+    {
+        const scalar Re = rhoc_*d*magUr/muc_;
+        const scalar b = beta(d, alpha, magUr);
+        if (Re <= 1e-12) { slope = 0; }
+        else if (Re < 1000)
+        {
+            const scalar c = 0.15*std::pow(Re, 0.687);
+            slope = b/magUr*0.687*c/(1 + c);
+        }
+        else { slope = b/magUr; }
+        return b;
+    }
 };
 
 //- No drag (for DEM-only runs and tests)
@@ -80,6 +134,12 @@ public:
     {}
 
     virtual double beta(double, double, double) const { return 0; }
+
+    virtual double betaAndSlope(double, double, double, double& s) const
+    {
+        s = 0;
+        return 0;
+    }
 };
 
 defineTypeNameAndDebug(DiFelice, 0);
