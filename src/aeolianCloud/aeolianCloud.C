@@ -810,6 +810,39 @@ void Foam::aeolianCloud::evolve()
 }
 
 
+void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
+{
+    engineType& e = engine_();
+    locate();
+    computeAlpha();
+    UcSeen_ = Uc_.primitiveField();
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const label c = cellOf_[i];
+        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
+    }
+    e.resetDragImpulse();
+
+    sampler.beginSample(e);
+    e.setSampler(&sampler);
+    e.step(true);
+    e.setSampler(nullptr);
+    sampler.endSample();
+
+    // The step's drag impulse as the exchange of a gas step (SUexplicit
+    // divides by deltaT): the force density of this instant, no implicit
+    // part
+    const scalar scale = mesh_.time().deltaTValue()/e.settings().dt;
+    UTrans_.field() = Zero;
+    UCoeff_.field() = 0;
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const V2& I = e.dragImpulse(int(i));
+        UTrans_[cellOf_[i]] += scale*vector(I[0], I[1], 0);
+    }
+}
+
+
 void Foam::aeolianCloud::settle(const scalar duration)
 {
     engineType& e = engine_();

@@ -261,6 +261,14 @@ public:
         //- DEM alone (wind off, no drag) for a given time
         void settle(const scalar duration);
 
+        //- Post-processing of a saved time (-postProcess): the sampler
+        //  sees the saved state through one DEM step from it in the saved
+        //  gas field (particles at the start of the step, contact forces
+        //  averaged over it), and the exchange fields (SUexplicit,
+        //  SUimplicit) hold that step's drag. The saved time is not
+        //  changed: nothing is written.
+        void sampleState(aeolianSampler& sampler);
+
         //- After the gas solve: implicit part of the drag to the particles
         void correctCoupling();
 

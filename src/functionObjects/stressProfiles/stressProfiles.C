@@ -98,6 +98,19 @@ void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
 
 bool Foam::functionObjects::stressProfiles::findCloud()
 {
+    if (functionObject::postProcess)
+    {
+        // -postProcess: a new cloud for every saved time, sampled by
+        // execute() (sampleState), not attached to its sub-steps
+        cloud_ =
+            mesh_.foundObject<aeolianCloud>(cloudName_)
+          ? &const_cast<aeolianCloud&>
+            (
+                mesh_.lookupObject<aeolianCloud>(cloudName_)
+            )
+          : nullptr;
+        return cloud_;
+    }
     if (cloud_) return true;
     if (!mesh_.foundObject<aeolianCloud>(cloudName_)) return false;
     cloud_ = &const_cast<aeolianCloud&>
@@ -243,10 +256,23 @@ void Foam::functionObjects::stressProfiles::buildGeometry()
 
 void Foam::functionObjects::stressProfiles::setBatchOf(const scalar t)
 {
-    const scalar tEnd = min(timeEnd_, time().endTime().value());
-    const scalar len = (tEnd - timeStart_)/nBatches_;
+    scalar t0 = timeStart_, t1 = min(timeEnd_, time().endTime().value());
+    if (functionObject::postProcess)
+    {
+        // The batches split the span of the saved times in the window
+        t0 = GREAT; t1 = -GREAT;
+        for (const instant& i : time().times())
+        {
+            if (i.value() >= timeStart_ && i.value() <= timeEnd_)
+            {
+                t0 = min(t0, i.value());
+                t1 = max(t1, i.value());
+            }
+        }
+    }
+    const scalar len = (t1 - t0)/nBatches_;
     label k = 0;
-    if (len > 0) k = label(std::floor((t - timeStart_)/len));
+    if (len > 0) k = label(std::floor((t - t0)/len));
     bins_->setBatch(int(k));
 }
 
@@ -350,7 +376,11 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
 
     const fileName dir =
         time().globalPath()/functionObject::outputPrefix/name()
-       /time().timeName(time().startTime().value());
+       /(
+            postStart_.empty()
+          ? time().timeName(time().startTime().value())
+          : postStart_
+        );
     mkDir(dir);
     OFstream os(dir/"profiles.dat");
     os.precision(8);
@@ -459,8 +489,12 @@ Foam::functionObjects::stressProfiles::stressProfiles
     geometryDone_(false)
 {
     read(dict);
-    restoreState();
-    findCloud();
+    // -postProcess starts its own averages over the saved times
+    if (!functionObject::postProcess)
+    {
+        restoreState();
+        findCloud();
+    }
 }
 
 
@@ -534,11 +568,22 @@ bool Foam::functionObjects::stressProfiles::execute()
     }
     buildGeometry();
     setBatchOf(t);
+    if (functionObject::postProcess)
+    {
+        if (postStart_.empty()) postStart_ = time().timeName();
+        cloud_->sampleState(*this);
+    }
 
     const bool first = !bins_->batchHasGas();
     bins_->countGas(t);
 
     const volVectorField& U = lookupObject<volVectorField>(UName_);
+    if (functionObject::postProcess)
+    {
+        // Fields read from a saved time: conditions that do not store
+        // their value (fixedShearStress at the top) are evaluated first
+        const_cast<volVectorField&>(U).correctBoundaryConditions();
+    }
     const volScalarField& alpha = cloud_->alphac();
     tmp<volScalarField> tnuEff;
     if (foundObject<volScalarField>(nutName_))
@@ -637,6 +682,17 @@ bool Foam::functionObjects::stressProfiles::execute()
     }
     bins_->momentumAbove(P, first);
 
+    // (-postProcess: this time's cloud is deleted before the next time)
+    if (functionObject::postProcess) cloud_ = nullptr;
+
+    // The last step of the window: OpenFOAM calls neither write() nor end()
+    // of an instance outside its [timeStart, timeEnd], so the final
+    // averages are written (and kept for a restart) now
+    else if (t + time().deltaTValue() > timeEnd_)
+    {
+        writeProfiles();
+        storeState();
+    }
     return true;
 }
 

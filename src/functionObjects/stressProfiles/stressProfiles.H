@@ -68,6 +68,18 @@ Description
 
     Output: postProcessing/<name>/<startTime>/profiles.dat: block 0 (bins)
     and block 1 (edges), separated by two blank lines (gnuplot index).
+    Post-processing of saved times:
+    \verbatim
+    aeolianDPMFoam -postProcess -func stressProfiles -time '3:9'
+    aeolianDPMFoam -postProcess -time '3:9'   # the controlDict's functions
+    \endverbatim
+    (-func reads system/stressProfiles, a dictionary like the one above.)
+    Each saved time in the window is one sample (one batch in nBatches):
+    the particles as saved, the contact forces of one DEM step from the
+    saved state (positions, velocities, contact histories) in the saved gas
+    field, the gas stresses of the saved fields, the drag of that step.
+    The averages start afresh (the run's state is not read) and go to
+    postProcessing/<name>/<first time processed>/profiles.dat.
     Restart: the sums are kept in the functionObject state
     (uniform/functionObjects/functionObjectProperties); the master keeps the
     totals in parallel. Costs nothing when absent; when present, a pass over
@@ -134,6 +146,9 @@ class stressProfiles
         std::unordered_set<aeolian::dem::GlobalId> localIds_;
 
         bool geometryDone_;
+
+        //- -postProcess: the first saved time processed (output folder)
+        word postStart_;
 
 
     // Private member functions
