@@ -1053,9 +1053,30 @@ void Engine<D>::integrate()
     const double dt = set_.dt;
     const Vec<D> g = set_.g;
     const double invDt = 1.0/dt;
+
+    // Mass and inverse moment of inertia (I = m d^2/10) per species: no
+    // division per particle
+    const int ns = int(species_.size());
+    double spMass[8], spInvI[8];
+    std::vector<double> spMassV, spInvIV;
+    double* sm = spMass;
+    double* si = spInvI;
+    if (ns > 8)
+    {
+        spMassV.resize(ns); spInvIV.resize(ns);
+        sm = spMassV.data(); si = spInvIV.data();
+    }
+    for (int s = 0; s < ns; ++s)
+    {
+        const double m = species_[s].mass(), d = species_[s].d;
+        sm[s] = m;
+        si[s] = 1.0/(0.1*m*d*d);
+    }
+
     for (int i = 0; i < nLocal_; ++i)
     {
         const double im = invM_[i];
+        const int sp = spc_[i];
         const Vec<D> v0 = v_[i];
         Vec<D> v1 = v0 + dt*g + im*imp_[i];
         Vec<D> x1 = x_[i] + dt*v0 + (0.5*dt*dt)*g + im*mom_[i];
@@ -1108,11 +1129,10 @@ void Engine<D>::integrate()
             const Vec<D> dvd = f*ur - (dt*g1)*A;
             v1 += dvd;
             x1 += (dt*g1)*ur + (dt*dt*g2)*A;
-            dragImpulse_[i] += (1.0/im)*dvd;
+            dragImpulse_[i] += sm[sp]*dvd;
         }
 
-        const double I = 0.1*(2*r_[i])*(2*r_[i])/im;
-        w_[i] += (1.0/I)*timp_[i];
+        w_[i] += si[sp]*timp_[i];
         aPrev_[i] = invDt*(v1 - v0);
         v_[i] = v1;
         x_[i] = x1;
