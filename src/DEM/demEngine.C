@@ -586,8 +586,11 @@ void Engine<D>::build()
     {
         const double ext = n ? bmax[k] - bmin[k] : 0;
         nb[k] = std::max(1, int(ext/range));
-        // Bound the number of bins by the number of particles
-        while (nBins*nb[k] > 4L*n + 64 && nb[k] > 1) nb[k] /= 2;
+        // Bound the number of bins by the number of particles (loosely:
+        // a few grains flying high above a bed make a tall, mostly empty
+        // box, and coarser bins there would multiply the candidates of
+        // every bed grain; empty bins cost one skip each)
+        while (nBins*nb[k] > 32L*n + 65536 && nb[k] > 1) nb[k] /= 2;
         nBins *= nb[k];
     }
     double inv[D];
@@ -674,10 +677,18 @@ void Engine<D>::build()
         }
     };
 
-    for (long b = 0; b < nBins; ++b)
+    // The occupied bins, in order (from the sorted particles: a tall box
+    // of a few flying grains over a bed is mostly empty bins)
+    std::vector<int> occupied;
+    for (int s = 0; s < n; ++s)
+    {
+        const int b = binOf[order[s]];
+        if (occupied.empty() || occupied.back() != b) occupied.push_back(b);
+    }
+
+    for (const int b : occupied)
     {
         const int s0 = start[b], s1 = start[b + 1];
-        if (s0 == s1) continue;
         int c[D];
         {
             long bb = b;
@@ -1116,9 +1127,11 @@ void Engine<D>::integrate()
             double f, g1, g2;
             if (x < 1e-3)
             {
-                f = x*(1 - 0.5*x*(1 - x/3));
-                g1 = 0.5*x*(1 - x/3);
-                g2 = -x/6*(1 - 0.25*x);
+                // (series; multiplications, no division in the chain)
+                const double third = 1.0/3.0, sixth = 1.0/6.0;
+                g1 = 0.5*x*(1 - x*third);
+                f = x*(1 - g1);
+                g2 = -sixth*x*(1 - 0.25*x);
             }
             else
             {
