@@ -677,6 +677,12 @@ void Foam::aeolianCloud::computeAlpha()
 
 void Foam::aeolianCloud::storeParcels()
 {
+    // Particles that crossed to another processor (or left the mesh)
+    // during the sub-steps of this gas step move now, not at the next
+    // step, so that every written parcel lies in a local cell (the same
+    // migration the next step's locate() would do: results unchanged)
+    locate();
+
     // Rebuild the parcel list from the engine (particles may have been
     // removed, or have moved between processors, since the last write)
     const engineType& e = engine_();
@@ -1061,9 +1067,11 @@ void Foam::aeolianCloud::writeLogLine()
     const scalar t0 = t.startTime().value(), t1 = t.endTime().value();
     const scalar frac = t1 > t0 ? (t.value() - t0)/(t1 - t0) : 1;
     const scalar elapsed = t.elapsedClockTime();
+    const engineType::Stats& st = engine_->stats();
     Info<< nl << "Cloud CPU: DEM " << cpuDEM_ << " s  coupling "
         << cpuCoupling_ << " s  progress " << 100*frac << " %  ETA "
-        << (frac > 0 ? elapsed*(1 - frac)/frac : 0) << " s" << endl;
+        << (frac > 0 ? elapsed*(1 - frac)/frac : 0) << " s  list builds "
+        << st.nRebuilds << " in " << st.nSteps << " DEM steps" << endl;
 }
 
 
