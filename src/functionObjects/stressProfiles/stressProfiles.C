@@ -342,8 +342,14 @@ void Foam::functionObjects::stressProfiles::restoreState()
             << " starting new averages" << endl;
         return;
     }
-    std::copy(b.begin(), b.end(), bins_->binSums().begin());
-    std::copy(es.begin(), es.end(), bins_->edgeSums().begin());
+    // The sums on the master only (storeState leaves them there): a case
+    // decomposed from a serial one, or re-decomposed, has a copy of the
+    // totals on every processor
+    if (!Pstream::parRun() || Pstream::master())
+    {
+        std::copy(b.begin(), b.end(), bins_->binSums().begin());
+        std::copy(es.begin(), es.end(), bins_->edgeSums().begin());
+    }
     std::copy(s.begin(), s.end(), bins_->sampleCounts().begin());
     std::copy(g.begin(), g.end(), bins_->gasCounts().begin());
     std::copy(t0.begin(), t0.end(), bins_->firstTimes().begin());
