@@ -331,15 +331,28 @@ void Foam::functionObjects::stressProfiles::restoreState()
      && b.size() == label(bins_->binSums().size())
      && es.size() == label(bins_->edgeSums().size())
      && s.size() == nBatches_;
+    // (the stored edges carry the write precision: each is compared to a
+    // thousandth of the narrower of its bins)
+    scalar maxDiff = 0;
+    const label ne = label(edges.size());
     for (label i = 0; same && i < e.size(); ++i)
     {
-        same = mag(e[i] - edges[i]) <= 1e-12*(1 + mag(edges[i]));
+        scalar w = GREAT;
+        if (i > 0) w = min(w, edges[i] - edges[i-1]);
+        if (i + 1 < ne) w = min(w, edges[i+1] - edges[i]);
+        maxDiff = max(maxDiff, mag(e[i] - edges[i]));
+        same = mag(e[i] - edges[i]) <= 1e-3*w;
     }
     if (!same)
     {
         WarningInFunction
-            << name() << ": stored averages have other bins or batches;"
-            << " starting new averages" << endl;
+            << name() << ": stored averages have other bins or batches ("
+            << e.size() - 1 << " bins, " << s.size() << " batches, "
+            << b.size() << " + " << es.size() << " sums; now "
+            << label(edges.size()) - 1 << ", " << nBatches_ << ", "
+            << bins_->binSums().size() << " + " << bins_->edgeSums().size()
+            << ", edges differ by up to " << maxDiff
+            << " m); starting new averages" << endl;
         return;
     }
     // The sums on the master only (storeState leaves them there): a case
