@@ -516,10 +516,9 @@ void Engine<D>::forwardGhosts()
 template<int D>
 bool Engine<D>::moved() const
 {
-    const double lim = 0.25*set_.skin*set_.skin;
     for (int i = 0; i < nLocal_; ++i)
     {
-        if (magSqr(x_[i] - x0_[i]) > lim) return true;
+        if (magSqr(x_[i] - x0_[i]) > 0.25*skin0_[i]*skin0_[i]) return true;
     }
     return false;
 }
@@ -551,7 +550,31 @@ void Engine<D>::build()
         }
     }
 
-    const double range = 2*rMax_ + set_.skin;
+    // Skins of the locals: the base skin, or for a grain that would use it
+    // up within skinSteps steps its travel over them, twice, up to
+    // maxSkin x skin. Parallel runs keep one skin (the neighbours' ghosts
+    // carry none).
+    skin0_.assign(nLocal_, set_.skin);
+    double sMax = set_.skin;
+    if (!exchange_ && set_.maxSkin > 1)
+    {
+        const double T = set_.skinSteps*set_.dt;
+        const double cap = set_.maxSkin*set_.skin;
+        for (int i = 0; i < nLocal_; ++i)
+        {
+            const double travel = T*(mag(v_[i]) + 0.5*T*mag(aPrev_[i]));
+            if (2*travel > set_.skin)
+            {
+                skin0_[i] = std::min(cap, 2*travel);
+                sMax = std::max(sMax, skin0_[i]);
+            }
+        }
+    }
+
+    // Ghosts and images reach the widest pair cutoff; bins stay at the
+    // base range (the fast grains search a wider stencil)
+    const double range = 2*rMax_ + sMax;
+    const double binRange = 2*rMax_ + set_.skin;
     if (exchange_) exchange_->build(*this, range);
     makePeriodicGhosts(range);
 
@@ -585,7 +608,7 @@ void Engine<D>::build()
     for (int k = 0; k < D; ++k)
     {
         const double ext = n ? bmax[k] - bmin[k] : 0;
-        nb[k] = std::max(1, int(ext/range));
+        nb[k] = std::max(1, int(ext/binRange));
         // Bound the number of bins by the number of particles (loosely:
         // a few grains flying high above a bed make a tall, mostly empty
         // box, and coarser bins there would multiply the candidates of
@@ -626,10 +649,23 @@ void Engine<D>::build()
     // processor keeps its own side). Owner: the lower local index.
     pa_.clear(); pb_.clear(); pown_.clear();
 
-    // Positions and radii in bin order, for a sequential scan
+    // Positions, radii and skins in bin order, for a sequential scan (an
+    // image has the skin of its source, another processor's ghost the base
+    // skin)
     std::vector<Vec<D>> bx(n);
-    std::vector<double> br(n);
-    for (int s = 0; s < n; ++s) { bx[s] = x_[order[s]]; br[s] = r_[order[s]]; }
+    std::vector<double> br(n), bs(n);
+    std::vector<int> fastSorted;
+    for (int s = 0; s < n; ++s)
+    {
+        const int i = order[s];
+        bx[s] = x_[i];
+        br[s] = r_[i];
+        const int src = i < nLocal_ ? i : ghostSrc_[i - nLocal_];
+        bs[s] = src >= 0 ? skin0_[src] : set_.skin;
+        if (bs[s] > set_.skin) fastSorted.push_back(s);
+    }
+    std::vector<char> fast(n, 0);
+    for (const int s : fastSorted) fast[s] = 1;
 
     // Forward half of the stencil: offsets whose most significant nonzero
     // component is positive
@@ -653,7 +689,7 @@ void Engine<D>::build()
         }
     }
 
-    auto consider = [&](int sp, int sq)
+    auto add = [&](int sp, int sq)
     {
         int i = order[sp], j = order[sq];
         const bool li = i < nLocal_, lj = j < nLocal_;
@@ -668,13 +704,20 @@ void Engine<D>::build()
             const int src = ghostSrc_[j - nLocal_];
             if (src >= 0 && src <= i) return;
         }
-        const double rc = br[sp] + br[sq] + set_.skin;
+        const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
         if (magSqr(bx[sq] - bx[sp]) < rc*rc)
         {
             if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
             else { pa_.push_back(j); pb_.push_back(i); }
             pown_.push_back(i);
         }
+    };
+
+    auto consider = [&](int sp, int sq)
+    {
+        // (pairs with a fast grain: the fast pass below)
+        if (fast[sp] || fast[sq]) return;
+        add(sp, sq);
     };
 
     // The occupied bins, in order (from the sorted particles: a tall box
@@ -719,6 +762,46 @@ void Engine<D>::build()
         }
     }
 
+    // Fast grains: every candidate within the widest cutoff, over as many
+    // bins as it spans (a pair of two fast grains from the first of them)
+    if (!fastSorted.empty())
+    {
+        int m[D];
+        for (int k = 0; k < D; ++k)
+        {
+            const double w = inv[k] > 0 ? 1/inv[k] : 1;
+            m[k] = int(std::ceil((2*rMax_ + sMax)/w));
+        }
+        for (const int sp : fastSorted)
+        {
+            int c[D];
+            {
+                long bb = binOf[order[sp]];
+                for (int k = 0; k < D; ++k) { c[k] = int(bb % nb[k]); bb /= nb[k]; }
+            }
+            int lo[D], hi[D], o[D];
+            for (int k = 0; k < D; ++k)
+            {
+                lo[k] = std::max(0, c[k] - m[k]);
+                hi[k] = std::min(nb[k] - 1, c[k] + m[k]);
+                o[k] = lo[k];
+            }
+            while (true)
+            {
+                long bIdx = 0;
+                for (int k = D - 1; k >= 0; --k) bIdx = bIdx*nb[k] + o[k];
+                for (int sq = start[bIdx]; sq < start[bIdx + 1]; ++sq)
+                {
+                    if (sq == sp || (fast[sq] && sq < sp)) continue;
+                    add(sp, sq);
+                }
+                int k = 0;
+                while (k < D && ++o[k] > hi[k]) { o[k] = lo[k]; ++k; }
+                if (k == D) break;
+            }
+        }
+    }
+
     // Walls
     wp_.clear(); ww_.clear();
     for (int i = 0; i < nLocal_; ++i)
@@ -726,7 +809,7 @@ void Engine<D>::build()
         for (int w = 0; w < int(walls_.size()); ++w)
         {
             const double h = dot(x_[i] - walls_[w].p, walls_[w].n);
-            if (h < r_[i] + set_.skin)
+            if (h < r_[i] + skin0_[i])
             {
                 wp_.push_back(i);
                 ww_.push_back(w);

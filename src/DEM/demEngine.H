@@ -14,7 +14,11 @@ Description
     - Flat arrays; local particles first, then ghosts (periodic images and,
       through a GhostExchange, copies of other processors' particles).
     - Binned neighbour list with a skin, rebuilt only when some particle has
-      moved more than half the skin; bins are independent of any CFD mesh.
+      moved more than half its skin; bins are independent of any CFD mesh.
+      A grain fast enough to exhaust the skin within skinSteps steps gets a
+      wider skin of its own (up to maxSkin x skin; a pair is listed within
+      r_a + r_b + (s_a + s_b)/2), so that a few grains flying over a bed do
+      not force a rebuild of everything every few steps (serial runs).
     - Contact history (tangential spring, previous normal force) lives
       beside the pair list and is carried across rebuilds by global id
       pairs; it can be exported and imported per particle.
@@ -85,6 +89,10 @@ struct Settings
 {
     double dt = 2e-6;                   // DEM time step [s]
     double skin = 0.1e-3;               // neighbour-list skin [m]
+    // Fast grains get a wider skin of their own, sized to last skinSteps
+    // steps at their speed, up to maxSkin x skin (serial runs; 1: off)
+    double maxSkin = 4;
+    int skinSteps = 10;
     double minStepsPerContact = 5;      // stability guard
     double dragTolerance = 0.02;        // relative slip change to re-evaluate drag
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
@@ -281,8 +289,10 @@ private:
     // Histories waiting for the next build (imports, removed entries)
     std::unordered_map<std::uint64_t, HistoryEntry<D>> pending_;
 
-    // Displacement tracking
+    // Displacement tracking: positions and skins of the locals at the
+    // last build
     std::vector<Vec<D>> x0_;
+    std::vector<double> skin0_;
     bool needBuild_ = true;
     double rMax_ = 0;
 

@@ -269,6 +269,19 @@ void Foam::aeolianCloud::buildEngine()
     const scalar dRef = positive(partDict, "d");
     positive(partDict, "rho");
     s.skin = dRef*positive(d, "skin", 0.3);
+    // A grain that would use up the skin within skinSteps DEM steps gets a
+    // wider one of its own, up to maxSkin x skin (1: one skin for all)
+    s.maxSkin = d.getOrDefault<scalar>("maxSkin", 4);
+    s.skinSteps = d.getOrDefault<label>("skinSteps", 10);
+    if (!(s.maxSkin >= 1) || s.skinSteps < 1)
+    {
+        FatalIOErrorInFunction(d)
+            << "Entries 'maxSkin' (" << s.maxSkin << ", the widest skin of a"
+            << " fast grain in units of 'skin') and 'skinSteps' ("
+            << s.skinSteps << ", the DEM steps a grain's skin should last)"
+            << " in " << d.name() << " need maxSkin >= 1 and skinSteps >= 1."
+            << exit(FatalIOError);
+    }
     // Below Re = 1e-4 the drag coefficient is Stokes' to 3e-4 and Di
     // Felice's exponent is constant: the slip speed of that Re
     s.dragSlipFloor = 1e-4*muc_.value()/(rhoc_.value()*dRef);
@@ -1150,6 +1163,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         wordList
         ({
             "nSubSteps", "minStepsPerContact", "alphaMin", "skin",
+            "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
             "reflectors", "drag", "bedInit"

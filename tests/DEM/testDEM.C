@@ -345,6 +345,56 @@ int main(int argc, char* argv[])
         CHECK(std::abs(a1[0] - 0.3) > 1e-3, "no collision happened");
     });
 
+    run("fastGrainsOwnSkinSameCollisions", [&]()
+    {
+        // Grains at 20-25 m/s hit a resting row on the wall, some across
+        // the periodic boundary: with their own wider skins (maxSkin 4) the
+        // outcome equals the one with a single skin (maxSkin 1) to
+        // round-off, with fewer neighbour-list builds
+        auto shoot = [&](double maxSkin, std::vector<V2>& xs, std::vector<V2>& vs,
+                         long& builds)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.2*d0; s.g = v2(0, -9.81);
+            s.maxSkin = maxSkin;
+            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.01, 1);
+            Engine<2> e(s, law(), law());
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            for (int i = 0; i < 28; ++i)
+            {
+                e.add(i + 1, sp, v2((i + 0.5)*0.01/28, 0.5*d0), V2::zero(), 0);
+            }
+            // impacts near x = 0.0002, 0.0098 (across the boundary), 0.005
+            const double T = 2.4e-3/20;
+            e.add(101, sp, v2(0.0002 + 15*T, 2.4e-3 + 0.5*d0), v2(-15, -20), 0);
+            e.add(102, sp, v2(0.0098 - 12*T, 2.4e-3 + 0.5*d0), v2(12, -20), 300);
+            e.add(103, sp, v2(0.005, 2.4e-3 + 0.5*d0), v2(0, -25), 0);
+            e.add(104, sp, v2(0.0099, 3.0e-3), v2(20, -20), 0);
+            for (int n = 0; n < 250; ++n) e.step();
+            xs.clear(); vs.clear();
+            for (int i = 0; i < e.nLocal(); ++i) { xs.push_back(e.x(i)); vs.push_back(e.v(i)); }
+            builds = e.stats().nRebuilds;
+        };
+        std::vector<V2> x1, v1, x4, v4;
+        long b1, b4;
+        shoot(1, x1, v1, b1);
+        shoot(4, x4, v4, b4);
+        double dx = 0, dv = 0;
+        for (std::size_t i = 0; i < x1.size(); ++i)
+        {
+            dx = std::max(dx, mag(x1[i] - x4[i]));
+            dv = std::max(dv, mag(v1[i] - v4[i]));
+        }
+        CHECK(x1.size() == x4.size() && dx < 1e-12 && dv < 1e-9,
+            "max |dx| %g m, |dv| %g m/s", dx, dv);
+        // the fast grains did collide (rebounded upwards or deflected)
+        int hit = 0;
+        for (std::size_t i = 28; i < v1.size(); ++i) if (v1[i][1] > -15) ++hit;
+        CHECK(hit == 4, "only %d of 4 fast grains collided", hit);
+        CHECK(b4 < b1/2, "list builds %ld (own skins) vs %ld (one skin)", b4, b1);
+        std::printf("  builds %ld vs %ld, max |dx| %.2g m, |dv| %.2g m/s\n", b4, b1, dx, dv);
+    });
+
     run("tangentialHistorySurvivesRebuild", [&]()
     {
         // A grain dragged along the wall by a slow push sticks: the
