@@ -1041,9 +1041,12 @@ void Foam::aeolianCloud::writeLogLine()
 
     if (!logFile_.valid() && Pstream::master())
     {
+        // (the case's postProcessing, also in parallel, named by the start
+        // time like a functionObject's output)
         fileName dir
         (
-            t.path()/"postProcessing"/name()/t.timeName()
+            t.globalPath()/"postProcessing"/name()
+           /t.timeName(t.startTime().value())
         );
         mkDir(dir);
         logFile_.reset(new OFstream(dir/"cloudLog.dat"));
