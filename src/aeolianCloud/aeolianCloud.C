@@ -747,6 +747,23 @@ void Foam::aeolianCloud::storeParcels()
 
 // * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
 
+void Foam::aeolianCloud::seeGas()
+{
+    // Cells, fluid fraction, and the gas each particle sees during the
+    // sub-steps (the gas of its cell at the start of the gas step)
+    engineType& e = engine_();
+    locate();
+    computeAlpha();
+    UcSeen_ = Uc_.primitiveField();
+    for (label i = 0; i < e.nLocal(); ++i)
+    {
+        const label c = cellOf_[i];
+        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
+    }
+    e.resetDragImpulse();
+}
+
+
 void Foam::aeolianCloud::evolve()
 {
     clockTime clock;
@@ -760,17 +777,7 @@ void Foam::aeolianCloud::evolve()
             << exit(FatalError);
     }
 
-    locate();
-    computeAlpha();
-
-    // Gas seen by each particle during the sub-steps
-    UcSeen_ = Uc_.primitiveField();
-    for (label i = 0; i < e.nLocal(); ++i)
-    {
-        const label c = cellOf_[i];
-        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
-    }
-    e.resetDragImpulse();
+    seeGas();
     cpuCoupling_ += clock.timeIncrement();
 
     // Samplers active at this time
@@ -832,15 +839,7 @@ void Foam::aeolianCloud::evolve()
 void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
 {
     engineType& e = engine_();
-    locate();
-    computeAlpha();
-    UcSeen_ = Uc_.primitiveField();
-    for (label i = 0; i < e.nLocal(); ++i)
-    {
-        const label c = cellOf_[i];
-        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
-    }
-    e.resetDragImpulse();
+    seeGas();
 
     sampler.beginSample(e);
     e.setSampler(&sampler);

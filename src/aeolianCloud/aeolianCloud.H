@@ -204,6 +204,8 @@ private:
 
         void locate();
         void computeAlpha();
+        //- locate, computeAlpha, and the gas each particle sees
+        void seeGas();
         void storeParcels();
         void writeLogLine();
 
