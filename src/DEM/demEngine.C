@@ -238,7 +238,7 @@ template<int D>
 int Engine<D>::addGhost
 (
     GlobalId id, int s, const Vec<D>& x, const Vec<D>& v, const Spin& w,
-    const Vec<D>& aPrev
+    const Vec<D>& aPrev, double skin
 )
 {
     gid_.push_back(id);
@@ -251,6 +251,7 @@ int Engine<D>::addGhost
     invM_.push_back(1.0/species_[s].mass());
     ghostSrc_.push_back(-1);
     ghostShift_.push_back(Vec<D>::zero());
+    ghostSkin_.push_back(skin > 0 ? skin : set_.skin);
     return int(x_.size()) - 1;
 }
 
@@ -333,7 +334,7 @@ void Engine<D>::dropGhosts()
     x_.resize(nLocal_); v_.resize(nLocal_); w_.resize(nLocal_);
     aPrev_.resize(nLocal_); gid_.resize(nLocal_); spc_.resize(nLocal_);
     r_.resize(nLocal_); invM_.resize(nLocal_);
-    ghostSrc_.clear(); ghostShift_.clear();
+    ghostSrc_.clear(); ghostShift_.clear(); ghostSkin_.clear();
 }
 
 
@@ -368,7 +369,8 @@ void Engine<D>::clear()
     nLocal_ = 0;
     gid_.clear(); spc_.clear(); x_.clear(); v_.clear(); w_.clear();
     aPrev_.clear(); r_.clear(); invM_.clear(); ghostSrc_.clear();
-    ghostShift_.clear(); uf_.clear(); alpha_.clear(); dragImpulse_.clear();
+    ghostShift_.clear(); ghostSkin_.clear();
+    uf_.clear(); alpha_.clear(); dragImpulse_.clear();
     dragBeta_.clear(); dragUr_.clear(); dragSlope_.clear();
     pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear();
     wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
@@ -486,6 +488,10 @@ void Engine<D>::makePeriodicGhosts(double range)
             invM_.push_back(invM_[i]);
             ghostSrc_.push_back(src);
             ghostShift_.push_back(sh);
+            ghostSkin_.push_back
+            (
+                i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_]
+            );
         }
     }
 }
@@ -552,11 +558,10 @@ void Engine<D>::build()
 
     // Skins of the locals: the base skin, or for a grain that would use it
     // up within skinSteps steps its travel over them, twice, up to
-    // maxSkin x skin. Parallel runs keep one skin (the neighbours' ghosts
-    // carry none).
+    // maxSkin x skin
     skin0_.assign(nLocal_, set_.skin);
     double sMax = set_.skin;
-    if (!exchange_ && set_.maxSkin > 1)
+    if (set_.maxSkin > 1)
     {
         const double T = set_.skinSteps*set_.dt;
         const double cap = set_.maxSkin*set_.skin;
@@ -571,8 +576,9 @@ void Engine<D>::build()
         }
     }
 
-    // Ghosts and images reach the widest pair cutoff; bins stay at the
-    // base range (the fast grains search a wider stencil)
+    // Ghosts and images reach the widest pair cutoff (of all processors);
+    // bins stay at the base range (the fast grains search a wider stencil)
+    if (exchange_) sMax = exchange_->reduceMax(sMax);
     const double range = 2*rMax_ + sMax;
     const double binRange = 2*rMax_ + set_.skin;
     if (exchange_) exchange_->build(*this, range);
@@ -660,8 +666,7 @@ void Engine<D>::build()
         const int i = order[s];
         bx[s] = x_[i];
         br[s] = r_[i];
-        const int src = i < nLocal_ ? i : ghostSrc_[i - nLocal_];
-        bs[s] = src >= 0 ? skin0_[src] : set_.skin;
+        bs[s] = i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
         if (bs[s] > set_.skin) fastSorted.push_back(s);
     }
     std::vector<char> fast(n, 0);

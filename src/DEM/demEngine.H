@@ -18,7 +18,8 @@ Description
       A grain fast enough to exhaust the skin within skinSteps steps gets a
       wider skin of its own (up to maxSkin x skin; a pair is listed within
       r_a + r_b + (s_a + s_b)/2), so that a few grains flying over a bed do
-      not force a rebuild of everything every few steps (serial runs).
+      not force a rebuild of everything every few steps (ghosts carry the
+      skin of their source; the widest skin sets the ghost range).
     - Contact history (tangential spring, previous normal force) lives
       beside the pair list and is carried across rebuilds by global id
       pairs; it can be exported and imported per particle.
@@ -90,7 +91,7 @@ struct Settings
     double dt = 2e-6;                   // DEM time step [s]
     double skin = 0.1e-3;               // neighbour-list skin [m]
     // Fast grains get a wider skin of their own, sized to last skinSteps
-    // steps at their speed, up to maxSkin x skin (serial runs; 1: off)
+    // steps at their speed, up to maxSkin x skin (1: off)
     double maxSkin = 4;
     int skinSteps = 10;
     double minStepsPerContact = 5;      // stability guard
@@ -204,6 +205,8 @@ public:
     //- Global 'or' of a flag (builds exchange ghosts, so every processor
     //  builds when one needs to)
     virtual bool reduceOr(bool) = 0;
+    //- Global maximum (the widest skin sets the ghost range everywhere)
+    virtual double reduceMax(double x) { return x; }
 };
 
 
@@ -250,6 +253,7 @@ private:
     // Ghost bookkeeping: root local index of a periodic image (-1: remote)
     std::vector<int> ghostSrc_;
     std::vector<Vec<D>> ghostShift_;
+    std::vector<double> ghostSkin_;     // skin of each ghost's source
 
     // Fluid seen by each local particle (set by the coupling)
     const DragLaw* drag_ = nullptr;
@@ -387,8 +391,12 @@ public:
         int addGhost
         (
             GlobalId id, int species, const Vec<D>& x, const Vec<D>& v,
-            const Spin& w, const Vec<D>& aPrev
+            const Spin& w, const Vec<D>& aPrev, double skin = -1
         );
+
+        //- Skin of local particle i since the last build (send it with
+        //  the ghost: the pair cutoff is r_a + r_b + (s_a + s_b)/2)
+        double skinOf(int i) const { return skin0_[i]; }
 
         //- Update ghost g (index >= nLocal)
         void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,

@@ -244,6 +244,12 @@ bool Foam::aeolianGhostExchange::reduceOr(bool b)
 }
 
 
+double Foam::aeolianGhostExchange::reduceMax(double x)
+{
+    return returnReduce(x, maxOp<scalar>());
+}
+
+
 void Foam::aeolianGhostExchange::build(engineType& e, double range)
 {
     nMsgBuild_ = nBytesBuild_ = 0;
@@ -271,6 +277,7 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
                 packState(sendS[k], e, i, s);
+                sendS[k].append(e.skinOf(i));
             }
         }
     }
@@ -298,7 +305,11 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
             {
                 const label id = L[pl++], sp = L[pl++];
                 const State g = unpackState(S, ps);
-                l.recvGhost.append(e.addGhost(id, sp, g.x, g.v, g.w, g.a));
+                const scalar skin = S[ps++];
+                l.recvGhost.append
+                (
+                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, skin)
+                );
             }
         }
     }

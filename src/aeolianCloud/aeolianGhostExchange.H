@@ -122,6 +122,7 @@ public:
         virtual void build(engineType&, double range);
         virtual void forward(engineType&);
         virtual bool reduceOr(bool);
+        virtual double reduceMax(double);
 
     //- Move the local particles listed in 'leaving' to the neighbours
     //  whose region contains them, with their contact histories; the
