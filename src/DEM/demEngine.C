@@ -1071,6 +1071,9 @@ void Engine<D>::computeContacts()
             s.a = gid_[a]; s.b = gid_[b];
             s.xa = x_[a]; s.xb = x_[b];
             s.fn = -fn*n; s.ft = ftVec;
+            s.shared =
+                (a >= nLocal_ && ghostSrc_[a - nLocal_] < 0)
+             || (b >= nLocal_ && ghostSrc_[b - nLocal_] < 0);
             sampler_->contact(s);
         }
     }

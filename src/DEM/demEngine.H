@@ -138,6 +138,8 @@ struct ContactSample
     GlobalId a, b;          // global ids; b < 0: wall index -(b+1)
     Vec<D> xa, xb;          // centres (xb: contact point for a wall)
     Vec<D> fn, ft;          // normal, tangential force on a [N] (step mean)
+    bool shared = false;    // a partner is another processor's ghost (the
+                            // pair is sampled on both processors)
 };
 
 //- Narrow interface for statistics of contacts

@@ -723,12 +723,9 @@ void Foam::functionObjects::stressProfiles::beginSample
 {
     setBatchOf(time().value());
     bins_->countSample();
-    const bool par = Pstream::parRun();
-    if (par) localIds_.clear();
     for (int i = 0; i < eng.nLocal(); ++i)
     {
         bins_->particle(eng.x(i)[1], eng.mass(i), eng.v(i)[0], eng.v(i)[1]);
-        if (par) localIds_.insert(eng.id(i));
     }
 }
 
@@ -745,13 +742,8 @@ void Foam::functionObjects::stressProfiles::contact
     }
     else
     {
-        double w = 1;
-        if (Pstream::parRun())
-        {
-            const bool la = localIds_.count(c.a) > 0;
-            const bool lb = localIds_.count(c.b) > 0;
-            if (!(la && lb)) w = 0.5;
-        }
+        // (a pair across processors is sampled on both: half on each)
+        const double w = c.shared ? 0.5 : 1;
         // Contact point: midpoint of the centres (equal radii)
         bins_->pairContact
         (

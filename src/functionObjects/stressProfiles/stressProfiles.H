@@ -97,7 +97,6 @@ SourceFiles
 #include "fvMeshFunctionObject.H"
 #include "aeolianCloud.H"
 #include "stressProfileBins.H"
-#include <unordered_set>
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -141,9 +140,6 @@ class stressProfiles
         //- Cell height extents
         scalarList cellYmin_, cellYmax_;
 
-        //- Local global ids (parallel: pairs with a remote partner count
-        //  half on each side)
-        std::unordered_set<aeolian::dem::GlobalId> localIds_;
 
         bool geometryDone_;
 
