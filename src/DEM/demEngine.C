@@ -655,9 +655,8 @@ void Engine<D>::build()
     // processor keeps its own side). Owner: the lower local index.
     pa_.clear(); pb_.clear(); pown_.clear();
 
-    // Positions, radii and skins in bin order, for a sequential scan (an
-    // image has the skin of its source, another processor's ghost the base
-    // skin)
+    // Positions, radii and skins in bin order, for a sequential scan (a
+    // ghost or image has the skin of its source)
     std::vector<Vec<D>> bx(n);
     std::vector<double> br(n), bs(n);
     std::vector<int> fastSorted;
