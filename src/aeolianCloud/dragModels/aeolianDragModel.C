@@ -107,15 +107,19 @@ public:
         double d, double alpha, double magUr, double& slope
     ) const
     {
-        const scalar Re = rhoc_*d*magUr/muc_;
-        const scalar b = beta(d, alpha, magUr);
-        if (Re <= 1e-12) { slope = 0; }
-        else if (Re < 1000)
+        // (one power of Re serves beta and its slope)
+        const scalar Re0 = rhoc_*d*magUr/muc_;
+        const scalar Re = max(Re0, 1e-12);
+        const scalar k = muc_*constant::mathematical::pi*d/8;
+        if (Re < 1000)
         {
             const scalar c = 0.15*std::pow(Re, 0.687);
-            slope = b/magUr*0.687*c/(1 + c);
+            const scalar b = 24*(1 + c)*k;
+            slope = Re0 > 1e-12 ? b/magUr*0.687*c/(1 + c) : 0;
+            return b;
         }
-        else { slope = b/magUr; }
+        const scalar b = 0.44*Re*k;
+        slope = b/magUr;
         return b;
     }
 };
