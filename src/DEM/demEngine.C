@@ -520,17 +520,6 @@ void Engine<D>::forwardGhosts()
 
 
 template<int D>
-bool Engine<D>::moved() const
-{
-    for (int i = 0; i < nLocal_; ++i)
-    {
-        if (magSqr(x_[i] - x0_[i]) > 0.25*skin0_[i]*skin0_[i]) return true;
-    }
-    return false;
-}
-
-
-template<int D>
 void Engine<D>::build()
 {
     // The live histories, by owner (cheap) while the local indices have
@@ -915,6 +904,7 @@ void Engine<D>::build()
 
     x0_.assign(x_.begin(), x_.begin() + nLocal_);
     needBuild_ = false;
+    moved_ = false;
     indicesStable_ = true;
     ++stats_.nRebuilds;
 }
@@ -944,6 +934,25 @@ namespace
             dT = (-invKt)*(ft + m.etat*vt);
         }
         return ft;
+    }
+
+    //- The same in 2D (a scalar tangent), without a branch: whether a
+    //  contact slides is data-dependent and unpredictable
+    template<>
+    inline double tangentialForce<double, Kinematics<2>>
+    (
+        const Material& m, double invKt, double& dT, const double& vt,
+        double tIn, double fnAbs
+    )
+    {
+        dT += vt*tIn;
+        const double ft = -m.kt*dT - m.etat*vt;
+        const double cap = m.mu*fnAbs;
+        const bool slide = std::abs(ft) > cap;
+        const double fc = slide ? std::copysign(cap, ft) : ft;
+        const double dTs = (-invKt)*(fc + m.etat*vt);
+        dT = slide ? dTs : dT;
+        return fc;
     }
 }
 
@@ -984,56 +993,73 @@ void Engine<D>::computeContacts()
     const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
     const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
 
-    // Pairs
+    // Pairs (local pointers: the accumulations do not force reloads)
+    const int* __restrict pa = pa_.data();
+    const int* __restrict pb = pb_.data();
+    const int* __restrict pta = pta_.data();
+    const int* __restrict ptb = ptb_.data();
+    const int* __restrict spc = spc_.data();
+    const Vec<D>* __restrict x = x_.data();
+    const Vec<D>* __restrict v = v_.data();
+    const Vec<D>* __restrict ap = aPrev_.data();
+    const Spin* __restrict w = w_.data();
+    const double* __restrict r = r_.data();
+    const double* __restrict invM = invM_.data();
+    const double* __restrict reach = reach_.data();
+    double* __restrict pFn = pFn_.data();
+    Tangent* __restrict pDt = pDt_.data();
+    Vec<D>* __restrict imp = imp_.data();
+    Vec<D>* __restrict mom = mom_.data();
+    Spin* __restrict timp = timp_.data();
     const std::size_t np = pa_.size();
     for (std::size_t c = 0; c < np; ++c)
     {
-        const int a = pa_[c], b = pb_[c];
-        const Vec<D> dx = x_[b] - x_[a];
+        const int a = pa[c], b = pb[c];
+        const Vec<D> dx = x[b] - x[a];
         const double dist2 = magSqr(dx);
-        const double rs = Mono ? 2*r0 : r_[a] + r_[b];
+        const double rs = Mono ? 2*r0 : r[a] + r[b];
 
         // Quick rejection without a square root: apart by more than the
         // distance both can travel within the step
-        const double rr = rs + reach_[a] + reach_[b];
+        const double rr = rs + reach[a] + reach[b];
         if (dist2 > rr*rr)
         {
-            pFn_[c] = 0;
-            if (Friction) pDt_[c] = Rot<D>::zero();
+            pFn[c] = 0;
+            if (Friction) pDt[c] = Rot<D>::zero();
             continue;
         }
 
         const double dist = std::sqrt(dist2);
         const Vec<D> n = (1.0/dist)*dx;
-        const Vec<D> dv = v_[a] - v_[b];
+        const Vec<D> dv = v[a] - v[b];
         const double delta = rs - dist;
         const double ddelta = dot(dv, n);
         const NormalOscillator& osc =
-            Mono ? osc0 : pairOsc_[spc_[a]*ns + spc_[b]];
+            Mono ? osc0 : pairOsc_[spc[a]*ns + spc[b]];
         const double meff = osc.meff();
 
         // Other forces on the pair, predicted from the previous step
         const double ao =
-            dot(aPrev_[a] - aPrev_[b], n)
-          + pFn_[c]*(Mono ? invMsum0 : invM_[a] + invM_[b]);
+            dot(ap[a] - ap[b], n)
+          + pFn[c]*(Mono ? invMsum0 : invM[a] + invM[b]);
 
         const NormalOscillator::Result res =
             osc.step(delta, ddelta, meff*ao);
 
         if (res.J == 0 && !res.active)
         {
-            pFn_[c] = 0;
-            if (Friction) pDt_[c] = Rot<D>::zero();
+            pFn[c] = 0;
+            if (Friction) pDt[c] = Rot<D>::zero();
             continue;
         }
 
         const double fn = res.J*invDt;
         // Accumulation targets (a sink slot for other processors' ghosts)
-        const int ta = pta_[c], tb = ptb_[c];
+        const int ta = pta[c], tb = ptb[c];
         maxRatio = std::max
         (
             maxRatio,
-            delta*(Mono ? invDsum0 : pairInvDsum_[spc_[a]*ns + spc_[b]])
+            delta*(Mono ? invDsum0 : pairInvDsum_[spc[a]*ns + spc[b]])
         );
         ++nContacts;
 
@@ -1042,11 +1068,11 @@ void Engine<D>::computeContacts()
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
-            const double la = (Mono ? r0 : r_[a]) - 0.5*std::max(delta, 0.0);
-            const double lb = (Mono ? r0 : r_[b]) - 0.5*std::max(delta, 0.0);
-            Tangent& dT = pDt_[c];
+            const double la = (Mono ? r0 : r[a]) - 0.5*std::max(delta, 0.0);
+            const double lb = (Mono ? r0 : r[b]) - 0.5*std::max(delta, 0.0);
+            Tangent& dT = pDt[c];
             K::rotateHistory(dT, n);
-            const Tangent vt = K::slip(dv, n, w_[a], la, w_[b], lb);
+            const Tangent vt = K::slip(dv, n, w[a], la, w[b], lb);
             const double tIn = res.tIn;
             const Tangent ft = tangentialForce<Tangent, K>
             (
@@ -1055,20 +1081,20 @@ void Engine<D>::computeContacts()
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
-            timp_[ta] += tIn*K::torque(la, n, ft);
-            timp_[tb] += tIn*K::torque(lb, n, ft);
+            timp[ta] += tIn*K::torque(la, n, ft);
+            timp[tb] += tIn*K::torque(lb, n, ft);
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
-        imp_[ta] += I; mom_[ta] += M;
-        imp_[tb] -= I; mom_[tb] -= M;
-        pFn_[c] = res.active ? fn : 0;
+        imp[ta] += I; mom[ta] += M;
+        imp[tb] -= I; mom[tb] -= M;
+        pFn[c] = res.active ? fn : 0;
 
         if (Sample)
         {
             ContactSample<D> s;
             s.a = gid_[a]; s.b = gid_[b];
-            s.xa = x_[a]; s.xb = x_[b];
+            s.xa = x[a]; s.xb = x[b];
             s.fn = -fn*n; s.ft = ftVec;
             s.shared =
                 (a >= nLocal_ && ghostSrc_[a - nLocal_] < 0)
@@ -1149,6 +1175,127 @@ void Engine<D>::computeContacts()
 // * * * * * * * * * * * * * * * * Evolution * * * * * * * * * * * * * * * * //
 
 template<int D>
+template<bool Drag>
+void Engine<D>::integrateLocals(const double* sm, const double* si)
+{
+    const double dt = set_.dt;
+    const Vec<D> g = set_.g;
+    const double invDt = 1.0/dt;
+    const int n = nLocal_;
+
+    // (local pointers: stores through one array do not force reloads of
+    // the others)
+    const double* __restrict invM = invM_.data();
+    const int* __restrict spc = spc_.data();
+    Vec<D>* __restrict x = x_.data();
+    Vec<D>* __restrict v = v_.data();
+    Spin* __restrict w = w_.data();
+    Vec<D>* __restrict aPrev = aPrev_.data();
+    Vec<D>* __restrict imp = imp_.data();
+    Vec<D>* __restrict mom = mom_.data();
+    Spin* __restrict timp = timp_.data();
+    const Vec<D>* __restrict x0 = x0_.data();
+    const double* __restrict skin0 = skin0_.data();
+    const double* __restrict r = r_.data();
+    const Vec<D>* __restrict uf = uf_.data();
+    const double* __restrict alpha = alpha_.data();
+    double* __restrict dragUr = dragUr_.data();
+    double* __restrict dragBeta = dragBeta_.data();
+    double* __restrict dragSlope = dragSlope_.data();
+    Vec<D>* __restrict dragImpulse = dragImpulse_.data();
+    const double dragTol = set_.dragTolerance;
+    const double slipFloor = set_.dragSlipFloor;
+
+    // One pass over the locals: the update, the accumulators zeroed for
+    // the next step, the finiteness check and the skin test of the next
+    // step's neighbour list (no separate sweeps)
+    bool finite = true;
+    bool moved = false;
+    for (int i = 0; i < n; ++i)
+    {
+        const double im = invM[i];
+        const int sp = spc[i];
+        const Vec<D> v0 = v[i];
+        Vec<D> v1 = v0 + dt*g + im*imp[i];
+        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*mom[i];
+        imp[i] = Vec<D>::zero();
+        mom[i] = Vec<D>::zero();
+
+        if (Drag)
+        {
+            // Exact step of dv/dt = A + lambda (uf - v), with A the mean
+            // acceleration of all other forces over the step and lambda =
+            // beta/m from the slip at the start of the step: stable and
+            // exact in the limit of grains relaxing far faster than dt
+            const Vec<D> ur = uf[i] - v0;
+            // The drag law is re-evaluated only when the slip speed has
+            // moved by more than dragTolerance (relative) from its last
+            // evaluation; in between beta follows the law's tangent there,
+            // an error of second order in the slip change (max 1e-5
+            // relative at 0.02 over Re 1e-4..1e4 and alpha 0.3..1, against
+            // 2e-2 for a frozen beta). Below dragSlipFloor (Stokes regime,
+            // set by the coupling) beta is constant.
+            const double mur = mag(ur);
+            if
+            (
+                dragUr[i] < 0
+             || (
+                    std::abs(mur - dragUr[i]) > dragTol*dragUr[i]
+                 && std::max(mur, dragUr[i]) > slipFloor
+                )
+            )
+            {
+                dragBeta[i] =
+                    drag_->betaAndSlope(2*r[i], alpha[i], mur, dragSlope[i]);
+                dragUr[i] = mur;
+            }
+            const double beta =
+                dragBeta[i] + dragSlope[i]*(mur - dragUr[i]);
+            const double lx = beta*im*dt;
+            const Vec<D> A = invDt*(v1 - v0);
+            double f, g1, g2;
+            if (lx < 1e-3)
+            {
+                // (series; multiplications, no division in the chain)
+                const double third = 1.0/3.0, sixth = 1.0/6.0;
+                g1 = 0.5*lx*(1 - lx*third);
+                f = lx*(1 - g1);
+                g2 = -sixth*lx*(1 - 0.25*lx);
+            }
+            else
+            {
+                f = 1 - std::exp(-lx);
+                g1 = 1 - f/lx;
+                g2 = g1/lx - 0.5;
+            }
+            const Vec<D> dvd = f*ur - (dt*g1)*A;
+            v1 += dvd;
+            x1 += (dt*g1)*ur + (dt*dt*g2)*A;
+            dragImpulse[i] += sm[sp]*dvd;
+        }
+
+        w[i] += si[sp]*timp[i];
+        timp[i] = Rot<D>::zero();
+        aPrev[i] = invDt*(v1 - v0);
+        v[i] = v1;
+        x[i] = x1;
+
+        // (a classification of each value: nothing that could trap)
+        finite &= std::isfinite(Kinematics<D>::magT(w[i]));
+        for (int k = 0; k < D; ++k)
+        {
+            finite &= std::isfinite(x1[k]) & std::isfinite(v1[k]);
+        }
+        const double s0 = skin0[i];
+        moved |= magSqr(x1 - x0[i]) > 0.25*s0*s0;
+    }
+    moved_ = moved;
+    accumulatorsZero_ = true;
+    finite_ = finite;
+}
+
+
+template<int D>
 void Engine<D>::integrate()
 {
     const double dt = set_.dt;
@@ -1174,72 +1321,8 @@ void Engine<D>::integrate()
         si[s] = 1.0/(0.1*m*d*d);
     }
 
-    for (int i = 0; i < nLocal_; ++i)
-    {
-        const double im = invM_[i];
-        const int sp = spc_[i];
-        const Vec<D> v0 = v_[i];
-        Vec<D> v1 = v0 + dt*g + im*imp_[i];
-        Vec<D> x1 = x_[i] + dt*v0 + (0.5*dt*dt)*g + im*mom_[i];
-
-        if (drag_)
-        {
-            // Exact step of dv/dt = A + lambda (uf - v), with A the mean
-            // acceleration of all other forces over the step and lambda =
-            // beta/m from the slip at the start of the step: stable and
-            // exact in the limit of grains relaxing far faster than dt
-            const Vec<D> ur = uf_[i] - v0;
-            // The drag law is re-evaluated only when the slip speed has
-            // moved by more than dragTolerance (relative) from its last
-            // evaluation; in between beta follows the law's tangent there,
-            // an error of second order in the slip change (max 1e-5
-            // relative at 0.02 over Re 1e-4..1e4 and alpha 0.3..1, against
-            // 2e-2 for a frozen beta). Below dragSlipFloor (Stokes regime,
-            // set by the coupling) beta is constant.
-            const double mur = mag(ur);
-            if
-            (
-                dragUr_[i] < 0
-             || (
-                    std::abs(mur - dragUr_[i]) > set_.dragTolerance*dragUr_[i]
-                 && std::max(mur, dragUr_[i]) > set_.dragSlipFloor
-                )
-            )
-            {
-                dragBeta_[i] =
-                    drag_->betaAndSlope(2*r_[i], alpha_[i], mur, dragSlope_[i]);
-                dragUr_[i] = mur;
-            }
-            const double beta =
-                dragBeta_[i] + dragSlope_[i]*(mur - dragUr_[i]);
-            const double x = beta*im*dt;
-            const Vec<D> A = invDt*(v1 - v0);
-            double f, g1, g2;
-            if (x < 1e-3)
-            {
-                // (series; multiplications, no division in the chain)
-                const double third = 1.0/3.0, sixth = 1.0/6.0;
-                g1 = 0.5*x*(1 - x*third);
-                f = x*(1 - g1);
-                g2 = -sixth*x*(1 - 0.25*x);
-            }
-            else
-            {
-                f = 1 - std::exp(-x);
-                g1 = 1 - f/x;
-                g2 = g1/x - 0.5;
-            }
-            const Vec<D> dvd = f*ur - (dt*g1)*A;
-            v1 += dvd;
-            x1 += (dt*g1)*ur + (dt*dt*g2)*A;
-            dragImpulse_[i] += sm[sp]*dvd;
-        }
-
-        w_[i] += si[sp]*timp_[i];
-        aPrev_[i] = invDt*(v1 - v0);
-        v_[i] = v1;
-        x_[i] = x1;
-    }
+    if (drag_) integrateLocals<true>(sm, si);
+    else integrateLocals<false>(sm, si);
 
     // Specular reflection at the reflecting planes
     for (const Reflector<D>& rf : reflectors_)
@@ -1255,6 +1338,8 @@ void Engine<D>::integrate()
                 const double an = dot(aPrev_[i], rf.n);
                 aPrev_[i] -= (2*an)*rf.n;
                 ++stats_.nReflections;
+                moved_ = moved_
+                 || magSqr(x_[i] - x0_[i]) > 0.25*skin0_[i]*skin0_[i];
             }
         }
     }
@@ -1266,15 +1351,26 @@ void Engine<D>::step(bool sample)
 {
     if (!lawsValid_) buildLaws();
 
-    bool rebuild = needBuild_ || moved();
+    bool rebuild = needBuild_ || moved_;
     if (exchange_) rebuild = exchange_->reduceOr(rebuild);
     if (rebuild) build();
     else forwardGhosts();
 
     // One extra slot: the sink of forces on other processors' ghosts
-    imp_.assign(nLocal_ + 1, Vec<D>::zero());
-    mom_.assign(nLocal_ + 1, Vec<D>::zero());
-    timp_.assign(nLocal_ + 1, Rot<D>::zero());
+    // (integrate() leaves the locals' slots zero)
+    if (!accumulatorsZero_ || int(imp_.size()) != nLocal_ + 1)
+    {
+        imp_.assign(nLocal_ + 1, Vec<D>::zero());
+        mom_.assign(nLocal_ + 1, Vec<D>::zero());
+        timp_.assign(nLocal_ + 1, Rot<D>::zero());
+    }
+    else
+    {
+        imp_[nLocal_] = Vec<D>::zero();
+        mom_[nLocal_] = Vec<D>::zero();
+        timp_[nLocal_] = Rot<D>::zero();
+    }
+    accumulatorsZero_ = false;
 
     const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
     const bool s = sample && sampler_;
@@ -1297,7 +1393,7 @@ void Engine<D>::step(bool sample)
     checkOverlap();
 
     integrate();
-    checkFinite();
+    if (!finite_) checkFinite();
     ++stats_.nSteps;
 
     if (guard_) guard_->afterStep();

@@ -300,6 +300,9 @@ private:
     std::vector<Vec<D>> x0_;
     std::vector<double> skin0_;
     bool needBuild_ = true;
+    bool moved_ = false;                // a local used up half its skin
+    bool finite_ = true;                // the last step's state is finite
+    bool accumulatorsZero_ = false;     // imp_, mom_, timp_ zero (locals)
     double rMax_ = 0;
 
     GhostExchange<D>* exchange_ = nullptr;
@@ -325,12 +328,16 @@ private:
         void build();
         void makePeriodicGhosts(double range);
         void forwardGhosts();
-        bool moved() const;
 
         template<bool Friction, bool Sample, bool Mono>
         void computeContacts();
 
         void integrate();
+
+        //- The update of the locals (integrate()); sm, si: mass and
+        //  inverse moment of inertia per species
+        template<bool Drag>
+        void integrateLocals(const double* sm, const double* si);
 
         // Run-time guards (step())
 
