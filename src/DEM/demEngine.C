@@ -1205,6 +1205,7 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
     Vec<D>* __restrict dragImpulse = dragImpulse_.data();
     const double dragTol = set_.dragTolerance;
     const double slipFloor = set_.dragSlipFloor;
+    const double slipFloor2 = slipFloor*slipFloor;
 
     // One pass over the locals: the update, the accumulators zeroed for
     // the next step, the finiteness check and the skin test of the next
@@ -1235,13 +1236,19 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
             // relative at 0.02 over Re 1e-4..1e4 and alpha 0.3..1, against
             // 2e-2 for a frozen beta). Below dragSlipFloor (Stokes regime,
             // set by the coupling) beta is constant.
-            const double mur = mag(ur);
+            // (the test on the squared slip: the branch does not wait for
+            // the square root)
+            const double ur2 = magSqr(ur);
+            const double mur = std::sqrt(ur2);
+            const double u0 = dragUr[i];
+            const double lo = std::max(u0*(1 - dragTol), 0.0);
+            const double hi = u0*(1 + dragTol);
             if
             (
-                dragUr[i] < 0
+                u0 < 0
              || (
-                    std::abs(mur - dragUr[i]) > dragTol*dragUr[i]
-                 && std::max(mur, dragUr[i]) > slipFloor
+                    (ur2 < lo*lo || ur2 > hi*hi)
+                 && (ur2 > slipFloor2 || u0 > slipFloor)
                 )
             )
             {
