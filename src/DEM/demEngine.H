@@ -92,8 +92,8 @@ struct Settings
     double skin = 0.1e-3;               // neighbour-list skin [m]
     // Fast grains get a wider skin of their own, sized to last skinSteps
     // steps at their speed, up to maxSkin x skin (1: off)
-    double maxSkin = 4;
-    int skinSteps = 10;
+    double maxSkin = 8;
+    int skinSteps = 20;
     double minStepsPerContact = 5;      // stability guard
     double dragTolerance = 0.02;        // relative slip change to re-evaluate drag
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]

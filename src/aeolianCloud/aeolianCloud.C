@@ -271,8 +271,8 @@ void Foam::aeolianCloud::buildEngine()
     s.skin = dRef*positive(d, "skin", 0.3);
     // A grain that would use up the skin within skinSteps DEM steps gets a
     // wider one of its own, up to maxSkin x skin (1: one skin for all)
-    s.maxSkin = d.getOrDefault<scalar>("maxSkin", 4);
-    s.skinSteps = d.getOrDefault<label>("skinSteps", 10);
+    s.maxSkin = d.getOrDefault<scalar>("maxSkin", 8);
+    s.skinSteps = d.getOrDefault<label>("skinSteps", 20);
     if (!(s.maxSkin >= 1) || s.skinSteps < 1)
     {
         FatalIOErrorInFunction(d)
