@@ -1210,8 +1210,8 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
     // One pass over the locals: the update, the accumulators zeroed for
     // the next step, the finiteness check and the skin test of the next
     // step's neighbour list (no separate sweeps)
-    bool finite = true;
-    bool moved = false;
+    double notFinite = 0;
+    double moved = -1;
     for (int i = 0; i < n; ++i)
     {
         const double im = invM[i];
@@ -1287,18 +1287,18 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
         v[i] = v1;
         x[i] = x1;
 
-        // (a classification of each value: nothing that could trap)
-        finite &= std::isfinite(Kinematics<D>::magT(w[i]));
-        for (int k = 0; k < D; ++k)
-        {
-            finite &= std::isfinite(x1[k]) & std::isfinite(v1[k]);
-        }
+        // (u - u is 0 for a finite u and NaN for an infinite or NaN one:
+        // a sum without compares, branches or overflow)
+        Vec<D> xv = x1 - x1;
+        xv += v1 - v1;
+        notFinite += Kinematics<D>::magT(w[i] - w[i]);
+        for (int k = 0; k < D; ++k) notFinite += xv[k];
         const double s0 = skin0[i];
-        moved |= magSqr(x1 - x0[i]) > 0.25*s0*s0;
+        moved = std::max(moved, magSqr(x1 - x0[i]) - 0.25*s0*s0);
     }
-    moved_ = moved;
+    moved_ = moved > 0;
     accumulatorsZero_ = true;
-    finite_ = finite;
+    finite_ = notFinite == 0;
 }
 
 
