@@ -41,6 +41,6 @@ if (pimple.momentumPredictor())
     (
         UcEqn
      ==
-        fvc::reconstruct(phicSUSu/rAUcf - fvc::snGrad(p)*mesh.magSf())
+        reconstructFlux(phicSUSu/rAUcf - fvc::snGrad(p)*mesh.magSf())
     );
 }

@@ -147,3 +147,6 @@ continuousPhaseTurbulence
         continuousPhaseTransport
     )
 );
+
+// fvc::reconstruct with the mesh's tensors computed once (static mesh)
+const faceFluxReconstruct reconstructFlux(mesh);

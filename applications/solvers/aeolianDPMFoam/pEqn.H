@@ -51,7 +51,7 @@ Description
 
             Uc =
                 HbyA
-              + rAUc*fvc::reconstruct((phicSUSu - pEqn.flux()/alphacf)/rAUcf);
+              + rAUc*reconstructFlux((phicSUSu - pEqn.flux()/alphacf)/rAUcf);
             Uc.correctBoundaryConditions();
         }
     }
