@@ -13,6 +13,13 @@
 #include <sstream>
 #include <limits>
 
+#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+    // Two pairs at a time in the 2D pair loop (x86-64 always has SSE2;
+    // -DAEOLIAN_DEM_NO_SSE2 keeps the plain loop)
+    #include <emmintrin.h>
+    #define AEOLIAN_DEM_SSE2
+#endif
+
 namespace aeolian
 {
 namespace dem
@@ -956,6 +963,243 @@ namespace
     }
 }
 
+#ifdef AEOLIAN_DEM_SSE2
+namespace
+{
+    inline double lane0(__m128d a) { return _mm_cvtsd_f64(a); }
+    inline double lane1(__m128d a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a)); }
+
+    //- Two pairs at a time, 2D, one species: the operations of pair() in
+    //  the same order on both lanes (bitwise the same results). Returns
+    //  the number of pairs done (even); a couple of pairs not both in
+    //  contact over the whole step nor both apart goes through pair().
+    template<bool Friction, class F>
+    inline std::size_t pairsSSE2
+    (
+        const std::size_t np, F& pair,
+        const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict pta, const int* __restrict ptb,
+        const Vec<2>* __restrict x, const Vec<2>* __restrict v,
+        const Vec<2>* __restrict ap, const double* __restrict w,
+        const double* __restrict reach, double* __restrict pFn,
+        double* __restrict pDt, Vec<2>* __restrict imp,
+        Vec<2>* __restrict mom, double* __restrict timp,
+        const NormalOscillator::FastPath& k, const double r0,
+        const double invMsum0, const double invDsum0, const Material& pm,
+        const double invKt, double& maxRatio, long& nContacts,
+        long& nVectorised
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d half = _mm_set1_pd(0.5);
+        const __m128d one = _mm_set1_pd(1.0);
+        const __m128d rs = _mm_set1_pd(2*r0);
+        const __m128d r0v = _mm_set1_pd(r0);
+        const __m128d dt = _mm_set1_pd(k.dt);
+        const __m128d invDt = _mm_set1_pd(1.0/k.dt);
+        const __m128d halfDt = _mm_set1_pd(0.5*k.dt);
+        const __m128d meff = _mm_set1_pd(k.meff);
+        const __m128d invK = _mm_set1_pd(k.invK);
+        const __m128d M00 = _mm_set1_pd(k.M00), M01 = _mm_set1_pd(k.M01);
+        const __m128d M10 = _mm_set1_pd(k.M10), M11 = _mm_set1_pd(k.M11);
+        const __m128d invMsum = _mm_set1_pd(invMsum0);
+        const __m128d negKt = _mm_set1_pd(-pm.kt);
+        const __m128d etat = _mm_set1_pd(pm.etat);
+        const __m128d mu = _mm_set1_pd(pm.mu);
+        const __m128d negInvKt = _mm_set1_pd(-invKt);
+
+        std::size_t c = 0;
+        for (; c + 1 < np; c += 2)
+        {
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+
+            const __m128d e0 =
+                _mm_sub_pd(_mm_loadu_pd(x[b0].c), _mm_loadu_pd(x[a0].c));
+            const __m128d e1 =
+                _mm_sub_pd(_mm_loadu_pd(x[b1].c), _mm_loadu_pd(x[a1].c));
+            const __m128d DX = _mm_unpacklo_pd(e0, e1);
+            const __m128d DY = _mm_unpackhi_pd(e0, e1);
+            const __m128d dist2 = _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
+            );
+            const __m128d rr = _mm_add_pd
+            (
+                _mm_add_pd(rs, _mm_set_pd(reach[a1], reach[a0])),
+                _mm_set_pd(reach[b1], reach[b0])
+            );
+            const int apart =
+                _mm_movemask_pd(_mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr)));
+            if (apart == 3)
+            {
+                pFn[c] = 0; pFn[c + 1] = 0;
+                if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
+                continue;
+            }
+            if (apart)
+            {
+                pair(c); pair(c + 1);
+                continue;
+            }
+
+            const __m128d dist = _mm_sqrt_pd(dist2);
+            const __m128d inv = _mm_div_pd(one, dist);
+            const __m128d NX = _mm_mul_pd(inv, DX);
+            const __m128d NY = _mm_mul_pd(inv, DY);
+            const __m128d f0 =
+                _mm_sub_pd(_mm_loadu_pd(v[a0].c), _mm_loadu_pd(v[b0].c));
+            const __m128d f1 =
+                _mm_sub_pd(_mm_loadu_pd(v[a1].c), _mm_loadu_pd(v[b1].c));
+            const __m128d DVX = _mm_unpacklo_pd(f0, f1);
+            const __m128d DVY = _mm_unpackhi_pd(f0, f1);
+            const __m128d delta = _mm_sub_pd(rs, dist);
+            const __m128d ddelta = _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_mul_pd(DVX, NX)), _mm_mul_pd(DVY, NY)
+            );
+            const __m128d g0 =
+                _mm_sub_pd(_mm_loadu_pd(ap[a0].c), _mm_loadu_pd(ap[b0].c));
+            const __m128d g1 =
+                _mm_sub_pd(_mm_loadu_pd(ap[a1].c), _mm_loadu_pd(ap[b1].c));
+            const __m128d ao = _mm_add_pd
+            (
+                _mm_add_pd
+                (
+                    _mm_add_pd
+                    (
+                        zero, _mm_mul_pd(_mm_unpacklo_pd(g0, g1), NX)
+                    ),
+                    _mm_mul_pd(_mm_unpackhi_pd(g0, g1), NY)
+                ),
+                _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum)
+            );
+            const __m128d Fe = _mm_mul_pd(meff, ao);
+
+            // NormalOscillator::step, contact over the whole step
+            const __m128d uInf = _mm_mul_pd(Fe, invK);
+            const __m128d u0 = _mm_sub_pd(delta, uInf);
+            const __m128d d1 = _mm_add_pd
+            (
+                _mm_add_pd(_mm_mul_pd(M00, u0), _mm_mul_pd(M01, ddelta)),
+                uInf
+            );
+            const __m128d v1 =
+                _mm_add_pd(_mm_mul_pd(M10, u0), _mm_mul_pd(M11, ddelta));
+            const int whole = _mm_movemask_pd
+            (
+                _mm_and_pd(_mm_cmpgt_pd(delta, zero), _mm_cmpgt_pd(d1, zero))
+            );
+            if (whole != 3)
+            {
+                pair(c); pair(c + 1);
+                continue;
+            }
+            const __m128d J = _mm_sub_pd
+            (
+                _mm_mul_pd(Fe, dt), _mm_mul_pd(meff, _mm_sub_pd(v1, ddelta))
+            );
+            const __m128d P = _mm_sub_pd
+            (
+                _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, Fe), dt), dt),
+                _mm_mul_pd
+                (
+                    meff,
+                    _mm_sub_pd(_mm_sub_pd(d1, delta), _mm_mul_pd(dt, ddelta))
+                )
+            );
+
+            const __m128d fn = _mm_mul_pd(J, invDt);
+            const __m128d ratio = _mm_mul_pd(delta, _mm_set1_pd(invDsum0));
+            maxRatio = std::max(maxRatio, lane0(ratio));
+            maxRatio = std::max(maxRatio, lane1(ratio));
+            nContacts += 2;
+            nVectorised += 2;
+
+            const __m128d negJ = _mm_xor_pd(J, sign);
+            const __m128d negP = _mm_xor_pd(P, sign);
+            __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
+            __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
+            __m128d T = zero;
+            if (Friction)
+            {
+                // lever arms (delta > 0 here); t = z x n = (-ny, nx)
+                const __m128d l = _mm_sub_pd(r0v, _mm_mul_pd(half, delta));
+                const __m128d TX = _mm_xor_pd(NY, sign);
+                const __m128d vt = _mm_add_pd
+                (
+                    _mm_add_pd
+                    (
+                        _mm_add_pd
+                        (
+                            _mm_add_pd(zero, _mm_mul_pd(DVX, TX)),
+                            _mm_mul_pd(DVY, NX)
+                        ),
+                        _mm_mul_pd(_mm_set_pd(w[a1], w[a0]), l)
+                    ),
+                    _mm_mul_pd(_mm_set_pd(w[b1], w[b0]), l)
+                );
+                const __m128d fnAbs = _mm_andnot_pd(sign, fn);
+                __m128d dT = _mm_loadu_pd(pDt + c);
+                dT = _mm_add_pd(dT, _mm_mul_pd(vt, dt));
+                const __m128d ft = _mm_sub_pd
+                (
+                    _mm_mul_pd(negKt, dT), _mm_mul_pd(etat, vt)
+                );
+                const __m128d cap = _mm_mul_pd(mu, fnAbs);
+                const __m128d slide =
+                    _mm_cmpgt_pd(_mm_andnot_pd(sign, ft), cap);
+                const __m128d capSigned =
+                    _mm_or_pd(_mm_andnot_pd(sign, cap), _mm_and_pd(sign, ft));
+                const __m128d fc = _mm_or_pd
+                (
+                    _mm_and_pd(slide, capSigned), _mm_andnot_pd(slide, ft)
+                );
+                const __m128d dTs = _mm_mul_pd
+                (
+                    negInvKt, _mm_add_pd(fc, _mm_mul_pd(etat, vt))
+                );
+                dT = _mm_or_pd(_mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT));
+                _mm_storeu_pd(pDt + c, dT);
+
+                const __m128d FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
+                const __m128d FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
+                IX = _mm_add_pd(IX, FtX); IY = _mm_add_pd(IY, FtY);
+                MX = _mm_add_pd(MX, _mm_mul_pd(halfDt, FtX));
+                MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
+                T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
+            }
+            _mm_storeu_pd(pFn + c, fn);
+
+            // Accumulation, pair c then pair c + 1 (the order of pair())
+            const double t0 = lane0(T), t1 = lane1(T);
+            const double ix0 = lane0(IX), ix1 = lane1(IX);
+            const double iy0 = lane0(IY), iy1 = lane1(IY);
+            const double mx0 = lane0(MX), mx1 = lane1(MX);
+            const double my0 = lane0(MY), my1 = lane1(MY);
+            {
+                const int ta = pta[c], tb = ptb[c];
+                if (Friction) { timp[ta] += t0; timp[tb] += t0; }
+                imp[ta].c[0] += ix0; imp[ta].c[1] += iy0;
+                mom[ta].c[0] += mx0; mom[ta].c[1] += my0;
+                imp[tb].c[0] -= ix0; imp[tb].c[1] -= iy0;
+                mom[tb].c[0] -= mx0; mom[tb].c[1] -= my0;
+            }
+            {
+                const int ta = pta[c + 1], tb = ptb[c + 1];
+                if (Friction) { timp[ta] += t1; timp[tb] += t1; }
+                imp[ta].c[0] += ix1; imp[ta].c[1] += iy1;
+                mom[ta].c[0] += mx1; mom[ta].c[1] += my1;
+                imp[tb].c[0] -= ix1; imp[tb].c[1] -= iy1;
+                mom[tb].c[0] -= mx1; mom[tb].c[1] -= my1;
+            }
+        }
+        return c;
+    }
+}
+#endif
+
+
 template<int D>
 template<bool Friction, bool Sample, bool Mono>
 void Engine<D>::computeContacts()
@@ -1012,7 +1256,9 @@ void Engine<D>::computeContacts()
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
     const std::size_t np = pa_.size();
-    for (std::size_t c = 0; c < np; ++c)
+
+    // One pair, any case (the reference path)
+    auto pair = [&](const std::size_t c) __attribute__((always_inline))
     {
         const int a = pa[c], b = pb[c];
         const Vec<D> dx = x[b] - x[a];
@@ -1026,7 +1272,7 @@ void Engine<D>::computeContacts()
         {
             pFn[c] = 0;
             if (Friction) pDt[c] = Rot<D>::zero();
-            continue;
+            return;
         }
 
         const double dist = std::sqrt(dist2);
@@ -1050,7 +1296,7 @@ void Engine<D>::computeContacts()
         {
             pFn[c] = 0;
             if (Friction) pDt[c] = Rot<D>::zero();
-            continue;
+            return;
         }
 
         const double fn = res.J*invDt;
@@ -1101,7 +1347,38 @@ void Engine<D>::computeContacts()
              || (b >= nLocal_ && ghostSrc_[b - nLocal_] < 0);
             sampler_->contact(s);
         }
+    };
+
+    std::size_t c0 = 0;
+#ifdef AEOLIAN_DEM_SSE2
+    // Two pairs at a time (2D, one species, no sampler, the paper's
+    // unclamped law): the same operations in the same order as pair(), on
+    // both lanes of SSE2 registers, so the results are bitwise those of
+    // pair(); a couple of pairs that is not in the common case (both in
+    // contact over the whole step, or both apart) goes through pair().
+    if
+    (
+        D == 2 && Mono && !Sample && set_.vectorisePairs
+     && !osc0.fastPath().clamp
+    )
+    {
+        // (the casts are the identity in 2D, the only case that gets here)
+        c0 = pairsSSE2<Friction>
+        (
+            np, pair, pa, pb, pta, ptb,
+            reinterpret_cast<const Vec<2>*>(x),
+            reinterpret_cast<const Vec<2>*>(v),
+            reinterpret_cast<const Vec<2>*>(ap),
+            reinterpret_cast<const double*>(w), reach, pFn,
+            reinterpret_cast<double*>(pDt),
+            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
+            reinterpret_cast<double*>(timp),
+            osc0.fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
+            maxRatio, nContacts, stats_.nPairsVectorised
+        );
     }
+#endif
+    for (std::size_t c = c0; c < np; ++c) pair(c);
 
     // Walls
     const std::size_t nw = wp_.size();

@@ -99,6 +99,8 @@ struct Settings
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
     double overlapWarn = 0.1;           // max overlap/d that is reported
     double overlapAbort = 0.4;          // max overlap/d that stops the run
+    bool vectorisePairs = true;         // 2D: two pairs at a time (SSE2),
+                                        // bitwise the same as one at a time
     Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
     bool periodic[D] = {};              // periodic directions
     Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
@@ -229,6 +231,7 @@ public:
         long nReflections = 0;          // specular reflections so far
         long nSteps = 0;
         long nOverlapWarnings = 0;      // steps with overlap/d > overlapWarn
+        long nPairsVectorised = 0;      // pair evaluations two at a time
     };
 
 private:

@@ -101,6 +101,18 @@ public:
     Result step(double d0, double v0, double Fe) const;
 
     double meff() const { return meff_; }
+
+    //- The constants of the whole-step path of step() (for a vectorised
+    //  copy of it)
+    struct FastPath
+    {
+        double M00, M01, M10, M11, invK, meff, dt;
+        bool clamp;
+    };
+    FastPath fastPath() const
+    {
+        return FastPath{M00_, M01_, M10_, M11_, invK_, meff_, dt_, clamp_};
+    }
 };
 
 

@@ -395,6 +395,61 @@ int main(int argc, char* argv[])
         std::printf("  builds %ld vs %ld, max |dx| %.2g m, |dv| %.2g m/s\n", b4, b1, dx, dv);
     });
 
+    run("vectorisedPairsBitwiseScalar", [&]()
+    {
+        // A bed of 600 grains falling onto the wall and settling (impacts,
+        // releases, sliding and sticking, contacts across the periodic
+        // boundary): the pair loop that takes two pairs at a time gives
+        // bitwise the same grains as the one that takes them one by one
+        auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v2(0, -9.81);
+            s.vectorisePairs = vec;
+            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.02, 1);
+            Engine<2> e(s, law(), law());
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            std::mt19937 rng(7u);
+            std::uniform_real_distribution<double> u(-0.05, 0.05);
+            for (int i = 0; i < 600; ++i)
+            {
+                const int col = i % 50, row = i/50;
+                e.add
+                (
+                    i + 1, sp,
+                    v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0),
+                    v2(u(rng), u(rng)), 100*u(rng)
+                );
+            }
+            for (int n = 0; n < 15000; ++n) e.step();
+            state.clear();
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                state.push_back(e.x(i)[0]); state.push_back(e.x(i)[1]);
+                state.push_back(e.v(i)[0]); state.push_back(e.v(i)[1]);
+                state.push_back(e.w(i));
+            }
+            nVec = e.stats().nPairsVectorised;
+        };
+        std::vector<double> s1, s2;
+        long n1 = 0, n2 = 0;
+        settle(true, s1, n1);
+        settle(false, s2, n2);
+        long differ = 0;
+        for (std::size_t i = 0; i < s1.size(); ++i)
+        {
+            if (std::memcmp(&s1[i], &s2[i], sizeof(double)) != 0) ++differ;
+        }
+        CHECK(s1.size() == s2.size() && differ == 0,
+            "%ld of %zu values differ", differ, s1.size());
+        CHECK(n2 == 0, "%ld pairs vectorised with vectorisePairs off", n2);
+#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+        CHECK(n1 > 1000000, "only %ld pair evaluations vectorised", n1);
+#endif
+        std::printf("  %ld pair evaluations two at a time, all %zu values equal\n",
+            n1, s1.size());
+    });
+
     run("tangentialHistorySurvivesRebuild", [&]()
     {
         // A grain dragged along the wall by a slow push sticks: the
