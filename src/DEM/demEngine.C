@@ -425,6 +425,52 @@ std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
 
 
 template<int D>
+std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
+{
+    // One pass over the lists: entry lists of every local particle, each
+    // the same (and in the same order) as exportHistory(i)
+    std::vector<std::vector<HistoryEntry<D>>> out(nLocal_);
+    const auto owner = [&](int j) { return j < nLocal_ ? j : ghostSrc_[j - nLocal_]; };
+    for (std::size_t c = 0; c < pa_.size(); ++c)
+    {
+        if (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0)
+        {
+            const HistoryEntry<D> h{gid_[pa_[c]], gid_[pb_[c]], pDt_[c], pFn_[c]};
+            const int i = owner(pa_[c]), j = owner(pb_[c]);
+            if (i >= 0) out[i].push_back(h);
+            if (j >= 0 && j != i) out[j].push_back(h);
+        }
+    }
+    for (std::size_t c = 0; c < wp_.size(); ++c)
+    {
+        if (wFn_[c] != 0 || Kinematics<D>::magT(wDt_[c]) != 0)
+        {
+            const int i = wp_[c];
+            out[i].push_back
+            (
+                HistoryEntry<D>{gid_[i], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
+            );
+        }
+    }
+    if (!pending_.empty())
+    {
+        std::unordered_map<GlobalId, int> local;
+        for (int i = 0; i < nLocal_; ++i) local[gid_[i]] = i;
+        for (const auto& kv : pending_)
+        {
+            const auto ia = local.find(kv.second.a);
+            const auto ib = local.find(kv.second.b);
+            const int i = ia == local.end() ? -1 : ia->second;
+            const int j = ib == local.end() ? -1 : ib->second;
+            if (i >= 0) out[i].push_back(kv.second);
+            if (j >= 0 && j != i) out[j].push_back(kv.second);
+        }
+    }
+    return out;
+}
+
+
+template<int D>
 void Engine<D>::importHistory(const std::vector<HistoryEntry<D>>& h)
 {
     if (h.empty()) return;

@@ -420,6 +420,10 @@ public:
         //- Contact histories involving local particle i
         std::vector<HistoryEntry<D>> exportHistory(int i) const;
 
+        //- exportHistory(i) of every local particle, in one pass over the
+        //  lists (exportHistory costs a pass each)
+        std::vector<std::vector<HistoryEntry<D>>> exportHistories() const;
+
         //- Import contact histories (applied at the next build)
         void importHistory(const std::vector<HistoryEntry<D>>&);
 

@@ -718,6 +718,7 @@ void Foam::aeolianCloud::storeParcels()
         );
     }
 
+    const auto hist = e.exportHistories();
     label i = 0;
     for (aeolianParcel& p : *this)
     {
@@ -727,7 +728,7 @@ void Foam::aeolianCloud::storeParcels()
             vector(0, 0, e.w(i)),
             vector(e.aPrev(i)[0], e.aPrev(i)[1], 0)
         );
-        const auto h = e.exportHistory(int(i));
+        const auto& h = hist[i];
         DynamicList<label> ids;
         DynamicList<scalar> st;
         for (const auto& en : h)

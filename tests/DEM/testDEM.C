@@ -594,6 +594,30 @@ int main(int argc, char* argv[])
             hist.insert(hist.end(), h.begin(), h.end());
         }
         b.importHistory(hist);
+        // The one-pass export of all particles gives each particle's list
+        // exactly (live pairs, across the periodic boundary, wall, and the
+        // imported entries still pending in b)
+        auto sameExport = [](const Engine<2>& e)
+        {
+            const auto all = e.exportHistories();
+            long n = 0;
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const auto one = e.exportHistory(i);
+                if (one.size() != all[i].size()) return -1L;
+                for (std::size_t k = 0; k < one.size(); ++k)
+                {
+                    if (one[k].a != all[i][k].a || one[k].b != all[i][k].b
+                     || one[k].deltaT != all[i][k].deltaT
+                     || one[k].fnPrev != all[i][k].fnPrev) return -1L;
+                }
+                n += long(one.size());
+            }
+            return n;
+        };
+        const long nA = sameExport(a), nB = sameExport(b);
+        CHECK(nA > 80 && nB == nA, "exportHistories: %ld (live), %ld (pending) entries",
+            nA, nB);
         for (int n = 0; n < 3000; ++n) { a.step(); b.step(); }
         double dmax = 0;
         for (int i = 0; i < a.nLocal(); ++i)
