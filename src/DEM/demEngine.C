@@ -1628,10 +1628,6 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
 template<int D>
 void Engine<D>::integrate()
 {
-    const double dt = set_.dt;
-    const Vec<D> g = set_.g;
-    const double invDt = 1.0/dt;
-
     // Mass and inverse moment of inertia (I = m d^2/10) per species: no
     // division per particle
     const int ns = int(species_.size());
