@@ -1012,6 +1012,22 @@ namespace
 #ifdef AEOLIAN_DEM_SSE2
 namespace
 {
+    //- p[i0] - p[j0] and p[i1] - p[j1] (two pairs), as the x and y
+    //  components of both pairs
+    inline void differenceXY
+    (
+        const Vec<2>* __restrict p, int i0, int j0, int i1, int j1,
+        __m128d& X, __m128d& Y
+    )
+    {
+        const __m128d e0 =
+            _mm_sub_pd(_mm_loadu_pd(p[i0].c), _mm_loadu_pd(p[j0].c));
+        const __m128d e1 =
+            _mm_sub_pd(_mm_loadu_pd(p[i1].c), _mm_loadu_pd(p[j1].c));
+        X = _mm_unpacklo_pd(e0, e1);
+        Y = _mm_unpackhi_pd(e0, e1);
+    }
+
     inline double lane0(__m128d a) { return _mm_cvtsd_f64(a); }
     inline double lane1(__m128d a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a)); }
 
@@ -1060,12 +1076,8 @@ namespace
         {
             const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
 
-            const __m128d e0 =
-                _mm_sub_pd(_mm_loadu_pd(x[b0].c), _mm_loadu_pd(x[a0].c));
-            const __m128d e1 =
-                _mm_sub_pd(_mm_loadu_pd(x[b1].c), _mm_loadu_pd(x[a1].c));
-            const __m128d DX = _mm_unpacklo_pd(e0, e1);
-            const __m128d DY = _mm_unpackhi_pd(e0, e1);
+            __m128d DX, DY;
+            differenceXY(x, b0, a0, b1, a1, DX, DY);
             const __m128d dist2 = _mm_add_pd
             (
                 _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
@@ -1093,30 +1105,20 @@ namespace
             const __m128d inv = _mm_div_pd(one, dist);
             const __m128d NX = _mm_mul_pd(inv, DX);
             const __m128d NY = _mm_mul_pd(inv, DY);
-            const __m128d f0 =
-                _mm_sub_pd(_mm_loadu_pd(v[a0].c), _mm_loadu_pd(v[b0].c));
-            const __m128d f1 =
-                _mm_sub_pd(_mm_loadu_pd(v[a1].c), _mm_loadu_pd(v[b1].c));
-            const __m128d DVX = _mm_unpacklo_pd(f0, f1);
-            const __m128d DVY = _mm_unpackhi_pd(f0, f1);
+            __m128d DVX, DVY;
+            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
             const __m128d delta = _mm_sub_pd(rs, dist);
             const __m128d ddelta = _mm_add_pd
             (
                 _mm_add_pd(zero, _mm_mul_pd(DVX, NX)), _mm_mul_pd(DVY, NY)
             );
-            const __m128d g0 =
-                _mm_sub_pd(_mm_loadu_pd(ap[a0].c), _mm_loadu_pd(ap[b0].c));
-            const __m128d g1 =
-                _mm_sub_pd(_mm_loadu_pd(ap[a1].c), _mm_loadu_pd(ap[b1].c));
+            __m128d DAX, DAY;
+            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
             const __m128d ao = _mm_add_pd
             (
                 _mm_add_pd
                 (
-                    _mm_add_pd
-                    (
-                        zero, _mm_mul_pd(_mm_unpacklo_pd(g0, g1), NX)
-                    ),
-                    _mm_mul_pd(_mm_unpackhi_pd(g0, g1), NY)
+                    _mm_add_pd(zero, _mm_mul_pd(DAX, NX)), _mm_mul_pd(DAY, NY)
                 ),
                 _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum)
             );
