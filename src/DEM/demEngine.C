@@ -430,12 +430,16 @@ std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
     // One pass over the lists: entry lists of every local particle, each
     // the same (and in the same order) as exportHistory(i)
     std::vector<std::vector<HistoryEntry<D>>> out(nLocal_);
-    const auto owner = [&](int j) { return j < nLocal_ ? j : ghostSrc_[j - nLocal_]; };
+    const auto owner = [&](int j)
+    {
+        return j < nLocal_ ? j : ghostSrc_[j - nLocal_];
+    };
     for (std::size_t c = 0; c < pa_.size(); ++c)
     {
         if (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0)
         {
-            const HistoryEntry<D> h{gid_[pa_[c]], gid_[pb_[c]], pDt_[c], pFn_[c]};
+            const HistoryEntry<D> h
+                {gid_[pa_[c]], gid_[pb_[c]], pDt_[c], pFn_[c]};
             const int i = owner(pa_[c]), j = owner(pb_[c]);
             if (i >= 0) out[i].push_back(h);
             if (j >= 0 && j != i) out[j].push_back(h);
@@ -448,7 +452,8 @@ std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
             const int i = wp_[c];
             out[i].push_back
             (
-                HistoryEntry<D>{gid_[i], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
+                HistoryEntry<D>
+                    {gid_[i], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
             );
         }
     }
@@ -1029,7 +1034,10 @@ namespace
     }
 
     inline double lane0(__m128d a) { return _mm_cvtsd_f64(a); }
-    inline double lane1(__m128d a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a)); }
+    inline double lane1(__m128d a)
+    {
+        return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a));
+    }
 
     //- Two pairs at a time, 2D, one species: the operations of pair() in
     //  the same order on both lanes (bitwise the same results). Returns
@@ -1207,7 +1215,10 @@ namespace
                 (
                     negInvKt, _mm_add_pd(fc, _mm_mul_pd(etat, vt))
                 );
-                dT = _mm_or_pd(_mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT));
+                dT = _mm_or_pd
+                (
+                    _mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT)
+                );
                 _mm_storeu_pd(pDt + c, dT);
 
                 const __m128d FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
