@@ -1041,8 +1041,10 @@ namespace
 
     //- Two pairs at a time, 2D, one species: the operations of pair() in
     //  the same order on both lanes (bitwise the same results). Returns
-    //  the number of pairs done (even); a couple of pairs not both in
-    //  contact over the whole step nor both apart goes through pair().
+    //  the number of pairs done (even). A lane may be apart, in contact
+    //  over the whole step, or in a free flight that does not reach
+    //  contact within the step; a couple with a lane in any other case
+    //  (onset or release within the step) goes through pair().
     template<bool Friction, class F>
     inline std::size_t pairsSSE2
     (
@@ -1103,12 +1105,6 @@ namespace
                 if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
                 continue;
             }
-            if (apart)
-            {
-                pair(c); pair(c + 1);
-                continue;
-            }
-
             const __m128d dist = _mm_sqrt_pd(dist2);
             const __m128d inv = _mm_div_pd(one, dist);
             const __m128d NX = _mm_mul_pd(inv, DX);
@@ -1142,12 +1138,36 @@ namespace
             );
             const __m128d v1 =
                 _mm_add_pd(_mm_mul_pd(M10, u0), _mm_mul_pd(M11, ddelta));
+            // Each lane is apart (quick rejection), in contact over the
+            // whole step, in free flight that does not reach contact
+            // within the step (step() returns no impulse), or something
+            // else (onset or release within the step: pair())
             const int whole = _mm_movemask_pd
             (
                 _mm_and_pd(_mm_cmpgt_pd(delta, zero), _mm_cmpgt_pd(d1, zero))
+            ) & ~apart;
+            const __m128d aFree = _mm_div_pd(Fe, meff);
+            const __m128d d1Free = _mm_add_pd
+            (
+                _mm_add_pd(delta, _mm_mul_pd(ddelta, dt)),
+                _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, aFree), dt), dt)
             );
-            if (whole != 3)
+            const int none = apart | _mm_movemask_pd
+            (
+                _mm_and_pd
+                (
+                    _mm_cmple_pd(delta, zero), _mm_cmple_pd(d1Free, zero)
+                )
+            );
+            if (none == 3)
             {
+                pFn[c] = 0; pFn[c + 1] = 0;
+                if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
+                continue;
+            }
+            if ((whole | none) != 3)
+            {
+                // a lane with an onset or a release: this couple one by one
                 pair(c); pair(c + 1);
                 continue;
             }
@@ -1167,16 +1187,12 @@ namespace
 
             const __m128d fn = _mm_mul_pd(J, invDt);
             const __m128d ratio = _mm_mul_pd(delta, _mm_set1_pd(invDsum0));
-            maxRatio = std::max(maxRatio, lane0(ratio));
-            maxRatio = std::max(maxRatio, lane1(ratio));
-            nContacts += 2;
-            nVectorised += 2;
 
             const __m128d negJ = _mm_xor_pd(J, sign);
             const __m128d negP = _mm_xor_pd(P, sign);
             __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
             __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
-            __m128d T = zero;
+            __m128d T = zero, dT = zero;
             if (Friction)
             {
                 // lever arms (delta > 0 here); t = z x n = (-ny, nx)
@@ -1196,7 +1212,7 @@ namespace
                     _mm_mul_pd(_mm_set_pd(w[b1], w[b0]), l)
                 );
                 const __m128d fnAbs = _mm_andnot_pd(sign, fn);
-                __m128d dT = _mm_loadu_pd(pDt + c);
+                dT = _mm_loadu_pd(pDt + c);
                 dT = _mm_add_pd(dT, _mm_mul_pd(vt, dt));
                 const __m128d ft = _mm_sub_pd
                 (
@@ -1219,7 +1235,6 @@ namespace
                 (
                     _mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT)
                 );
-                _mm_storeu_pd(pDt + c, dT);
 
                 const __m128d FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
                 const __m128d FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
@@ -1228,29 +1243,33 @@ namespace
                 MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
                 T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
             }
-            _mm_storeu_pd(pFn + c, fn);
 
-            // Accumulation, pair c then pair c + 1 (the order of pair())
-            const double t0 = lane0(T), t1 = lane1(T);
-            const double ix0 = lane0(IX), ix1 = lane1(IX);
-            const double iy0 = lane0(IY), iy1 = lane1(IY);
-            const double mx0 = lane0(MX), mx1 = lane1(MX);
-            const double my0 = lane0(MY), my1 = lane1(MY);
+            // Pair c, then pair c + 1 (the order of pair())
+            double fnL[2], dTL[2], rL[2], tL[2], ixL[2], iyL[2], mxL[2], myL[2];
+            _mm_storeu_pd(fnL, fn); _mm_storeu_pd(dTL, dT);
+            _mm_storeu_pd(rL, ratio); _mm_storeu_pd(tL, T);
+            _mm_storeu_pd(ixL, IX); _mm_storeu_pd(iyL, IY);
+            _mm_storeu_pd(mxL, MX); _mm_storeu_pd(myL, MY);
+            for (int k = 0; k < 2; ++k)
             {
-                const int ta = pta[c], tb = ptb[c];
-                if (Friction) { timp[ta] += t0; timp[tb] += t0; }
-                imp[ta].c[0] += ix0; imp[ta].c[1] += iy0;
-                mom[ta].c[0] += mx0; mom[ta].c[1] += my0;
-                imp[tb].c[0] -= ix0; imp[tb].c[1] -= iy0;
-                mom[tb].c[0] -= mx0; mom[tb].c[1] -= my0;
-            }
-            {
-                const int ta = pta[c + 1], tb = ptb[c + 1];
-                if (Friction) { timp[ta] += t1; timp[tb] += t1; }
-                imp[ta].c[0] += ix1; imp[ta].c[1] += iy1;
-                mom[ta].c[0] += mx1; mom[ta].c[1] += my1;
-                imp[tb].c[0] -= ix1; imp[tb].c[1] -= iy1;
-                mom[tb].c[0] -= mx1; mom[tb].c[1] -= my1;
+                const std::size_t ck = c + k;
+                if (none & (1 << k))
+                {
+                    pFn[ck] = 0;
+                    if (Friction) pDt[ck] = 0;
+                    continue;
+                }
+                pFn[ck] = fnL[k];
+                if (Friction) pDt[ck] = dTL[k];
+                maxRatio = std::max(maxRatio, rL[k]);
+                ++nContacts;
+                ++nVectorised;
+                const int ta = pta[ck], tb = ptb[ck];
+                if (Friction) { timp[ta] += tL[k]; timp[tb] += tL[k]; }
+                imp[ta].c[0] += ixL[k]; imp[ta].c[1] += iyL[k];
+                mom[ta].c[0] += mxL[k]; mom[ta].c[1] += myL[k];
+                imp[tb].c[0] -= ixL[k]; imp[tb].c[1] -= iyL[k];
+                mom[tb].c[0] -= mxL[k]; mom[tb].c[1] -= myL[k];
             }
         }
         return c;
