@@ -1562,28 +1562,21 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
     const double slipFloor = set_.dragSlipFloor;
     const double slipFloor2 = slipFloor*slipFloor;
 
-    // One pass over the locals: the update, the accumulators zeroed for
-    // the next step, the finiteness check and the skin test of the next
-    // step's neighbour list (no separate sweeps)
-    double notFinite = 0;
-    double moved = -1;
-    for (int i = 0; i < n; ++i)
+    // Drag, first pass: the coefficients of each grain's exact drag step
+    // (a short loop of independent iterations; the update below is long,
+    // and a grain's drag chain through the square root would otherwise
+    // wait within it)
+    if (Drag)
     {
-        const double im = invM[i];
-        const int sp = spc[i];
-        const Vec<D> v0 = v[i];
-        Vec<D> v1 = v0 + dt*g + im*imp[i];
-        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*mom[i];
-        imp[i] = Vec<D>::zero();
-        mom[i] = Vec<D>::zero();
-
-        if (Drag)
+        dragCoef_.resize(n);
+        DragCoef* __restrict coef = dragCoef_.data();
+        for (int i = 0; i < n; ++i)
         {
             // Exact step of dv/dt = A + lambda (uf - v), with A the mean
             // acceleration of all other forces over the step and lambda =
             // beta/m from the slip at the start of the step: stable and
             // exact in the limit of grains relaxing far faster than dt
-            const Vec<D> ur = uf[i] - v0;
+            const Vec<D> ur = uf[i] - v[i];
             // The drag law is re-evaluated only when the slip speed has
             // moved by more than dragTolerance (relative) from its last
             // evaluation; in between beta follows the law's tangent there,
@@ -1613,8 +1606,7 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
             }
             const double beta =
                 dragBeta[i] + dragSlope[i]*(mur - dragUr[i]);
-            const double lx = beta*im*dt;
-            const Vec<D> A = invDt*(v1 - v0);
+            const double lx = beta*invM[i]*dt;
             double f, g1, g2;
             if (lx < 1e-3)
             {
@@ -1630,9 +1622,35 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
                 g1 = 1 - f/lx;
                 g2 = g1/lx - 0.5;
             }
-            const Vec<D> dvd = f*ur - (dt*g1)*A;
+            coef[i] = DragCoef{f, dt*g1, dt*dt*g2};
+        }
+    }
+    const DragCoef* __restrict coef = dragCoef_.data();
+
+    // One pass over the locals: the update, the accumulators zeroed for
+    // the next step, the finiteness check and the skin test of the next
+    // step's neighbour list (no separate sweeps)
+    double notFinite = 0;
+    double moved = -1;
+    for (int i = 0; i < n; ++i)
+    {
+        const double im = invM[i];
+        const int sp = spc[i];
+        const Vec<D> v0 = v[i];
+        Vec<D> v1 = v0 + dt*g + im*imp[i];
+        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*mom[i];
+        imp[i] = Vec<D>::zero();
+        mom[i] = Vec<D>::zero();
+
+        if (Drag)
+        {
+            // (the drag step with the coefficients of the first pass)
+            const Vec<D> ur = uf[i] - v0;
+            const Vec<D> A = invDt*(v1 - v0);
+            const DragCoef& k = coef[i];
+            const Vec<D> dvd = k.f*ur - k.dtg1*A;
             v1 += dvd;
-            x1 += (dt*g1)*ur + (dt*dt*g2)*A;
+            x1 += k.dtg1*ur + k.dt2g2*A;
             dragImpulse[i] += sm[sp]*dvd;
         }
 

@@ -267,6 +267,10 @@ private:
     std::vector<Vec<D>> dragImpulse_;
     std::vector<double> dragBeta_, dragUr_, dragSlope_;     // drag law cache
 
+    // Coefficients of this step's exact drag step: f, dt g1, dt^2 g2
+    struct DragCoef { double f, dtg1, dt2g2; };
+    std::vector<DragCoef> dragCoef_;
+
     // Travel bound within the step (all particles)
     std::vector<double> reach_;
 
