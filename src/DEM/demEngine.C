@@ -1146,19 +1146,24 @@ namespace
             (
                 _mm_and_pd(_mm_cmpgt_pd(delta, zero), _mm_cmpgt_pd(d1, zero))
             ) & ~apart;
-            const __m128d aFree = _mm_div_pd(Fe, meff);
-            const __m128d d1Free = _mm_add_pd
-            (
-                _mm_add_pd(delta, _mm_mul_pd(ddelta, dt)),
-                _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, aFree), dt), dt)
-            );
-            const int none = apart | _mm_movemask_pd
-            (
-                _mm_and_pd
+            int none = apart;
+            if ((whole | apart) != 3)
+            {
+                // (only when a lane is neither: the free flight's division)
+                const __m128d aFree = _mm_div_pd(Fe, meff);
+                const __m128d d1Free = _mm_add_pd
                 (
-                    _mm_cmple_pd(delta, zero), _mm_cmple_pd(d1Free, zero)
-                )
-            );
+                    _mm_add_pd(delta, _mm_mul_pd(ddelta, dt)),
+                    _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, aFree), dt), dt)
+                );
+                none |= _mm_movemask_pd
+                (
+                    _mm_and_pd
+                    (
+                        _mm_cmple_pd(delta, zero), _mm_cmple_pd(d1Free, zero)
+                    )
+                );
+            }
             if (none == 3)
             {
                 pFn[c] = 0; pFn[c + 1] = 0;
@@ -1531,7 +1536,7 @@ void Engine<D>::computeContacts()
 
 template<int D>
 template<bool Drag>
-void Engine<D>::integrateLocals(const double* sm, const double* si)
+bool Engine<D>::integrateLocals(const double* sm, const double* si)
 {
     const double dt = set_.dt;
     const Vec<D> g = set_.g;
@@ -1671,12 +1676,12 @@ void Engine<D>::integrateLocals(const double* sm, const double* si)
     }
     moved_ = moved > 0;
     accumulatorsZero_ = true;
-    finite_ = notFinite == 0;
+    return notFinite == 0;
 }
 
 
 template<int D>
-void Engine<D>::integrate()
+bool Engine<D>::integrate()
 {
     // Mass and inverse moment of inertia (I = m d^2/10) per species: no
     // division per particle
@@ -1697,8 +1702,8 @@ void Engine<D>::integrate()
         si[s] = 1.0/(0.1*m*d*d);
     }
 
-    if (drag_) integrateLocals<true>(sm, si);
-    else integrateLocals<false>(sm, si);
+    const bool finite =
+        drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
 
     // Specular reflection at the reflecting planes
     for (const Reflector<D>& rf : reflectors_)
@@ -1719,6 +1724,8 @@ void Engine<D>::integrate()
             }
         }
     }
+
+    return finite;
 }
 
 
@@ -1768,8 +1775,7 @@ void Engine<D>::step(bool sample)
 
     checkOverlap();
 
-    integrate();
-    if (!finite_) checkFinite();
+    if (!integrate()) checkFinite();
     ++stats_.nSteps;
 
     if (guard_) guard_->afterStep();
@@ -1865,19 +1871,8 @@ void Engine<D>::checkOverlap()
 template<int D>
 void Engine<D>::checkFinite() const
 {
-    // A classification of each value (no arithmetic that could trap, no
-    // dependency chain between particles)
-    bool ok = true;
-    for (int i = 0; i < nLocal_; ++i)
-    {
-        ok &= std::isfinite(Kinematics<D>::magT(w_[i]));
-        for (int k = 0; k < D; ++k)
-        {
-            ok &= std::isfinite(x_[i][k]) & std::isfinite(v_[i][k]);
-        }
-    }
-    if (ok) return;
-
+    // (called when the update's sum of u - u was not zero: some position,
+    // velocity or spin is infinite or NaN)
     for (int i = 0; i < nLocal_; ++i)
     {
         bool ok = std::isfinite(Kinematics<D>::magT(w_[i]));
@@ -1899,9 +1894,6 @@ void Engine<D>::checkFinite() const
             guardError(os.str());
         }
     }
-    // The sum overflowed (|x| or |v| near the largest double)
-    guardError("particle state too large to represent at DEM step "
-        + std::to_string(stats_.nSteps));
 }
 
 

@@ -308,7 +308,6 @@ private:
     std::vector<double> skin0_;
     bool needBuild_ = true;
     bool moved_ = false;                // a local used up half its skin
-    bool finite_ = true;                // the last step's state is finite
     bool accumulatorsZero_ = false;     // imp_, mom_, timp_ zero (locals)
     double rMax_ = 0;
 
@@ -339,12 +338,15 @@ private:
         template<bool Friction, bool Sample, bool Mono>
         void computeContacts();
 
-        void integrate();
+        //- One step of the locals and the reflections; false if some
+        //  state became non-finite
+        bool integrate();
 
         //- The update of the locals (integrate()); sm, si: mass and
-        //  inverse moment of inertia per species
+        //  inverse moment of inertia per species; false if some state
+        //  became non-finite
         template<bool Drag>
-        void integrateLocals(const double* sm, const double* si);
+        bool integrateLocals(const double* sm, const double* si);
 
         // Run-time guards (step())
 
