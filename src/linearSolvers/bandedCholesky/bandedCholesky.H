@@ -1,0 +1,115 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). Links OpenFOAM (GPL-3.0+).
+
+Class
+    Foam::bandedCholesky
+
+Description
+    Exact banded LDL^T (Cholesky without square roots) factorisation of a
+    symmetric lduMatrix, used as a preconditioner of PCG.
+
+    The factor covers the matrix's own cells and its cyclic couplings; on
+    one processor it is therefore the exact inverse and PCG converges in
+    one iteration (to round-off, whatever the tolerance). In parallel the
+    processor couplings are left out: each processor applies the exact
+    inverse of its own block (block Jacobi), and PCG iterates over the
+    couplings. Couplings of other kinds (cyclicAMI, ...) are left out too.
+
+    Meant for the small 2D meshes of bed and saltation cases, where the
+    cell numbering of blockMesh gives a narrow band (one row of cells):
+    on the 30 x 60 tutorial mesh (bandwidth 30) a factorisation costs
+    about n b^2/2 = 0.8 million multiply-adds and a solve 2 n b. The
+    factor is kept between solves and reused as long as the matrix
+    coefficients are bitwise the same (the pressure matrix of PISO's
+    correctors within a time step), so a time step factorises once.
+
+    Usage (system/fvSolution):
+    \verbatim
+    p
+    {
+        solver          PCG;
+        preconditioner  bandedCholesky;    // or { preconditioner bandedCholesky; maxBandwidth 1000; }
+        tolerance       1e-6;
+        relTol          0;
+    }
+    \endverbatim
+
+    maxBandwidth (default 1000) guards against meshes whose numbering gives
+    a wide band (the work grows as the square of the bandwidth): above it
+    the run stops with advice (renumberMesh, or GAMG).
+
+SourceFiles
+    bandedCholesky.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolian_bandedCholesky_H
+#define aeolian_bandedCholesky_H
+
+#include "lduMatrix.H"
+#include <memory>
+#include <vector>
+
+namespace Foam
+{
+
+class bandedCholesky
+:
+    public lduMatrix::preconditioner
+{
+public:
+
+    //- A factorisation, with the matrix it was made from (its key)
+    struct Factor
+    {
+        const lduAddressing* addr = nullptr;
+        std::vector<double> diag, upper, coupled;  // the key
+        std::vector<label> lower, upperAddr;
+        label n = 0, b = 0;
+        std::vector<double> L;                     // n x b, row-wise band
+        std::vector<double> invD;
+        label nCoupled = 0;                        // couplings included
+    };
+
+private:
+
+    std::shared_ptr<const Factor> factor_;
+
+    //- The factor of this solver's matrix (cached or new)
+    static std::shared_ptr<const Factor> factorise
+    (
+        const lduMatrix::solver& sol,
+        const dictionary& controls
+    );
+
+
+public:
+
+    TypeName("bandedCholesky");
+
+    //- Number of factorisations and of reuses (for tests and logs)
+    static label nFactorised;
+    static label nReused;
+
+    bandedCholesky
+    (
+        const lduMatrix::solver& sol,
+        const dictionary& preconditionerControls
+    );
+
+    virtual ~bandedCholesky() = default;
+
+    //- wA = (LDL^T)^-1 rA
+    virtual void precondition
+    (
+        solveScalarField& wA,
+        const solveScalarField& rA,
+        const direction cmpt = 0
+    ) const;
+};
+
+} // End namespace Foam
+
+#endif
