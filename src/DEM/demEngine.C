@@ -1681,6 +1681,20 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
 
 
 template<int D>
+double Engine<D>::dragBeta(int i, double magUr) const
+{
+    if (!drag_) return 0;
+    const double u0 = dragUr_[i];
+    const double tol = set_.dragTolerance;
+    if (u0 >= 0 && magUr >= u0*(1 - tol) && magUr <= u0*(1 + tol))
+    {
+        return dragBeta_[i] + dragSlope_[i]*(magUr - u0);
+    }
+    return drag_->beta(2*r_[i], alpha_[i], magUr);
+}
+
+
+template<int D>
 bool Engine<D>::integrate()
 {
     // Mass and inverse moment of inertia (I = m d^2/10) per species: no

@@ -455,6 +455,12 @@ public:
         const Vec<D>& dragImpulse(int i) const { return dragImpulse_[i]; }
         void resetDragImpulse();
 
+        //- The drag coefficient beta [kg/s] of local particle i at slip
+        //  speed magUr: the cache's tangent when magUr is within
+        //  dragTolerance of the cache's last evaluation (as the steps use
+        //  it), the drag law otherwise; 0 without a drag law
+        double dragBeta(int i, double magUr) const;
+
     // Evolution
 
         //- One DEM step; with 'sample' the attached sampler sees every

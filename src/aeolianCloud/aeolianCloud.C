@@ -827,8 +827,15 @@ void Foam::aeolianCloud::evolve()
         UTrans_[c] += vector(I[0], I[1], 0);
         const V2 ur = toV2(UcSeen_[c]) - e.v(i);
         const scalar m = e.mass(i);
-        const scalar beta = drag_->beta(2*e.radius(i), alphac_[c], dem::mag(ur));
-        betaEff_[i] = m*(1 - std::exp(-beta*dtGas/m))/dtGas;
+        // (beta from the engine's drag cache where it holds, as the last
+        // sub-step used it: the law is evaluated only for the grains whose
+        // slip moved beyond dragTolerance; the exchange stays exact, the
+        // gas and the grains use the same betaEff)
+        const scalar x = e.dragBeta(int(i), dem::mag(ur))*dtGas/m;
+        // 1 - exp(-x), by its series for the usual x ~ 1e-4 (error x^4/24)
+        const scalar f =
+            x < 1e-3 ? x*(1 - 0.5*x*(1 - x/3)) : -std::expm1(-x);
+        betaEff_[i] = m*f/dtGas;
         UCoeff_[c] += betaEff_[i];
     }
     cpuCoupling_ += clock.timeIncrement();
