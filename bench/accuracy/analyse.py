@@ -92,7 +92,7 @@ def add(axis, lst, ref):
     for label, run in lst:
         if run in ok:
             lad.append((axis, label, run, 1, float(timing(run)['wall_s']), ref))
-dem = [('6.5 st/contact (n10)', 'base')] + [
+dem = [('5.2 st/contact (n8)', 'dem_n8'), ('6.5 st/contact (n10)', 'base')] + [
     ('%.0f st/contact (n%d)' % (6.5*n/10, n), 'dem_n%d' % n) for n in (20, 40, 80)]
 demref = [r for _, r in dem if r in ok][-1]
 add('dem', dem, demref)
@@ -103,7 +103,7 @@ mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine-x 12x60
         ('fine 12x120', 'mesh_fine')]
 meshref = [r for _, r in mesh if r in ok][-1]
 add('mesh', mesh, meshref)
-add('solver', [('tolerances 1e-9', 'solver_tight'), ('tutorial', 'base'),
+add('solver', [('tolerances 1e-9', 'solver_tight'), ('tutorial (p banded)', 'base'),
                ('p GAMG GaussSeidel', 'solver_gs'), ('p GAMG DIC', 'solver_dic'),
                ('no mom. predictor', 'solver_nomp')],
     'solver_tight' if 'solver_tight' in ok else 'base')

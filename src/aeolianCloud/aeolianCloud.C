@@ -1244,6 +1244,43 @@ void Foam::aeolianCloud::checkDamping() const
     };
     check(e.pairMaterial(), 0.5*m, "particle-particle");
     if (!e.walls().empty()) check(e.wallMaterial(), m, "particle-wall");
+
+    // The explicit tangential dashpot: stable for one contact up to
+    // eta_t dt/m_t = 1.5 (the engine's guard), but a grain with several
+    // contacts couples their slips through its spin, and a packing is not
+    // stable above about 0.3 (measured, testDEM tangentialDampingPacking
+    // and the notes of bench/accuracy): the Coulomb cap bounds it, so the
+    // run goes on with a bed that never comes to rest
+    const dem::Material& pm = e.pairMaterial();
+    if (pm.mu > 0 && pm.etat > 0)
+    {
+        const scalar dt = e.settings().dt;
+        scalar worst = 0, mt = 0;
+        for (const auto& sp : e.species())
+        {
+            const scalar r = 0.5*sp.d;
+            // tangential mass of a pair of these grains, spins included
+            const scalar t = 1/(2/sp.mass() + 2*r*r/sp.inertia());
+            if (pm.etat*dt/t > worst) { worst = pm.etat*dt/t; mt = t; }
+        }
+        if (worst > 0.3)
+        {
+            WarningInFunction
+                << "The particle-particle tangential dashpot of "
+                << dict_.name() << " is stiff for the DEM step " << dt
+                << " s: etat dt/m_t = " << worst << " (m_t = " << mt
+                << " kg, the tangential mass with the grains' spins)." << nl
+                << "    The explicit tangential update is stable for one"
+                << " contact up to 1.5, but in a packing, where a grain has"
+                << " several contacts, not above about 0.3: a bed then never"
+                << " comes to rest (a residual agitation bounded by the"
+                << " Coulomb cap, ~3e-4 m/s rms at 0.56, the paper's"
+                << " settings; contacts open and close every few steps)."
+                << " For a bed at rest lower the DEM step to "
+                << dt*0.3/worst << " s or less (nSubSteps), or etat."
+                << endl;
+        }
+    }
 }
 
 

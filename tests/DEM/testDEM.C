@@ -677,5 +677,62 @@ int main(int argc, char* argv[])
         CHECK(handler.last == msg, "handler not called: '%s'", handler.last.c_str());
     });
 
+    run("tangentialDampingPacking", [&]()
+    {
+        // A bed of 600 grains (12 rows, friction 0.4) settling onto the
+        // wall for 0.3 s at the paper's DEM step 2e-6 s. With half the
+        // paper's tangential damping (etat dt/m_t = 0.28) a damped packing
+        // comes to rest. With the paper's (0.56, stable for one contact,
+        // the guard's limit is 1.5) the explicit tangential dashpot is not
+        // stable in the packing: the bed keeps a residual agitation that
+        // the Coulomb cap bounds (what the cloud's warning above 0.3 says;
+        // a stable tangential scheme would make this second check fail)
+        auto settle = [&](double etat, double& vrms, int& nMoving)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v2(0, -9.81);
+            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.02, 1);
+            Material m = law();
+            m.etat = etat;
+            Engine<2> e(s, m, m);
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            std::mt19937 rng(7u);
+            std::uniform_real_distribution<double> u(-0.05, 0.05);
+            for (int i = 0; i < 600; ++i)
+            {
+                const int col = i % 50, row = i/50;
+                e.add
+                (
+                    i + 1, sp,
+                    v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0),
+                    v2(0, 0), 0.0
+                );
+            }
+            for (int n = 0; n < 150000; ++n) e.step();
+            double sum = 0; nMoving = 0;
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const double sp2 = magSqr(e.v(i));
+                sum += sp2;
+                if (sp2 > 1e-8) ++nMoving;
+            }
+            vrms = std::sqrt(sum/e.nLocal());
+        };
+        const double mt = 1/(2/m0 + 2*0.25*d0*d0/(0.1*m0*d0*d0));
+        double vHalf = 0, vPaper = 0;
+        int nHalf = 0, nPaper = 0;
+        settle(0.5*eta0, vHalf, nHalf);
+        settle(eta0, vPaper, nPaper);
+        CHECK(vHalf < 3e-5 && nHalf < 5, "etat dt/m_t %.2f: rms speed %.3g"
+            " m/s, %d grains above 1e-4 m/s after 0.3 s (a damped packing"
+            " comes to rest)", 0.5*eta0*2e-6/mt, vHalf, nHalf);
+        CHECK(nPaper > 100, "etat dt/m_t %.2f: only %d of 600 grains above"
+            " 1e-4 m/s (the residual agitation the warning speaks of is"
+            " gone: update the cloud's warning)", eta0*2e-6/mt, nPaper);
+        std::printf("  after 0.3 s: etat dt/m_t %.2f rms speed %.2e m/s, %d"
+            " grains above 1e-4 m/s; %.2f rms speed %.2e m/s, %d of 600\n",
+            0.5*eta0*2e-6/mt, vHalf, nHalf, eta0*2e-6/mt, vPaper, nPaper);
+    });
+
     return aeolianTest::summary();
 }
