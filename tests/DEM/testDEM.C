@@ -51,6 +51,31 @@ static Material law(double k = k0, double eta = eta0, double mu = 0.4)
     return m;
 }
 
+// A periodic box 0.02 m wide over a bottom wall at y = 0, and 600 grains
+// in 12 rows of 50 (jittered lattice, rows 1.05 d apart) above it;
+// 'agitated': random velocities (+-0.05 m/s) and spins (+-5 rad/s)
+static void bed600(Engine<2>& e, bool agitated)
+{
+    const int sp = e.addSpecies(d0, rho0);
+    e.addWall(v2(0, 0), v2(0, 1), "bottom");
+    std::mt19937 rng(7u);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (int i = 0; i < 600; ++i)
+    {
+        const int col = i % 50, row = i/50;
+        const V2 x = v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0);
+        if (agitated) e.add(i + 1, sp, x, v2(u(rng), u(rng)), 100*u(rng));
+        else e.add(i + 1, sp, x, v2(0, 0), 0.0);
+    }
+}
+
+static Settings<2> bedSettings()
+{
+    Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v2(0, -9.81);
+    s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.02, 1);
+    return s;
+}
+
 // Head-on pair collision in 2D: returns restitution; tc from active steps
 static double pairCollision
 (
@@ -403,24 +428,10 @@ int main(int argc, char* argv[])
         // bitwise the same grains as the one that takes them one by one
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
         {
-            Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v2(0, -9.81);
+            Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
-            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.02, 1);
             Engine<2> e(s, law(), law());
-            const int sp = e.addSpecies(d0, rho0);
-            e.addWall(v2(0, 0), v2(0, 1), "bottom");
-            std::mt19937 rng(7u);
-            std::uniform_real_distribution<double> u(-0.05, 0.05);
-            for (int i = 0; i < 600; ++i)
-            {
-                const int col = i % 50, row = i/50;
-                e.add
-                (
-                    i + 1, sp,
-                    v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0),
-                    v2(u(rng), u(rng)), 100*u(rng)
-                );
-            }
+            bed600(e, true);
             for (int n = 0; n < 15000; ++n) e.step();
             state.clear();
             for (int i = 0; i < e.nLocal(); ++i)
@@ -689,25 +700,10 @@ int main(int argc, char* argv[])
         // a stable tangential scheme would make this second check fail)
         auto settle = [&](double etat, double& vrms, int& nMoving)
         {
-            Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v2(0, -9.81);
-            s.periodic[0] = true; s.lo = v2(0, -1); s.hi = v2(0.02, 1);
             Material m = law();
             m.etat = etat;
-            Engine<2> e(s, m, m);
-            const int sp = e.addSpecies(d0, rho0);
-            e.addWall(v2(0, 0), v2(0, 1), "bottom");
-            std::mt19937 rng(7u);
-            std::uniform_real_distribution<double> u(-0.05, 0.05);
-            for (int i = 0; i < 600; ++i)
-            {
-                const int col = i % 50, row = i/50;
-                e.add
-                (
-                    i + 1, sp,
-                    v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0),
-                    v2(0, 0), 0.0
-                );
-            }
+            Engine<2> e(bedSettings(), m, m);
+            bed600(e, false);
             for (int n = 0; n < 150000; ++n) e.step();
             double sum = 0; nMoving = 0;
             for (int i = 0; i < e.nLocal(); ++i)
