@@ -1056,6 +1056,7 @@ namespace
         const double* __restrict reach, double* __restrict pFn,
         double* __restrict pDt, Vec<2>* __restrict imp,
         Vec<2>* __restrict mom, double* __restrict timp,
+        double* __restrict tdamp,
         const NormalOscillator::FastPath& k, const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
         const double invKt, double& maxRatio, long& nContacts,
@@ -1197,7 +1198,7 @@ namespace
             const __m128d negP = _mm_xor_pd(P, sign);
             __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
             __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
-            __m128d T = zero, dT = zero;
+            __m128d T = zero, dT = zero, TD = zero;
             if (Friction)
             {
                 // lever arms (delta > 0 here); t = z x n = (-ny, nx)
@@ -1247,10 +1248,18 @@ namespace
                 MX = _mm_add_pd(MX, _mm_mul_pd(halfDt, FtX));
                 MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
                 T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
+                // the spin's own damping of the sticking lanes (see pair())
+                const __m128d stick = _mm_cmplt_pd(_mm_andnot_pd(sign, fc), cap);
+                TD = _mm_and_pd
+                (
+                    stick, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat), l), l)
+                );
             }
 
             // Pair c, then pair c + 1 (the order of pair())
             double fnL[2], dTL[2], rL[2], tL[2], ixL[2], iyL[2], mxL[2], myL[2];
+            double tdL[2];
+            _mm_storeu_pd(tdL, TD);
             _mm_storeu_pd(fnL, fn); _mm_storeu_pd(dTL, dT);
             _mm_storeu_pd(rL, ratio); _mm_storeu_pd(tL, T);
             _mm_storeu_pd(ixL, IX); _mm_storeu_pd(iyL, IY);
@@ -1270,7 +1279,11 @@ namespace
                 ++nContacts;
                 ++nVectorised;
                 const int ta = pta[ck], tb = ptb[ck];
-                if (Friction) { timp[ta] += tL[k]; timp[tb] += tL[k]; }
+                if (Friction)
+                {
+                    timp[ta] += tL[k]; timp[tb] += tL[k];
+                    tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
+                }
                 imp[ta].c[0] += ixL[k]; imp[ta].c[1] += iyL[k];
                 mom[ta].c[0] += mxL[k]; mom[ta].c[1] += myL[k];
                 imp[tb].c[0] -= ixL[k]; imp[tb].c[1] -= iyL[k];
@@ -1338,6 +1351,7 @@ void Engine<D>::computeContacts()
     Vec<D>* __restrict imp = imp_.data();
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
+    double* __restrict tdamp = tdamp_.data();
     const std::size_t np = pa_.size();
 
     // One pair, any case (the reference path)
@@ -1412,6 +1426,16 @@ void Engine<D>::computeContacts()
             M += (0.5*dt)*Ft;
             timp[ta] += tIn*K::torque(la, n, ft);
             timp[tb] += tIn*K::torque(lb, n, ft);
+            // The spin's own damping: a sticking contact's dashpot acts on
+            // the spin with the coefficient etat l^2; summed over a
+            // grain's contacts it makes the spin update implicit in the
+            // grain's own spin (integrateLocals), which the explicit
+            // update is not stable without in a packing
+            if (K::magT(ft) < pm.mu*std::abs(tIn == dt ? fn : res.J/tIn))
+            {
+                tdamp[ta] += tIn*pm.etat*la*la;
+                tdamp[tb] += tIn*pm.etat*lb*lb;
+            }
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
@@ -1455,7 +1479,7 @@ void Engine<D>::computeContacts()
             reinterpret_cast<const double*>(w), reach, pFn,
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
-            reinterpret_cast<double*>(timp),
+            reinterpret_cast<double*>(timp), tdamp,
             osc0.fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
             maxRatio, nContacts, stats_.nPairsVectorised
         );
@@ -1510,6 +1534,10 @@ void Engine<D>::computeContacts()
             I += Ft;
             M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
+            if (K::magT(ft) < wm.mu*std::abs(tIn == dt ? fn : res.J/tIn))
+            {
+                tdamp_[i] += tIn*wm.etat*l*l;
+            }
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
@@ -1554,6 +1582,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     Vec<D>* __restrict imp = imp_.data();
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
+    double* __restrict tdamp = tdamp_.data();
     const Vec<D>* __restrict x0 = x0_.data();
     const double* __restrict skin0 = skin0_.data();
     const double* __restrict r = r_.data();
@@ -1659,8 +1688,10 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             dragImpulse[i] += sm[sp]*dvd;
         }
 
-        w[i] += si[sp]*timp[i];
+        // (implicit in the grain's own spin for its sticking dashpots)
+        w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
         timp[i] = Rot<D>::zero();
+        tdamp[i] = 0;
         aPrev[i] = invDt*(v1 - v0);
         v[i] = v1;
         x[i] = x1;
@@ -1760,12 +1791,14 @@ void Engine<D>::step(bool sample)
         imp_.assign(nLocal_ + 1, Vec<D>::zero());
         mom_.assign(nLocal_ + 1, Vec<D>::zero());
         timp_.assign(nLocal_ + 1, Rot<D>::zero());
+        tdamp_.assign(nLocal_ + 1, 0.0);
     }
     else
     {
         imp_[nLocal_] = Vec<D>::zero();
         mom_[nLocal_] = Vec<D>::zero();
         timp_[nLocal_] = Rot<D>::zero();
+        tdamp_[nLocal_] = 0;
     }
     accumulatorsZero_ = false;
 

@@ -40,7 +40,15 @@ Description
     - Drag: exponential relaxation towards the gas velocity with the
       coefficient of the start of the step, unconditionally stable for
       grains whose relaxation time is far below the step.
-    - Spin: explicit Euler with the torque of the step.
+    - Spin: Euler with the torque of the step, implicit in the grain's own
+      spin for the tangential dashpots of its sticking contacts:
+        w += dt T/(I + dt sum_c etat l_c^2)
+      (T the step's torque from the spins at its start). Fully explicit,
+      the dashpots of a grain's several contacts, coupled through its light
+      spin, are not stable in a packing at the paper's step (etat dt/m_t =
+      0.56: a bed never came to rest, 3e-4 m/s rms, bounded only by the
+      Coulomb cap); with the grain's own part implicit it settles (5e-6
+      m/s). Linear momentum is untouched; the factor tends to 1 with dt.
     With these weights a static packing is an exact fixed point.
 
 \*---------------------------------------------------------------------------*/
@@ -277,6 +285,8 @@ private:
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;
+    std::vector<double> tdamp_;     // per grain: sum of etat l^2 tIn over its
+                                    // sticking contacts (the spin's own damping)
 
     // Pair list with history; accumulation targets of each pair; the
     // local particle whose search generated it

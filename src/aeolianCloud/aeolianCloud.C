@@ -1245,40 +1245,41 @@ void Foam::aeolianCloud::checkDamping() const
     check(e.pairMaterial(), 0.5*m, "particle-particle");
     if (!e.walls().empty()) check(e.wallMaterial(), m, "particle-wall");
 
-    // The explicit tangential dashpot: stable for one contact up to
-    // eta_t dt/m_t = 1.5 (the engine's guard), but a grain with several
-    // contacts couples their slips through its spin, and a packing is not
-    // stable above about 0.3 (measured, testDEM tangentialDampingPacking
-    // and the notes of bench/accuracy): the Coulomb cap bounds it, so the
-    // run goes on with a bed that never comes to rest
+    // The tangential spring-dashpot in a packing: the engine's guard
+    // checks one contact (w_t dt < 1.2, etat dt/m_t < 1.5), but a grain's
+    // several contacts are coupled through its spin; with the spin's own
+    // dashpot implicit a packing settles up to about w_t dt 1.05 and etat
+    // dt/m_t 1.1 (measured on a 600-grain bed, testDEM
+    // tangentialDampingPacking); beyond, a bed never comes to rest (an
+    // agitation bounded only by the Coulomb cap) and the run goes on
     const dem::Material& pm = e.pairMaterial();
-    if (pm.mu > 0 && pm.etat > 0)
+    if (pm.mu > 0)
     {
         const scalar dt = e.settings().dt;
-        scalar worst = 0, mt = 0;
+        scalar damp = 0, wdt = 0;
         for (const auto& sp : e.species())
         {
             const scalar r = 0.5*sp.d;
             // tangential mass of a pair of these grains, spins included
-            const scalar t = 1/(2/sp.mass() + 2*r*r/sp.inertia());
-            if (pm.etat*dt/t > worst) { worst = pm.etat*dt/t; mt = t; }
+            const scalar mt = 1/(2/sp.mass() + 2*r*r/sp.inertia());
+            damp = max(damp, pm.etat*dt/mt);
+            wdt = max(wdt, std::sqrt(pm.kt/mt)*dt);
         }
-        if (worst > 0.3)
+        if (damp > 1.1 || wdt > 1.05)
         {
             WarningInFunction
-                << "The particle-particle tangential dashpot of "
+                << "The particle-particle tangential spring-dashpot of "
                 << dict_.name() << " is stiff for the DEM step " << dt
-                << " s: etat dt/m_t = " << worst << " (m_t = " << mt
-                << " kg, the tangential mass with the grains' spins)." << nl
-                << "    The explicit tangential update is stable for one"
-                << " contact up to 1.5, but in a packing, where a grain has"
-                << " several contacts, not above about 0.3: a bed then never"
-                << " comes to rest (a residual agitation bounded by the"
-                << " Coulomb cap, ~3e-4 m/s rms at 0.56, the paper's"
-                << " settings; contacts open and close every few steps)."
-                << " For a bed at rest lower the DEM step to "
-                << dt*0.3/worst << " s or less (nSubSteps), or etat."
-                << endl;
+                << " s: w_t dt = " << wdt << ", etat dt/m_t = " << damp
+                << " (m_t the tangential mass with the grains' spins)." << nl
+                << "    Stable for one contact (the limits 1.2 and 1.5), but"
+                << " in a packing, where a grain has several contacts, only"
+                << " up to about 1.05 and 1.1: a bed then never comes to"
+                << " rest (an agitation bounded by the Coulomb cap; contacts"
+                << " open and close every few steps). For a bed at rest"
+                << " lower the DEM step to "
+                << dt*min(1.05/max(wdt, SMALL), 1.1/max(damp, SMALL))
+                << " s or less (nSubSteps), or kt and etat." << endl;
         }
     }
 }

@@ -691,20 +691,24 @@ int main(int argc, char* argv[])
     run("tangentialDampingPacking", [&]()
     {
         // A bed of 600 grains (12 rows, friction 0.4) settling onto the
-        // wall for 0.3 s at the paper's DEM step 2e-6 s. With half the
-        // paper's tangential damping (etat dt/m_t = 0.28) a damped packing
-        // comes to rest. With the paper's (0.56, stable for one contact,
-        // the guard's limit is 1.5) the explicit tangential dashpot is not
-        // stable in the packing: the bed keeps a residual agitation that
-        // the Coulomb cap bounds (what the cloud's warning above 0.3 says;
-        // a stable tangential scheme would make this second check fail)
-        auto settle = [&](double etat, double& vrms, int& nMoving)
+        // wall for 0.3 s. A damped packing comes to rest: at the paper's
+        // DEM step 2e-6 s (w_t dt 0.92, etat dt/m_t 0.56, stable for one
+        // contact; the spin's own dashpot implicit, without which this bed
+        // kept 3.6e-4 m/s rms) and with half the tangential damping. At
+        // 2.5e-6 s (w_t dt 1.15, inside the guard's one-contact limit 1.2)
+        // it does not: the packing limit of about 1.05 that the cloud's
+        // warning states (a more stable tangential scheme would make this
+        // last check fail: then update the warning)
+        auto settle = [&](double dt, double etat, double& vrms, int& nMoving)
         {
             Material m = law();
             m.etat = etat;
-            Engine<2> e(bedSettings(), m, m);
+            Settings<2> s = bedSettings();
+            s.dt = dt;
+            Engine<2> e(s, m, m);
             bed600(e, false);
-            for (int n = 0; n < 150000; ++n) e.step();
+            const long n = std::lround(0.3/dt);
+            for (long k = 0; k < n; ++k) e.step();
             double sum = 0; nMoving = 0;
             for (int i = 0; i < e.nLocal(); ++i)
             {
@@ -715,19 +719,32 @@ int main(int argc, char* argv[])
             vrms = std::sqrt(sum/e.nLocal());
         };
         const double mt = 1/(2/m0 + 2*0.25*d0*d0/(0.1*m0*d0*d0));
-        double vHalf = 0, vPaper = 0;
-        int nHalf = 0, nPaper = 0;
-        settle(0.5*eta0, vHalf, nHalf);
-        settle(eta0, vPaper, nPaper);
-        CHECK(vHalf < 3e-5 && nHalf < 5, "etat dt/m_t %.2f: rms speed %.3g"
-            " m/s, %d grains above 1e-4 m/s after 0.3 s (a damped packing"
-            " comes to rest)", 0.5*eta0*2e-6/mt, vHalf, nHalf);
-        CHECK(nPaper > 100, "etat dt/m_t %.2f: only %d of 600 grains above"
-            " 1e-4 m/s (the residual agitation the warning speaks of is"
-            " gone: update the cloud's warning)", eta0*2e-6/mt, nPaper);
-        std::printf("  after 0.3 s: etat dt/m_t %.2f rms speed %.2e m/s, %d"
-            " grains above 1e-4 m/s; %.2f rms speed %.2e m/s, %d of 600\n",
-            0.5*eta0*2e-6/mt, vHalf, nHalf, eta0*2e-6/mt, vPaper, nPaper);
+        const double wt = std::sqrt(k0/mt);
+        struct Case { double dt, etat; bool rest; };
+        for (const Case& c : {Case{2e-6, eta0, true}, Case{2e-6, 0.5*eta0, true},
+                              Case{2.5e-6, eta0, false}})
+        {
+            double vrms = 0;
+            int nMoving = 0;
+            settle(c.dt, c.etat, vrms, nMoving);
+            if (c.rest)
+            {
+                CHECK(vrms < 3e-5 && nMoving < 5, "dt %g etat dt/m_t %.2f:"
+                    " rms speed %.3g m/s, %d grains above 1e-4 m/s after"
+                    " 0.3 s (a damped packing comes to rest)", c.dt,
+                    c.etat*c.dt/mt, vrms, nMoving);
+            }
+            else
+            {
+                CHECK(nMoving > 100, "dt %g (w_t dt %.2f): only %d of 600"
+                    " grains above 1e-4 m/s (the packing limit the cloud's"
+                    " warning states has moved: update it)", c.dt,
+                    wt*c.dt, nMoving);
+            }
+            std::printf("  dt %g: w_t dt %.2f, etat dt/m_t %.2f: rms speed"
+                " %.2e m/s, %d of 600 grains above 1e-4 m/s after 0.3 s\n",
+                c.dt, wt*c.dt, c.etat*c.dt/mt, vrms, nMoving);
+        }
     });
 
     return aeolianTest::summary();
