@@ -980,13 +980,14 @@ namespace
     inline Tangent tangentialForce
     (
         const Material& m, double invKt, Tangent& dT, const Tangent& vt,
-        double tIn, double fnAbs
+        double tIn, double fnAbs, bool& slide
     )
     {
         dT += vt*tIn;
         Tangent ft = -m.kt*dT - m.etat*vt;
         const double cap = m.mu*fnAbs;
-        if (K::magT(ft) > cap)
+        slide = K::magT(ft) > cap;
+        if (slide)
         {
             K::scaleTo(ft, cap);
             dT = (-invKt)*(ft + m.etat*vt);
@@ -1000,13 +1001,13 @@ namespace
     inline double tangentialForce<double, Kinematics<2>>
     (
         const Material& m, double invKt, double& dT, const double& vt,
-        double tIn, double fnAbs
+        double tIn, double fnAbs, bool& slide
     )
     {
         dT += vt*tIn;
         const double ft = -m.kt*dT - m.etat*vt;
         const double cap = m.mu*fnAbs;
-        const bool slide = std::abs(ft) > cap;
+        slide = std::abs(ft) > cap;
         const double fc = slide ? std::copysign(cap, ft) : ft;
         const double dTs = (-invKt)*(fc + m.etat*vt);
         dT = slide ? dTs : dT;
@@ -1249,10 +1250,9 @@ namespace
                 MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
                 T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
                 // the spin's own damping of the sticking lanes (see pair())
-                const __m128d stick = _mm_cmplt_pd(_mm_andnot_pd(sign, fc), cap);
-                TD = _mm_and_pd
+                TD = _mm_andnot_pd
                 (
-                    stick, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat), l), l)
+                    slide, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat), l), l)
                 );
             }
 
@@ -1417,9 +1417,11 @@ void Engine<D>::computeContacts()
             K::rotateHistory(dT, n);
             const Tangent vt = K::slip(dv, n, w[a], la, w[b], lb);
             const double tIn = res.tIn;
+            bool slide;
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                pm, invKtPair, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+                pm, invKtPair, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
@@ -1431,7 +1433,7 @@ void Engine<D>::computeContacts()
             // grain's contacts it makes the spin update implicit in the
             // grain's own spin (integrateLocals), which the explicit
             // update is not stable without in a packing
-            if (K::magT(ft) < pm.mu*std::abs(tIn == dt ? fn : res.J/tIn))
+            if (!slide)
             {
                 tdamp[ta] += tIn*pm.etat*la*la;
                 tdamp[tb] += tIn*pm.etat*lb*lb;
@@ -1526,18 +1528,17 @@ void Engine<D>::computeContacts()
             K::rotateHistory(dT, n);
             const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
             const double tIn = res.tIn;
+            bool slide;
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                wm, invKtWall, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn)
+                wm, invKtWall, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
-            if (K::magT(ft) < wm.mu*std::abs(tIn == dt ? fn : res.J/tIn))
-            {
-                tdamp_[i] += tIn*wm.etat*l*l;
-            }
+            if (!slide) tdamp_[i] += tIn*wm.etat*l*l;
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
@@ -1715,9 +1716,13 @@ template<int D>
 double Engine<D>::dragBeta(int i, double magUr) const
 {
     if (!drag_) return 0;
+    // (the test of integrateLocals: within dragTolerance, or both below
+    // the slip floor, the cache's tangent)
     const double u0 = dragUr_[i];
     const double tol = set_.dragTolerance;
-    if (u0 >= 0 && magUr >= u0*(1 - tol) && magUr <= u0*(1 + tol))
+    const double floor = set_.dragSlipFloor;
+    const bool inside = magUr >= u0*(1 - tol) && magUr <= u0*(1 + tol);
+    if (u0 >= 0 && (inside || (magUr <= floor && u0 <= floor)))
     {
         return dragBeta_[i] + dragSlope_[i]*(magUr - u0);
     }

@@ -49,6 +49,9 @@ Description
       0.56: a bed never came to rest, 3e-4 m/s rms, bounded only by the
       Coulomb cap); with the grain's own part implicit it settles (5e-6
       m/s). Linear momentum is untouched; the factor tends to 1 with dt.
+      (In 3D the one scalar sum scales all spin components, also the twist
+      about a contact normal that its dashpot does not damp: a first-order
+      approximation there.)
     With these weights a static packing is an exact fixed point.
 
 \*---------------------------------------------------------------------------*/

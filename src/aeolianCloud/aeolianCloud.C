@@ -1252,25 +1252,29 @@ void Foam::aeolianCloud::checkDamping() const
     // dt/m_t 1.1 (measured on a 600-grain bed, testDEM
     // tangentialDampingPacking); beyond, a bed never comes to rest (an
     // agitation bounded only by the Coulomb cap) and the run goes on
-    const dem::Material& pm = e.pairMaterial();
-    if (pm.mu > 0)
+    auto checkTangential = [&](const dem::Material& mat, bool wall)
     {
+        if (mat.mu <= 0) return;
         const scalar dt = e.settings().dt;
         scalar damp = 0, wdt = 0;
         for (const auto& sp : e.species())
         {
             const scalar r = 0.5*sp.d;
-            // tangential mass of a pair of these grains, spins included
-            const scalar mt = 1/(2/sp.mass() + 2*r*r/sp.inertia());
-            damp = max(damp, pm.etat*dt/mt);
-            wdt = max(wdt, std::sqrt(pm.kt/mt)*dt);
+            // tangential mass, the spins included: a pair of these grains,
+            // or one grain on a wall
+            const scalar mt = wall
+              ? 1/(1/sp.mass() + r*r/sp.inertia())
+              : 1/(2/sp.mass() + 2*r*r/sp.inertia());
+            damp = max(damp, mat.etat*dt/mt);
+            wdt = max(wdt, std::sqrt(mat.kt/mt)*dt);
         }
         if (damp > 1.1 || wdt > 1.05)
         {
             WarningInFunction
-                << "The particle-particle tangential spring-dashpot of "
-                << dict_.name() << " is stiff for the DEM step " << dt
-                << " s: w_t dt = " << wdt << ", etat dt/m_t = " << damp
+                << "The " << (wall ? "particle-wall" : "particle-particle")
+                << " tangential spring-dashpot of " << dict_.name()
+                << " is stiff for the DEM step " << dt << " s: w_t dt = "
+                << wdt << ", etat dt/m_t = " << damp
                 << " (m_t the tangential mass with the grains' spins)." << nl
                 << "    Stable for one contact (the limits 1.2 and 1.5), but"
                 << " in a packing, where a grain has several contacts, only"
@@ -1281,7 +1285,9 @@ void Foam::aeolianCloud::checkDamping() const
                 << dt*min(1.05/max(wdt, SMALL), 1.1/max(damp, SMALL))
                 << " s or less (nSubSteps), or kt and etat." << endl;
         }
-    }
+    };
+    checkTangential(e.pairMaterial(), false);
+    if (!e.walls().empty()) checkTangential(e.wallMaterial(), true);
 }
 
 

@@ -132,6 +132,8 @@ Foam::bandedCholesky::factorise
      && sameBits(slot->diag, diag.cdata(), std::size_t(n))
      && sameBits(slot->upper, upper, std::size_t(nFaces))
      && sameBits(slot->coupled, coupled.data(), coupled.size())
+     && slot->cRow == cRow
+     && slot->cCol == cCol
     )
     {
         ++nReused;
@@ -145,6 +147,8 @@ Foam::bandedCholesky::factorise
     F->lower.assign(l.cbegin(), l.cbegin() + nFaces);
     F->upperAddr.assign(u.cbegin(), u.cbegin() + nFaces);
     F->coupled = coupled;
+    F->cRow = cRow;
+    F->cCol = cCol;
     F->n = n;
     F->b = b;
     F->L.assign(std::size_t(n)*std::size_t(max(b, label(1))), 0.0);

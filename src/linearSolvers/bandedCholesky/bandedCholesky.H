@@ -66,7 +66,7 @@ public:
     {
         const lduAddressing* addr = nullptr;
         std::vector<double> diag, upper, coupled;  // the key
-        std::vector<label> lower, upperAddr;
+        std::vector<label> lower, upperAddr, cRow, cCol;
         label n = 0, b = 0;
         std::vector<double> L;                     // n x b, row-wise band
         std::vector<double> invD;
