@@ -138,8 +138,9 @@ void Engine<D>::checkTimeStep() const
     const double pi = 3.14159265358979323846;
 
     // Check one contact type: normal resolution, tangential stability
+    bool warnedPair = false, warnedWall = false;
     auto check = [&](const Material& m, double meff, double la2I,
-        const char* what)
+        const char* what, bool& warned)
     {
         // Relaxation or contact time of the normal spring-dashpot: an
         // over-damped contact never releases; use its fastest time scale
@@ -184,6 +185,32 @@ void Engine<D>::checkTimeStep() const
                 << " s, or lower kt or eta_t.";
             throw std::invalid_argument(os.str());
         }
+
+        // Within the one-contact limits a packing, where a grain's several
+        // contacts are coupled through its spin, is stable only up to
+        // about w_t dt 1.05 and eta_t dt/m_t 1.1 (with the spin's own
+        // dashpots implicit; measured on a 600-grain bed, testDEM
+        // tangentialDampingPacking); beyond, a bed never comes to rest (an
+        // agitation bounded only by the Coulomb cap) and the run goes on:
+        // a warning, once per contact type
+        if (m.mu > 0 && guard_ && !warned && (wt*dt > 1.05 || dampT > 1.1))
+        {
+            warned = true;
+            os  << "the " << what << " tangential spring-dashpot (kt = "
+                << m.kt << " N/m, eta_t = " << m.etat << " N s/m, tangential"
+                << " mass " << mt << " kg, the spins included) is stiff for"
+                << " the DEM step " << dt << " s: w_t dt = " << wt*dt
+                << ", eta_t dt/m_t = " << dampT << ". Stable for one contact"
+                << " (the limits 1.2 and 1.5), but in a packing, where a"
+                << " grain has several contacts, only up to about 1.05 and"
+                << " 1.1: a bed then never comes to rest (an agitation"
+                << " bounded by the Coulomb cap; contacts open and close"
+                << " every few steps). For a bed at rest lower the DEM step"
+                << " to " << std::min(1.05/wt, 1.1*mt/std::max(m.etat, 1e-300))
+                << " s or less (more DEM sub-steps per gas step), or kt and"
+                << " eta_t.";
+            guard_->warning(os.str());
+        }
     };
 
     for (int i = 0; i < ns; ++i)
@@ -196,11 +223,15 @@ void Engine<D>::checkTimeStep() const
             const double rj = 0.5*sj.d;
             const double meff = si.mass()*sj.mass()/(si.mass() + sj.mass());
             check(pairMat_, meff, ri*ri/si.inertia() + rj*rj/sj.inertia(),
-                "particle-particle");
+                "particle-particle", warnedPair);
         }
         if (!walls_.empty())
         {
-            check(wallMat_, si.mass(), ri*ri/si.inertia(), "particle-wall");
+            check
+            (
+                wallMat_, si.mass(), ri*ri/si.inertia(), "particle-wall",
+                warnedWall
+            );
         }
     }
 }

@@ -397,7 +397,9 @@ public:
         void setGuard(GuardHandler* h) { guard_ = h; }
 
         //- Refuse a time step that resolves a contact too coarsely;
-        //  throws std::invalid_argument with the numbers and the fix
+        //  throws std::invalid_argument with the numbers and the fix.
+        //  Warns (through the guard handler) where a packing would not be
+        //  stable with it (the tangential spring-dashpot)
         void checkTimeStep() const;
 
 

@@ -1244,50 +1244,6 @@ void Foam::aeolianCloud::checkDamping() const
     };
     check(e.pairMaterial(), 0.5*m, "particle-particle");
     if (!e.walls().empty()) check(e.wallMaterial(), m, "particle-wall");
-
-    // The tangential spring-dashpot in a packing: the engine's guard
-    // checks one contact (w_t dt < 1.2, etat dt/m_t < 1.5), but a grain's
-    // several contacts are coupled through its spin; with the spin's own
-    // dashpot implicit a packing settles up to about w_t dt 1.05 and etat
-    // dt/m_t 1.1 (measured on a 600-grain bed, testDEM
-    // tangentialDampingPacking); beyond, a bed never comes to rest (an
-    // agitation bounded only by the Coulomb cap) and the run goes on
-    auto checkTangential = [&](const dem::Material& mat, bool wall)
-    {
-        if (mat.mu <= 0) return;
-        const scalar dt = e.settings().dt;
-        scalar damp = 0, wdt = 0;
-        for (const auto& sp : e.species())
-        {
-            const scalar r = 0.5*sp.d;
-            // tangential mass, the spins included: a pair of these grains,
-            // or one grain on a wall
-            const scalar mt = wall
-              ? 1/(1/sp.mass() + r*r/sp.inertia())
-              : 1/(2/sp.mass() + 2*r*r/sp.inertia());
-            damp = max(damp, mat.etat*dt/mt);
-            wdt = max(wdt, std::sqrt(mat.kt/mt)*dt);
-        }
-        if (damp > 1.1 || wdt > 1.05)
-        {
-            WarningInFunction
-                << "The " << (wall ? "particle-wall" : "particle-particle")
-                << " tangential spring-dashpot of " << dict_.name()
-                << " is stiff for the DEM step " << dt << " s: w_t dt = "
-                << wdt << ", etat dt/m_t = " << damp
-                << " (m_t the tangential mass with the grains' spins)." << nl
-                << "    Stable for one contact (the limits 1.2 and 1.5), but"
-                << " in a packing, where a grain has several contacts, only"
-                << " up to about 1.05 and 1.1: a bed then never comes to"
-                << " rest (an agitation bounded by the Coulomb cap; contacts"
-                << " open and close every few steps). For a bed at rest"
-                << " lower the DEM step to "
-                << dt*min(1.05/max(wdt, SMALL), 1.1/max(damp, SMALL))
-                << " s or less (nSubSteps), or kt and etat." << endl;
-        }
-    };
-    checkTangential(e.pairMaterial(), false);
-    if (!e.walls().empty()) checkTangential(e.wallMaterial(), true);
 }
 
 

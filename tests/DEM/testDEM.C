@@ -696,7 +696,7 @@ int main(int argc, char* argv[])
         // contact; the spin's own dashpot implicit, without which this bed
         // kept 3.6e-4 m/s rms) and with half the tangential damping. At
         // 2.5e-6 s (w_t dt 1.15, inside the guard's one-contact limit 1.2)
-        // it does not: the packing limit of about 1.05 that the cloud's
+        // it does not: the packing limit of about 1.05 that checkTimeStep's
         // warning states (a more stable tangential scheme would make this
         // last check fail: then update the warning)
         auto settle = [&](double dt, double etat, double& vrms, int& nMoving)
@@ -737,7 +737,7 @@ int main(int argc, char* argv[])
             else
             {
                 CHECK(nMoving > 100, "dt %g (w_t dt %.2f): only %d of 600"
-                    " grains above 1e-4 m/s (the packing limit the cloud's"
+                    " grains above 1e-4 m/s (the packing limit checkTimeStep's"
                     " warning states has moved: update it)", c.dt,
                     wt*c.dt, nMoving);
             }
