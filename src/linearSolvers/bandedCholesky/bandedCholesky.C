@@ -50,6 +50,21 @@ namespace
 }
 
 
+bool Foam::bandedCholesky::Key::matches(const lduMatrix& A, const Key& c) const
+{
+    const label nFaces = A.hasUpper() ? A.upper().size() : 0;
+    const labelUList& l = A.lduAddr().lowerAddr();
+    const labelUList& u = A.lduAddr().upperAddr();
+    return lower.size() == std::size_t(nFaces)
+        && std::equal(lower.begin(), lower.end(), l.cbegin())
+        && std::equal(upperAddr.begin(), upperAddr.end(), u.cbegin())
+        && sameBits(diag, A.diag().cdata(), A.diag().size())
+        && sameBits(upper, nFaces ? A.upper().cdata() : nullptr, nFaces)
+        && cRow == c.cRow && cCol == c.cCol
+        && sameBits(coupled, c.coupled.data(), c.coupled.size());
+}
+
+
 // * * * * * * * * * * * * * * * * Factorisation * * * * * * * * * * * * * * //
 
 std::shared_ptr<const Foam::bandedCholesky::Factor>
@@ -63,16 +78,16 @@ Foam::bandedCholesky::factorise
     const lduAddressing& addr = A.lduAddr();
     const label n = A.diag().size();
     const scalarField& diag = A.diag();
-    const bool hasUpper = A.hasUpper();
-    const label nFaces = hasUpper ? A.upper().size() : 0;
-    const double* upper = hasUpper ? A.upper().cdata() : nullptr;
+    const label nFaces = A.hasUpper() ? A.upper().size() : 0;
+    const labelUList& l = addr.lowerAddr();
+    const labelUList& u = addr.upperAddr();
 
-    // The cyclic couplings of this matrix: (row, column, coefficient), in
-    // the lduMatrix convention (Amul subtracts bouCoeff x psi[neighbour])
+    // The cyclic couplings of this matrix, in the lduMatrix convention
+    // (Amul subtracts bouCoeff x psi[neighbour]); the rest of the key is
+    // copied only for a new factor
+    Key key;
     const FieldField<Field, scalar>& bou = sol.interfaceBouCoeffs();
     const lduInterfaceFieldPtrsList& interfaces = sol.interfaces();
-    std::vector<double> coupled;
-    std::vector<label> cRow, cCol;
     forAll(interfaces, patchi)
     {
         if (!interfaces.set(patchi)) continue;
@@ -87,19 +102,20 @@ Foam::bandedCholesky::factorise
         const scalarField& c = bou[patchi];
         forAll(fc, f)
         {
-            coupled.push_back(c[f]);
-            cRow.push_back(fc[f]);
-            cCol.push_back(nfc[f]);
+            key.coupled.push_back(c[f]);
+            key.cRow.push_back(fc[f]);
+            key.cCol.push_back(nfc[f]);
         }
     }
+    const std::vector<double>& coupled = key.coupled;
+    const std::vector<label>& cRow = key.cRow;
+    const std::vector<label>& cCol = key.cCol;
 
     const label maxBandwidth =
         controls.getOrDefault<label>("maxBandwidth", 1000);
 
     // Bandwidth of the lower triangle (checked first: a setting is
     // checked whether or not the factor is reused)
-    const labelUList& l = addr.lowerAddr();
-    const labelUList& u = addr.upperAddr();
     label b = 0;
     for (label f = 0; f < nFaces; ++f) b = max(b, mag(u[f] - l[f]));
     for (std::size_t k = 0; k < cRow.size(); ++k)
@@ -122,40 +138,25 @@ Foam::bandedCholesky::factorise
 
     // Reuse the last factor if the matrix is bitwise the same
     std::shared_ptr<const Factor>& slot = cache()[sol.fieldName()];
-    if
-    (
-        slot
-     && slot->addr == &addr
-     && slot->lower.size() == std::size_t(nFaces)
-     && std::equal(slot->lower.begin(), slot->lower.end(), l.cbegin())
-     && std::equal(slot->upperAddr.begin(), slot->upperAddr.end(), u.cbegin())
-     && sameBits(slot->diag, diag.cdata(), std::size_t(n))
-     && sameBits(slot->upper, upper, std::size_t(nFaces))
-     && sameBits(slot->coupled, coupled.data(), coupled.size())
-     && slot->cRow == cRow
-     && slot->cCol == cCol
-    )
+    if (slot && slot->key.matches(A, key))
     {
         ++nReused;
         return slot;
     }
+    key.diag.assign(diag.cbegin(), diag.cend());
+    if (nFaces) key.upper.assign(A.upper().cbegin(), A.upper().cend());
+    key.lower.assign(l.cbegin(), l.cbegin() + nFaces);
+    key.upperAddr.assign(u.cbegin(), u.cbegin() + nFaces);
 
     auto F = std::make_shared<Factor>();
-    F->addr = &addr;
-    F->diag.assign(diag.cbegin(), diag.cend());
-    F->upper.assign(upper, upper + nFaces);
-    F->lower.assign(l.cbegin(), l.cbegin() + nFaces);
-    F->upperAddr.assign(u.cbegin(), u.cbegin() + nFaces);
-    F->coupled = coupled;
-    F->cRow = cRow;
-    F->cCol = cCol;
     F->n = n;
     F->b = b;
     F->L.assign(std::size_t(n)*std::size_t(max(b, label(1))), 0.0);
     F->invD.resize(n);
 
     // Assemble: row i keeps columns i-b .. i-1 at positions 0 .. b-1
-    std::vector<double> d(diag.cbegin(), diag.cend());
+    std::vector<double> d(key.diag);
+    const std::vector<double>& upper = key.upper;
     double* __restrict L = F->L.data();
     auto lowerEntry = [&](label r, label c) -> double&
     {
@@ -173,7 +174,6 @@ Foam::bandedCholesky::factorise
         else if (cCol[k] == cRow[k]) d[cRow[k]] += a;
         // (cCol > cRow: the same entry from the other side of the cyclic)
     }
-    F->nCoupled = label(cRow.size());
 
     // LDL^T in place, right-looking: once pivot k is final, column k
     // becomes L(i,k) = A(i,k)/D(k) and the rows below take the update
@@ -237,10 +237,11 @@ Foam::bandedCholesky::factorise
     if (debug)
     {
         Info<< "bandedCholesky: factorised " << sol.fieldName() << " (" << n
-            << " cells, bandwidth " << b << ", " << F->nCoupled
+            << " cells, bandwidth " << b << ", " << cRow.size()
             << " cyclic couplings)" << endl;
     }
 
+    F->key = std::move(key);
     slot = F;
     return slot;
 }

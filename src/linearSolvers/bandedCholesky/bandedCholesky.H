@@ -61,16 +61,25 @@ class bandedCholesky
 {
 public:
 
-    //- A factorisation, with the matrix it was made from (its key)
+    //- The matrix a factor is made from: its coefficients and where they
+    //  stand (the cyclic couplings as row, column, lduMatrix coefficient)
+    struct Key
+    {
+        std::vector<double> diag, upper, coupled;
+        std::vector<label> lower, upperAddr, cRow, cCol;
+
+        //- Whether matrix A, whose cyclic couplings are those of c, is
+        //  this one (the coefficients bitwise; compared in place)
+        bool matches(const lduMatrix& A, const Key& c) const;
+    };
+
+    //- A factorisation, with the matrix it was made from
     struct Factor
     {
-        const lduAddressing* addr = nullptr;
-        std::vector<double> diag, upper, coupled;  // the key
-        std::vector<label> lower, upperAddr, cRow, cCol;
+        Key key;
         label n = 0, b = 0;
         std::vector<double> L;                     // n x b, row-wise band
         std::vector<double> invD;
-        label nCoupled = 0;                        // couplings included
     };
 
 private:
