@@ -13,6 +13,9 @@ Description
       at round-off: the factor is the exact inverse;
     - the solution equals PCG + DIC converged to 1e-14;
     - a matrix bitwise the same reuses the factor, a changed one does not;
+    - with reuseIterations the factor of an earlier matrix is kept while
+      PCG converges with it (to the tolerance) within that many
+      iterations, and the solve after one that needed more factorises;
     - a too wide band and a singular matrix stop with a message.
     Each case is written to a temporary directory and meshed by blockMesh.
 
@@ -263,8 +266,96 @@ int main(int argc, char* argv[])
             CHECK(r < 1e-12, "new factor: residual %g", r);
         });
 
+        aeolianTest::run(("staleFactorReuse, " + tag).c_str(), [&]
+        {
+            // reuseIterations 6: the factor of an earlier matrix is kept
+            // while PCG converges with it in at most 6 iterations; the
+            // first solve that needs more makes the next one factorise
+            const dictionary stale(dict
+            (
+                "solver PCG; preconditioner { preconditioner bandedCholesky;"
+                " reuseIterations 6; } tolerance 1e-10; relTol 0;"
+                " maxIter 200;"
+            ));
+            const scalarField gamma0(P.gamma->primitiveField());
+            (*P.gamma)[0] *= 1 + 1e-9;      // a matrix not yet factorised
+            scalar r = 0;
+            P.solve(stale, r);
+            const label f0 = bandedCholesky::nFactorised;
+            const label s0 = bandedCholesky::nReusedStale;
+            CHECK(r < 1e-8, "first solve: residual %g", r);
+
+            // 1 % smooth change of the coefficients: the old factor, a
+            // few iterations, converged to the tolerance
+            const volVectorField& C = P.mesh->C();
+            forAll(C, i)
+            {
+                (*P.gamma)[i] = gamma0[i]*(1 + 0.01*std::sin(200*C[i].y()));
+            }
+            const solverPerformance sp1 = P.solve(stale, r);
+            CHECK(bandedCholesky::nFactorised == f0
+               && bandedCholesky::nReusedStale == s0 + 1,
+                "1 %% change: %d factorisations, %d stale reuses (0, 1)",
+                int(bandedCholesky::nFactorised - f0),
+                int(bandedCholesky::nReusedStale - s0));
+            CHECK(sp1.nIterations() > 1 && sp1.nIterations() <= 6
+               && sp1.converged() && r < 1e-8,
+                "1 %% change: %d iterations (2-6 expected), residual %g",
+                int(sp1.nIterations()), r);
+
+            // growing changes until a solve needs more than 6 iterations
+            label it = sp1.nIterations();
+            int k = 0;
+            for (; k < 20 && it <= 6; ++k)
+            {
+                const scalar amp = 0.02*(k + 2);
+                forAll(C, i)
+                {
+                    (*P.gamma)[i] =
+                        gamma0[i]*(1 + amp*std::sin(200*C[i].y() + k));
+                }
+                const solverPerformance sp = P.solve(stale, r);
+                CHECK(sp.converged() && r < 1e-8,
+                    "stale factor, change %g: %d iterations, residual %g",
+                    amp, int(sp.nIterations()), r);
+                it = sp.nIterations();
+            }
+            CHECK(it > 6, "no solve needed more than 6 iterations");
+            CHECK(bandedCholesky::nFactorised == f0,
+                "factorised while the solves took <= 6 iterations");
+            // the next solve, of another matrix, factorises: 1 iteration
+            (*P.gamma)[0] *= 1 + 1e-9;
+            const solverPerformance sp2 = P.solve(stale, r);
+            CHECK(bandedCholesky::nFactorised == f0 + 1
+               && sp2.nIterations() == 1 && r < 1e-12,
+                "after %d iterations: %d factorisations (1), then %d"
+                " iterations (1), residual %g", int(it),
+                int(bandedCholesky::nFactorised - f0),
+                int(sp2.nIterations()), r);
+            std::printf("  %s: 1 %% change %d iterations with the old factor;"
+                " refactorised after a solve of %d iterations\n", tag.c_str(),
+                int(sp1.nIterations()), int(it));
+            P.gamma->primitiveFieldRef() = gamma0;
+            P.gamma->correctBoundaryConditions();
+        });
+
         if (tutorialMesh)
         {
+            aeolianTest::run("negativeReuseIterationsRefused", [&]
+            {
+                scalar r = 0;
+                std::string msg;
+                try
+                {
+                    P.solve(dict("solver PCG; preconditioner {"
+                        " preconditioner bandedCholesky; reuseIterations -1; }"
+                        " tolerance 1e-9; relTol 0;"), r);
+                }
+                catch (const Foam::error& e) { msg = e.message(); }
+                CHECK(msg.find("reuseIterations") != std::string::npos,
+                    "no error naming reuseIterations: '%s'", msg.c_str());
+            });
+
             aeolianTest::run("wideBandRefused", [&]
             {
                 scalar r = 0;

@@ -24,6 +24,7 @@ namespace Foam
 
     label bandedCholesky::nFactorised = 0;
     label bandedCholesky::nReused = 0;
+    label bandedCholesky::nReusedStale = 0;
 }
 
 
@@ -31,14 +32,10 @@ namespace
 {
     // The last factor per field name (a case has one pressure field; a
     // multi-region case alternates and refactorises, which is correct)
-    std::unordered_map<std::string, std::shared_ptr<const Foam::bandedCholesky::Factor>>&
-    cache()
+    // (unordered_map: a slot's address stays valid as others are added)
+    std::unordered_map<std::string, Foam::bandedCholesky::Slot>& cache()
     {
-        static std::unordered_map
-        <
-            std::string,
-            std::shared_ptr<const Foam::bandedCholesky::Factor>
-        > c;
+        static std::unordered_map<std::string, Foam::bandedCholesky::Slot> c;
         return c;
     }
 
@@ -50,25 +47,36 @@ namespace
 }
 
 
-bool Foam::bandedCholesky::Key::matches(const lduMatrix& A, const Key& c) const
+bool Foam::bandedCholesky::Key::sameStructure
+(
+    const lduMatrix& A,
+    const Key& c
+) const
 {
     const label nFaces = A.hasUpper() ? A.upper().size() : 0;
     const labelUList& l = A.lduAddr().lowerAddr();
     const labelUList& u = A.lduAddr().upperAddr();
-    return lower.size() == std::size_t(nFaces)
+    return diag.size() == std::size_t(A.diag().size())
+        && lower.size() == std::size_t(nFaces)
         && std::equal(lower.begin(), lower.end(), l.cbegin())
         && std::equal(upperAddr.begin(), upperAddr.end(), u.cbegin())
+        && cRow == c.cRow && cCol == c.cCol;
+}
+
+
+bool Foam::bandedCholesky::Key::matches(const lduMatrix& A, const Key& c) const
+{
+    const label nFaces = A.hasUpper() ? A.upper().size() : 0;
+    return sameStructure(A, c)
         && sameBits(diag, A.diag().cdata(), A.diag().size())
         && sameBits(upper, nFaces ? A.upper().cdata() : nullptr, nFaces)
-        && cRow == c.cRow && cCol == c.cCol
         && sameBits(coupled, c.coupled.data(), c.coupled.size());
 }
 
 
 // * * * * * * * * * * * * * * * * Factorisation * * * * * * * * * * * * * * //
 
-std::shared_ptr<const Foam::bandedCholesky::Factor>
-Foam::bandedCholesky::factorise
+Foam::bandedCholesky::Slot& Foam::bandedCholesky::factorise
 (
     const lduMatrix::solver& sol,
     const dictionary& controls
@@ -136,11 +144,37 @@ Foam::bandedCholesky::factorise
             << " GAMG for this mesh." << exit(FatalIOError);
     }
 
-    // Reuse the last factor if the matrix is bitwise the same
-    std::shared_ptr<const Factor>& slot = cache()[sol.fieldName()];
-    if (slot && slot->key.matches(A, key))
+    const label reuseIterations =
+        controls.getOrDefault<label>("reuseIterations", 0);
+    if (reuseIterations < 0)
+    {
+        FatalIOErrorInFunction(controls)
+            << "Preconditioner bandedCholesky of the solver of '"
+            << sol.fieldName() << "' (system/fvSolution): 'reuseIterations' "
+            << reuseIterations << " is negative. It is the most PCG"
+            << " iterations for which the factor of an earlier matrix is kept"
+            << " (0: factorise every new matrix; 2-4 for a matrix that drifts"
+            << " slowly between time steps)." << exit(FatalIOError);
+    }
+
+    // Reuse the last factor if the matrix is bitwise the same, or (with
+    // reuseIterations) if it is of the same structure and the solves with
+    // it have converged within reuseIterations iterations
+    Slot& slot = cache()[sol.fieldName()];
+    if (slot.factor && slot.factor->key.matches(A, key))
     {
         ++nReused;
+        return slot;
+    }
+    if
+    (
+        reuseIterations > 0
+     && slot.factor
+     && slot.maxIterations <= reuseIterations
+     && slot.factor->key.sameStructure(A, key)
+    )
+    {
+        ++nReusedStale;
         return slot;
     }
     key.diag.assign(diag.cbegin(), diag.cend());
@@ -242,7 +276,8 @@ Foam::bandedCholesky::factorise
     }
 
     F->key = std::move(key);
-    slot = F;
+    slot.factor = F;
+    slot.maxIterations = 0;
     return slot;
 }
 
@@ -256,8 +291,25 @@ Foam::bandedCholesky::bandedCholesky
 )
 :
     lduMatrix::preconditioner(sol),
-    factor_(factorise(sol, preconditionerControls))
-{}
+    factor_(),
+    slot_(&factorise(sol, preconditionerControls)),
+    nApplied_(0)
+{
+    factor_ = slot_->factor;
+}
+
+
+// * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * * //
+
+Foam::bandedCholesky::~bandedCholesky()
+{
+    // (the slot still holds this factor unless a solve of the same field
+    // factorised again in between)
+    if (slot_->factor == factor_)
+    {
+        slot_->maxIterations = max(slot_->maxIterations, nApplied_);
+    }
+}
 
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
@@ -269,6 +321,7 @@ void Foam::bandedCholesky::precondition
     const direction
 ) const
 {
+    ++nApplied_;
     const Factor& F = *factor_;
     const label n = F.n, b = F.b;
     const double* __restrict L = F.L.data();

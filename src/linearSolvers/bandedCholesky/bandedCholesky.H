@@ -25,12 +25,24 @@ Description
     coefficients are bitwise the same (the pressure matrix of PISO's
     correctors within a time step), so a time step factorises once.
 
+    With reuseIterations N > 0 the factor of an earlier matrix of the same
+    field (the same cells, faces and couplings; other coefficients) is
+    kept as the preconditioner while the solves with it converge in at
+    most N PCG iterations: it is the exact inverse of a nearby symmetric
+    definite matrix, so PCG still converges, to the solver's tolerance
+    instead of round-off, in a few iterations while the matrix drifts
+    slowly from one time step to the next. The first solve that needs more
+    than N iterations makes the next one factorise again. N = 0 (the
+    default) factorises every new matrix.
+
     Usage (system/fvSolution):
     \verbatim
     p
     {
         solver          PCG;
-        preconditioner  bandedCholesky;    // or { preconditioner bandedCholesky; maxBandwidth 1000; }
+        preconditioner  bandedCholesky;
+        // or: preconditioner { preconditioner bandedCholesky;
+        //         maxBandwidth 1000; reuseIterations 0; }
         tolerance       1e-6;
         relTol          0;
     }
@@ -71,6 +83,10 @@ public:
         //- Whether matrix A, whose cyclic couplings are those of c, is
         //  this one (the coefficients bitwise; compared in place)
         bool matches(const lduMatrix& A, const Key& c) const;
+
+        //- Whether A (cyclic couplings of c) has this one's cells, faces
+        //  and couplings, whatever its coefficients
+        bool sameStructure(const lduMatrix& A, const Key& c) const;
     };
 
     //- A factorisation, with the matrix it was made from
@@ -82,12 +98,27 @@ public:
         std::vector<double> invD;
     };
 
+    //- The cached factor of a field, and the most PCG iterations a solve
+    //  has needed with it
+    struct Slot
+    {
+        std::shared_ptr<const Factor> factor;
+        label maxIterations = 0;
+    };
+
 private:
 
     std::shared_ptr<const Factor> factor_;
 
-    //- The factor of this solver's matrix (cached or new)
-    static std::shared_ptr<const Factor> factorise
+    //- This field's slot of the cache (the solve's iterations are counted
+    //  into it)
+    Slot* slot_;
+
+    //- Applications of this preconditioner (= PCG iterations)
+    mutable label nApplied_;
+
+    //- The factor of this solver's matrix (cached or new) in its slot
+    static Slot& factorise
     (
         const lduMatrix::solver& sol,
         const dictionary& controls
@@ -98,9 +129,11 @@ public:
 
     TypeName("bandedCholesky");
 
-    //- Number of factorisations and of reuses (for tests and logs)
+    //- Number of factorisations, of reuses of the factor of the same
+    //  matrix and of an earlier one (reuseIterations; for tests and logs)
     static label nFactorised;
     static label nReused;
+    static label nReusedStale;
 
     bandedCholesky
     (
@@ -108,7 +141,8 @@ public:
         const dictionary& preconditionerControls
     );
 
-    virtual ~bandedCholesky() = default;
+    //- Records the solve's iterations in the field's slot
+    virtual ~bandedCholesky();
 
     //- wA = (LDL^T)^-1 rA
     virtual void precondition
