@@ -103,7 +103,8 @@ mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine-x 12x60
         ('fine 12x120', 'mesh_fine')]
 meshref = [r for _, r in mesh if r in ok][-1]
 add('mesh', mesh, meshref)
-add('solver', [('tolerances 1e-9', 'solver_tight'), ('tutorial (p banded)', 'base'),
+add('solver', [('tolerances 1e-9', 'solver_tight'), ('tutorial (p reuse 4)', 'base'),
+               ('p banded exact', 'solver_exact'),
                ('p GAMG GaussSeidel', 'solver_gs'), ('p GAMG DIC', 'solver_dic'),
                ('no mom. predictor', 'solver_nomp')],
     'solver_tight' if 'solver_tight' in ok else 'base')
