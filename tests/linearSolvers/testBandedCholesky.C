@@ -341,32 +341,32 @@ int main(int argc, char* argv[])
 
         if (tutorialMesh)
         {
-            aeolianTest::run("negativeReuseIterationsRefused", [&]
+            // The message of the error a solve with these preconditioner
+            // entries stops with ("" if none)
+            auto refusal = [&](const char* entries)
             {
                 scalar r = 0;
                 std::string msg;
                 try
                 {
-                    P.solve(dict("solver PCG; preconditioner {"
-                        " preconditioner bandedCholesky; reuseIterations -1; }"
-                        " tolerance 1e-9; relTol 0;"), r);
+                    P.solve(dict((std::string("solver PCG; preconditioner {"
+                        " preconditioner bandedCholesky; ") + entries
+                      + " } tolerance 1e-9; relTol 0;").c_str()), r);
                 }
                 catch (const Foam::error& e) { msg = e.message(); }
+                return msg;
+            };
+
+            aeolianTest::run("negativeReuseIterationsRefused", [&]
+            {
+                const std::string msg = refusal("reuseIterations -1;");
                 CHECK(msg.find("reuseIterations") != std::string::npos,
                     "no error naming reuseIterations: '%s'", msg.c_str());
             });
 
             aeolianTest::run("wideBandRefused", [&]
             {
-                scalar r = 0;
-                std::string msg;
-                try
-                {
-                    P.solve(dict("solver PCG; preconditioner {"
-                        " preconditioner bandedCholesky; maxBandwidth 10; }"
-                        " tolerance 1e-9; relTol 0;"), r);
-                }
-                catch (const Foam::error& e) { msg = e.message(); }
+                const std::string msg = refusal("maxBandwidth 10;");
                 CHECK(msg.find("maxBandwidth") != std::string::npos
                    && msg.find("bandwidth of 30") != std::string::npos,
                     "no error naming maxBandwidth and the bandwidth 30: '%s'",
