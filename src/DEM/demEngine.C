@@ -266,7 +266,6 @@ int Engine<D>::add
     dragBeta_.push_back(0.0);
     dragUr_.push_back(-1.0);
     dragSlope_.push_back(0.0);
-    dragAlpha_.push_back(-1.0);
     dragImpulse_.push_back(Vec<D>::zero());
     needBuild_ = true;
     return i;
@@ -390,14 +389,13 @@ void Engine<D>::remove(int i)
         aPrev_[i] = aPrev_[last]; r_[i] = r_[last]; invM_[i] = invM_[last];
         uf_[i] = uf_[last]; alpha_[i] = alpha_[last];
         dragBeta_[i] = dragBeta_[last]; dragUr_[i] = dragUr_[last];
-        dragSlope_[i] = dragSlope_[last]; dragAlpha_[i] = dragAlpha_[last];
+        dragSlope_[i] = dragSlope_[last];
         dragImpulse_[i] = dragImpulse_[last];
     }
     gid_.pop_back(); spc_.pop_back(); x_.pop_back(); v_.pop_back();
     w_.pop_back(); aPrev_.pop_back(); r_.pop_back(); invM_.pop_back();
     uf_.pop_back(); alpha_.pop_back(); dragImpulse_.pop_back();
     dragBeta_.pop_back(); dragUr_.pop_back(); dragSlope_.pop_back();
-    dragAlpha_.pop_back();
     --nLocal_;
     needBuild_ = true;
 }
@@ -412,7 +410,6 @@ void Engine<D>::clear()
     ghostShift_.clear(); ghostSkin_.clear();
     uf_.clear(); alpha_.clear(); dragImpulse_.clear();
     dragBeta_.clear(); dragUr_.clear(); dragSlope_.clear();
-    dragAlpha_.clear();
     pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear();
     wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
     pending_.clear();
@@ -1626,7 +1623,6 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     double* __restrict dragUr = dragUr_.data();
     double* __restrict dragBeta = dragBeta_.data();
     double* __restrict dragSlope = dragSlope_.data();
-    double* __restrict dragAlphaEval = dragAlpha_.data();
     Vec<D>* __restrict dragImpulse = dragImpulse_.data();
     const double dragTol = set_.dragTolerance;
     const double slipFloor = set_.dragSlipFloor;
@@ -1673,7 +1669,6 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                 dragBeta[i] =
                     drag_->betaAndSlope(2*r[i], alpha[i], mur, dragSlope[i]);
                 dragUr[i] = mur;
-                dragAlphaEval[i] = alpha[i];
             }
             const double beta =
                 dragBeta[i] + dragSlope[i]*(mur - dragUr[i]);

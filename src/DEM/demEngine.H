@@ -277,7 +277,6 @@ private:
     std::vector<double> alpha_;
     std::vector<Vec<D>> dragImpulse_;
     std::vector<double> dragBeta_, dragUr_, dragSlope_;     // drag law cache
-    std::vector<double> dragAlpha_;     // alpha of the cache's evaluation
 
     // Coefficients of this step's exact drag step: f, dt g1, dt^2 g2
     struct DragCoef { double f, dtg1, dt2g2; };
@@ -454,30 +453,16 @@ public:
 
     // Coupling
 
-        //- The gas velocity and fluid fraction local particle i sees.
-        //  The drag law's cache is kept only with keepDrag (the coupling's
-        //  word that the grain is in the gas cell of its last gas step,
-        //  so that a grain changing cell, or processor, starts afresh
-        //  whatever the processor layout) and an alpha equal to that of
-        //  the cache's evaluation (to 1e-12 relative: the same grains in
-        //  the cell, whatever the order of the sum): beta depends only on
-        //  alpha and the slip, whose band is checked at every step
-        void setFluid
-        (
-            int i, const Vec<D>& uf, double alpha, bool keepDrag = false
-        )
+        void setFluid(int i, const Vec<D>& uf, double alpha)
         {
+            // The drag cache starts afresh with every new gas state (the
+            // same beta on a restart or on another processor)
             uf_[i] = uf;
-            if (!keepDrag || !(std::abs(alpha - dragAlpha_[i]) <= 1e-12*alpha))
-            {
-                dragUr_[i] = -1;
-            }
             alpha_[i] = alpha;
+            dragUr_[i] = -1;
         }
 
-        //- Drop the cached drag coefficients (after a change of drag law;
-        //  the coupling at every write, so that a restart from it repeats
-        //  the uninterrupted run)
+        //- Drop the cached drag coefficients (after a change of drag law)
         void resetDragCache()
         {
             std::fill(dragUr_.begin(), dragUr_.end(), -1.0);

@@ -449,8 +449,6 @@ void Foam::aeolianCloud::loadParcels()
 
     std::vector<dem::HistoryEntry<2>> hist;
     cellOf_.setSize(size());
-    sameCell_.setSize(size());
-    sameCell_ = false;
     label i = 0;
     for (const aeolianParcel& p : *this)
     {
@@ -555,7 +553,6 @@ void Foam::aeolianCloud::locate()
     engineType& e = engine_();
     const label n = e.nLocal();
     cellOf_.setSize(n, -1);
-    sameCell_.setSize(n, false);
 
     for (label i = 0; i < n; ++i)
     {
@@ -566,7 +563,6 @@ void Foam::aeolianCloud::locate()
         {
             continue;
         }
-        sameCell_[i] = false;
         // Neighbours of the last cell, then the tree
         label found = -1;
         if (c >= 0)
@@ -628,12 +624,9 @@ void Foam::aeolianCloud::locate()
             const label i = sorted[j];
             cellOf_[i] = cellOf_[cellOf_.size() - 1];
             cellOf_.setSize(cellOf_.size() - 1);
-            sameCell_[i] = sameCell_[sameCell_.size() - 1];
-            sameCell_.setSize(sameCell_.size() - 1);
         }
         const label n0 = cellOf_.size();
         cellOf_.setSize(e.nLocal(), -1);
-        sameCell_.setSize(e.nLocal(), false);
         for (label i = n0; i < e.nLocal(); ++i)
         {
             cellOf_[i] = mesh_.findCell(meshPoint(i));
@@ -662,8 +655,6 @@ void Foam::aeolianCloud::locate()
             e.remove(int(i));
             cellOf_[i] = cellOf_[e.nLocal()];
             cellOf_.setSize(e.nLocal());
-            sameCell_[i] = sameCell_[e.nLocal()];
-            sameCell_.setSize(e.nLocal());
             ++nLost_;
         }
     }
@@ -752,10 +743,6 @@ void Foam::aeolianCloud::storeParcels()
         p.setContacts(ids, st);
         ++i;
     }
-
-    // The drag law's cache starts afresh at every write: a run restarted
-    // from here repeats the uninterrupted one bitwise
-    engine_().resetDragCache();
 }
 
 
@@ -771,13 +758,9 @@ void Foam::aeolianCloud::seeGas()
     UcSeen_ = Uc_.primitiveField();
     for (label i = 0; i < e.nLocal(); ++i)
     {
-        // (a grain that stayed in its cell keeps the drag law's cache
-        // while its alpha is unchanged: one evaluation of the law per
-        // grain per gas step otherwise, ~5 % of the run)
         const label c = cellOf_[i];
-        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c], sameCell_[i]);
+        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
     }
-    sameCell_ = true;
     e.resetDragImpulse();
 }
 

@@ -126,10 +126,6 @@ private:
         //- Cell of each engine particle (located once per gas step)
         labelList cellOf_;
 
-        //- Whether each engine particle has stayed in its cell since the
-        //  last seeGas() (the engine keeps its drag cache only then)
-        boolList sameCell_;
-
         //- Effective implicit drag coefficient per engine particle [kg/s]
         scalarField betaEff_;
 

@@ -89,47 +89,6 @@ struct FrozenLaw : public DragLaw
     }
 };
 
-// A law that counts its evaluations
-struct CountingLaw : public DragLaw
-{
-    const DragLaw& law;
-    mutable long n = 0;
-    explicit CountingLaw(const DragLaw& l) : law(l) {}
-    double beta(double d, double a, double u) const
-    {
-        ++n;
-        return law.beta(d, a, u);
-    }
-    double betaAndSlope(double d, double a, double u, double& s) const
-    {
-        ++n;
-        return law.betaAndSlope(d, a, u, s);
-    }
-};
-
-// Drop one grain in still air as drop() does, handing it the gas again
-// every 'every' steps (a gas step) with keepDrag and the fluid fraction
-// alpha(k) at the k-th hand-over; returns the speed, counts the law's
-// evaluations in 'law'
-template<class AlphaOf>
-static double dropHanded(const CountingLaw& law, double time, int every,
-    bool keep, AlphaOf alphaOf)
-{
-    Settings<2> s; s.dt = 2e-6; s.g[0] = 0; s.g[1] = -g0;
-    Material m;
-    Engine<2> e(s, m, m);
-    e.setDrag(&law);
-    const int sp = e.addSpecies(0.33e-3, 2650);
-    e.add(1, sp, Vec<2>::zero(), Vec<2>::zero(), 0.0);
-    const long n = long(time/s.dt);
-    for (long i = 0, k = 0; i < n; ++i)
-    {
-        if (i % every == 0) e.setFluid(0, Vec<2>::zero(), alphaOf(k++), keep);
-        e.step();
-    }
-    return -e.v(0)[1];
-}
-
 // Speed after 'time' of a grain falling from rest, dv/dt = g - F(v)/m, by
 // classical Runge-Kutta on the closed-form force (independent of the engine)
 static double dropRK4(double d, double rhoP, double a, double time)
@@ -262,38 +221,6 @@ int main()
             vTan, vEvery, vRef, eTan, eFrozen, eRef);
         report("dragCacheFollowsTangent",
             eTan < 1e-5 && eFrozen > 1e-4 && eRef < 1e-5, buf);
-        std::printf("  %s\n", buf);
-    }
-    {
-        // The drag law's cache across gas steps: a grain handed the gas
-        // every 10 steps with keepDrag and the same alpha keeps its cache
-        // (bitwise the run handed the gas once, the same evaluations);
-        // without keepDrag, or with an alpha that changed (beyond 1e-12,
-        // as when grains enter or leave its cell), it evaluates the law at
-        // every hand-over; a change of 1e-14 (the order of a sum) keeps it
-        auto df = model("DiFelice");
-        const double T = 0.05;
-        auto one = [](long) { return 0.9; };
-        CountingLaw once(df()), kept(df()), fresh(df()), moved(df()),
-            rounded(df());
-        const double v1 = dropHanded(once, T, 1000000000, true, one);
-        const double vKept = dropHanded(kept, T, 10, true, one);
-        const double vFresh = dropHanded(fresh, T, 10, false, one);
-        const double vMoved = dropHanded(moved, T, 10, true,
-            [](long k) { return k % 2 ? 0.9*(1 + 1e-9) : 0.9; });
-        const double vRounded = dropHanded(rounded, T, 10, true,
-            [](long k) { return k % 2 ? 0.9*(1 + 1e-14) : 0.9; });
-        const long hand = long(T/2e-6)/10;
-        char buf[320];
-        std::snprintf(buf, sizeof buf, "evaluations: once %ld, kept %ld,"
-            " without keepDrag %ld, alpha changed %ld, alpha rounded %ld"
-            " (%ld hand-overs); v kept - once %.2e, without keepDrag -"
-            " once %.2e m/s", once.n, kept.n, fresh.n, moved.n, rounded.n,
-            hand, vKept - v1, vFresh - v1);
-        report("dragCacheAcrossGasSteps",
-            vKept == v1 && kept.n == once.n && once.n < hand/4
-         && fresh.n >= hand && moved.n >= hand && rounded.n == kept.n
-         && std::abs(vFresh - v1) < 1e-5*v1, buf);
         std::printf("  %s\n", buf);
     }
     {
