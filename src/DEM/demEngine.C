@@ -1594,6 +1594,29 @@ void Engine<D>::computeContacts()
 
 // * * * * * * * * * * * * * * * * Evolution * * * * * * * * * * * * * * * * //
 
+namespace
+{
+    //- Whether the drag cache of a grain, last evaluated at slip speed u0
+    //  (< 0: not since the last gas state), holds at squared slip ur2:
+    //  within the relative band tol around u0, or with both below the slip
+    //  floor (squared: the test need not wait for a square root)
+    inline bool dragCacheHolds
+    (
+        const double u0, const double ur2, const double tol,
+        const double floor
+    )
+    {
+        const double lo = std::max(u0*(1 - tol), 0.0);
+        const double hi = u0*(1 + tol);
+        return u0 >= 0
+            && (
+                   (ur2 >= lo*lo && ur2 <= hi*hi)
+                || (ur2 <= floor*floor && u0 <= floor)
+               );
+    }
+}
+
+
 template<int D>
 template<bool Drag>
 bool Engine<D>::integrateLocals(const double* sm, const double* si)
@@ -1626,7 +1649,6 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     Vec<D>* __restrict dragImpulse = dragImpulse_.data();
     const double dragTol = set_.dragTolerance;
     const double slipFloor = set_.dragSlipFloor;
-    const double slipFloor2 = slipFloor*slipFloor;
 
     // Drag, first pass: the coefficients of each grain's exact drag step
     // (a short loop of independent iterations; the update below is long,
@@ -1654,17 +1676,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             // the square root)
             const double ur2 = magSqr(ur);
             const double mur = std::sqrt(ur2);
-            const double u0 = dragUr[i];
-            const double lo = std::max(u0*(1 - dragTol), 0.0);
-            const double hi = u0*(1 + dragTol);
-            if
-            (
-                u0 < 0
-             || (
-                    (ur2 < lo*lo || ur2 > hi*hi)
-                 && (ur2 > slipFloor2 || u0 > slipFloor)
-                )
-            )
+            if (!dragCacheHolds(dragUr[i], ur2, dragTol, slipFloor))
             {
                 dragBeta[i] =
                     drag_->betaAndSlope(2*r[i], alpha[i], mur, dragSlope[i]);
@@ -1747,13 +1759,15 @@ template<int D>
 double Engine<D>::dragBeta(int i, double magUr) const
 {
     if (!drag_) return 0;
-    // (the test of integrateLocals: within dragTolerance, or both below
-    // the slip floor, the cache's tangent)
+    // (the test of the steps, on the squared slip as they make it)
     const double u0 = dragUr_[i];
-    const double tol = set_.dragTolerance;
-    const double floor = set_.dragSlipFloor;
-    const bool inside = magUr >= u0*(1 - tol) && magUr <= u0*(1 + tol);
-    if (u0 >= 0 && (inside || (magUr <= floor && u0 <= floor)))
+    if
+    (
+        dragCacheHolds
+        (
+            u0, magUr*magUr, set_.dragTolerance, set_.dragSlipFloor
+        )
+    )
     {
         return dragBeta_[i] + dragSlope_[i]*(magUr - u0);
     }
