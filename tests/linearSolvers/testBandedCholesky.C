@@ -119,6 +119,18 @@ struct Problem
     {
         const fileName d(dir);
         runTime.reset(new Time(Time::controlDictName, fileName(d.path()), fileName(d.name())));
+        init();
+    }
+
+    //- On the case of the command line (-case, -parallel)
+    explicit Problem(const argList& args)
+    {
+        runTime.reset(new Time(Time::controlDictName, args));
+        init();
+    }
+
+    void init()
+    {
         mesh.reset
         (
             new fvMesh
@@ -163,10 +175,13 @@ struct Problem
     solverPerformance solve(const dictionary& controls, scalar& relRes,
         bool reference = true)
     {
+        // (the reference cell is the master's cell 0)
+        const bool refHere = reference && Pstream::master();
         *p = dimensionedScalar(dimless, Zero);
         const surfaceScalarField gammaf(fvc::interpolate(*gamma));
         fvScalarMatrix eq(fvm::laplacian(gammaf, *p) == *b);
-        if (reference) eq.setReference(0, 0.0);
+        // (collective: setReference asks whether p needs a reference)
+        if (reference) eq.setReference(refHere ? 0 : -1, 0.0);
         const solverPerformance sp = eq.solve(controls);
         const scalarField res
         (
@@ -178,8 +193,11 @@ struct Problem
            .primitiveField()/mesh->V()
         );
         scalar m = 0;
-        for (label i = 1; i < res.size(); ++i) m = max(m, mag(res[i]));
-        relRes = m/gMax(terms);
+        for (label i = refHere ? 1 : 0; i < res.size(); ++i)
+        {
+            m = max(m, mag(res[i]));
+        }
+        relRes = returnReduce(m, maxOp<scalar>())/gMax(terms);
         return sp;
     }
 };
@@ -187,8 +205,136 @@ struct Problem
 } // namespace
 
 
+//- Decomposed case (mpirun -np N testBandedCholesky -parallel -case DIR,
+//  tests/cases/parallelPressure): 'parallel gathered' is the exact inverse
+//  across the processors, equals converged DIC, reuses its factor;
+//  'blockJacobi' needs more iterations for the same solution
+int parallelTests(int argc, char* argv[])
+{
+    argList args(argc, argv);
+    Problem P(args);
+    const label n = returnReduce(P.mesh->nCells(), sumOp<label>());
+    const dictionary gathered(dict
+    (
+        "solver PCG; preconditioner bandedCholesky; tolerance 1e-12;"
+        " relTol 0; maxIter 1;"
+    ));
+    const dictionary blockJacobi(dict
+    (
+        "solver PCG; preconditioner { preconditioner bandedCholesky;"
+        " parallel blockJacobi; } tolerance 1e-12; relTol 0; maxIter 1000;"
+    ));
+    const dictionary reference(dict
+    (
+        "solver PCG; preconditioner DIC; tolerance 1e-14; relTol 0;"
+        " maxIter 10000;"
+    ));
+    const bool master = Pstream::master();
+    // (every processor runs each test; they agree, the master reports)
+    auto report = [master](const char* name, const std::function<void()>& f)
+    {
+        if (master) { aeolianTest::run(name, f); return; }
+        aeolianTest::failMsg().clear();
+        f();
+    };
+
+    report("parallelExactInverse", [&]
+    {
+        const label f0 = bandedCholesky::nFactorised;
+        scalar relRes = 0;
+        const solverPerformance sp = P.solve(gathered, relRes);
+        CHECK(sp.nIterations() == 1, "%d iterations (1 expected)",
+            int(sp.nIterations()));
+        CHECK(relRes < 1e-12, "max |b - A x| = %g of the terms", relRes);
+        if (master)
+        {
+            CHECK(bandedCholesky::nFactorised == f0 + 1,
+                "%d factorisations on the master (1 expected)",
+                int(bandedCholesky::nFactorised - f0));
+        }
+        if (master) std::printf("  %d processors, %d cells: %d iteration, residual %.2e\n",
+            int(Pstream::nProcs()), int(n), int(sp.nIterations()), relRes);
+    });
+
+    report("parallelSameAsConvergedDIC", [&]
+    {
+        scalar r1 = 0, r2 = 0, r3 = 0;
+        P.solve(gathered, r1);
+        const scalarField x1(P.p->primitiveField());
+        const solverPerformance spJ = P.solve(blockJacobi, r3);
+        const scalarField x3(P.p->primitiveField());
+        const solverPerformance sp = P.solve(reference, r2);
+        const scalarField& x2 = P.p->primitiveField();
+        const scalar s = gMax(mag(x2)());
+        const scalar diff = gMax(mag(x1 - x2)())/s;
+        const scalar diffJ = gMax(mag(x3 - x2)())/s;
+        CHECK(s > 0, "zero solution");
+        CHECK(diff < 1e-9, "gathered: max |x - x_DIC|/max |x_DIC| = %g", diff);
+        CHECK(diffJ < 1e-9, "blockJacobi: max |x - x_DIC|/max |x_DIC| = %g",
+            diffJ);
+        // (the processor couplings matter: without them PCG iterates)
+        CHECK(spJ.nIterations() > 3, "blockJacobi: %d iterations (> 3"
+            " expected: the couplings left out)", int(spJ.nIterations()));
+        if (master) std::printf("  gathered: residual %.2e, difference %.2e; blockJacobi: %d"
+            " iterations, difference %.2e; DIC %d iterations\n", r1, diff,
+            int(spJ.nIterations()), diffJ, int(sp.nIterations()));
+    });
+
+    report("parallelFactorReuse", [&]
+    {
+        scalar r = 0;
+        P.solve(gathered, r);
+        const label f0 = bandedCholesky::nFactorised;
+        const label r0 = bandedCholesky::nReused;
+        forAll(*P.b, i) (*P.b)[i] = std::cos(1.0 + i);
+        const solverPerformance sp1 = P.solve(gathered, r);
+        CHECK(sp1.nIterations() == 1 && r < 1e-12,
+            "same matrix, new source: %d iterations, residual %g",
+            int(sp1.nIterations()), r);
+        if (master)
+        {
+            CHECK(bandedCholesky::nFactorised == f0
+               && bandedCholesky::nReused == r0 + 1,
+                "same matrix: %d factorisations, %d reuses (0, 1 expected)",
+                int(bandedCholesky::nFactorised - f0),
+                int(bandedCholesky::nReused - r0));
+        }
+        // a coefficient of the last processor's cells changed
+        if (Pstream::myProcNo() == Pstream::nProcs() - 1)
+        {
+            (*P.gamma)[P.mesh->nCells()/2] *= 1 + 1e-12;
+        }
+        P.gamma->correctBoundaryConditions();
+        const solverPerformance sp2 = P.solve(gathered, r);
+        CHECK(sp2.nIterations() == 1 && r < 1e-12,
+            "changed matrix: %d iterations, residual %g",
+            int(sp2.nIterations()), r);
+        if (master)
+        {
+            CHECK(bandedCholesky::nFactorised == f0 + 1,
+                "changed matrix: %d factorisations (1 expected)",
+                int(bandedCholesky::nFactorised - f0));
+        }
+    });
+
+    // (a failure on another processor than the master is reported there)
+    label nFail = aeolianTest::nFail() + (aeolianTest::failMsg().empty() ? 0 : 1);
+    reduce(nFail, sumOp<label>());
+    if (master) return aeolianTest::summary();
+    return nFail ? 1 : 0;
+}
+
+
 int main(int argc, char* argv[])
 {
+    for (int i = 1; i < argc; ++i)
+    {
+        if (std::string(argv[i]) == "-parallel")
+        {
+            return parallelTests(argc, argv);
+        }
+    }
+
     FatalError.throwExceptions();
     FatalIOError.throwExceptions();
 

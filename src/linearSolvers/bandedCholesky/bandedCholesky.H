@@ -12,10 +12,18 @@ Description
 
     The factor covers the matrix's own cells and its cyclic couplings; on
     one processor it is therefore the exact inverse and PCG converges in
-    one iteration (to round-off, whatever the tolerance). In parallel the
-    processor couplings are left out: each processor applies the exact
-    inverse of its own block (block Jacobi), and PCG iterates over the
-    couplings. Couplings of other kinds (cyclicAMI, ...) are left out too.
+    one iteration (to round-off, whatever the tolerance). Couplings of
+    other kinds (cyclicAMI, ...) are left out.
+
+    In a decomposed case ('parallel gathered', the default) the matrix of
+    all processors, processor and cyclic couplings included, is gathered
+    on the master, ordered by cell centres for the narrowest band and
+    factorised there; each preconditioning gathers the residual on the
+    master, which solves and scatters the result: PCG converges in one
+    iteration as in serial, for two small messages per iteration.
+    'parallel blockJacobi' leaves the processor couplings out instead:
+    each processor applies the exact inverse of its own cells and PCG
+    iterates over the couplings (tens of iterations for a tight tolerance).
 
     Meant for the small 2D meshes of bed and saltation cases, where the
     cell numbering of blockMesh gives a narrow band (one row of cells):
@@ -42,7 +50,8 @@ Description
         solver          PCG;
         preconditioner  bandedCholesky;
         // or: preconditioner { preconditioner bandedCholesky;
-        //         maxBandwidth 1000; reuseIterations 0; }
+        //         maxBandwidth 1000; reuseIterations 0;
+        //         parallel gathered; }
         tolerance       1e-6;
         relTol          0;
     }
@@ -98,12 +107,42 @@ public:
         std::vector<double> invD;
     };
 
+    //- How the matrix of a decomposed case is gathered on the master
+    //  ('parallel gathered'): its structure, found once per field (the
+    //  mesh does not change), then its coefficients at every solve
+    struct GatherPlan
+    {
+        //- Generation (a new plan: a new structure)
+        label generation = -1;
+        //- This processor's counts: cells, faces, couplings (cyclic and
+        //  processor faces, in the order of the interfaces)
+        label nCells = -1, nFaces = -1, nCoupled = -1;
+        //- This processor's coupled interfaces (cyclic and processor), in
+        //  the order their coefficients are sent
+        std::vector<label> patches;
+        //- Master: bytes of each processor's cell and coefficient fields
+        List<int> cellBytes, cellOffsets, valueBytes, valueOffsets;
+        //- Master: all cells, the bandwidth in the banded order
+        label n = 0, b = 0;
+        //- Master: banded position of each gathered cell (processors'
+        //  cells one after the other)
+        std::vector<label> pos;
+        //- Master: per gathered coefficient, its banded row and column
+        //  and kind (0 diagonal, 1 face, 2 coupling seen from its row)
+        std::vector<label> row, col;
+        std::vector<char> kind;
+    };
+
     //- The cached factor of a field, and the most PCG iterations a solve
     //  has needed with it
     struct Slot
     {
         std::shared_ptr<const Factor> factor;
         label maxIterations = 0;
+        //- Decomposed case, 'parallel gathered': the plan (every
+        //  processor) and the generation the factor was made for
+        GatherPlan plan;
+        label factorGeneration = -1;
     };
 
 private:
@@ -117,12 +156,42 @@ private:
     //- Applications of this preconditioner (= PCG iterations)
     mutable label nApplied_;
 
+    //- Decomposed case, 'parallel gathered': the whole matrix is
+    //  factorised on the master, which solves for every processor
+    bool gathered_;
+
     //- The factor of this solver's matrix (cached or new) in its slot
     static Slot& factorise
     (
         const lduMatrix::solver& sol,
         const dictionary& controls
     );
+
+    //- The same for a decomposed case: the matrix of all processors is
+    //  gathered on the master and factorised there (collective)
+    static Slot& factoriseGathered
+    (
+        const lduMatrix::solver& sol,
+        const dictionary& controls,
+        const label maxBandwidth,
+        const label reuseIterations
+    );
+
+    //- The plan of the gathering (collective): the processors'
+    //  couplings, the cell order of the narrowest band
+    static void makePlan(const lduMatrix::solver& sol, GatherPlan& plan);
+
+    //- The factor of the matrix of a Key (LDL^T of the band b)
+    static std::shared_ptr<const Factor> makeFactor
+    (
+        Key&& key,
+        const label n,
+        const label b,
+        const word& fieldName
+    );
+
+    //- x = (LDL^T)^-1 r
+    static void solve(const Factor& F, double* x, const double* r);
 
 
 public:
