@@ -315,7 +315,8 @@ void Engine<D>::collectHistoryByOwner()
     for (int i = 0; i < nLocal_; ++i) hStart_[i + 1] += hStart_[i];
     const int n = hStart_[nLocal_];
     hGid_.resize(n); hDt_.resize(n); hFn_.resize(n);
-    std::vector<int> fill(hStart_.begin(), hStart_.end() - 1);
+    std::vector<int>& fill = scratch_.fill;
+    fill.assign(hStart_.begin(), hStart_.end() - 1);
     for (std::size_t c = 0; c < pa_.size(); ++c)
     {
         if (!live(pFn_[c], pDt_[c])) continue;
@@ -529,10 +530,16 @@ void Engine<D>::resetDragImpulse()
 
 namespace
 {
+    //- v in the given order, through w (swapped: each keeps a buffer)
     template<class T>
-    void permuteList(std::vector<T>& v, const std::vector<std::size_t>& order)
+    void permuteList
+    (
+        std::vector<T>& v,
+        const std::vector<std::size_t>& order,
+        std::vector<T>& w
+    )
     {
-        std::vector<T> w(v.size());
+        w.resize(v.size());
         for (std::size_t k = 0; k < order.size(); ++k) w[k] = v[order[k]];
         v.swap(w);
     }
@@ -707,7 +714,15 @@ void Engine<D>::build()
         inv[k] = ext > 0 ? nb[k]/ext : 0;
     }
 
-    std::vector<int> binOf(n), start(nBins + 1, 0), order(n);
+    // (scratch arrays kept between builds: allocating and freeing them at
+    // every build made the kernel map and clear fresh pages each time)
+    BuildScratch& S = scratch_;
+    std::vector<int>& binOf = S.binOf;
+    std::vector<int>& start = S.start;
+    std::vector<int>& order = S.order;
+    binOf.resize(n);
+    order.resize(n);
+    start.assign(nBins + 1, 0);
     for (int i = 0; i < n; ++i)
     {
         long b = 0;
@@ -722,7 +737,8 @@ void Engine<D>::build()
     }
     for (long b = 0; b < nBins; ++b) start[b + 1] += start[b];
     {
-        std::vector<int> fill(start.begin(), start.end() - 1);
+        std::vector<int>& fill = S.fill;
+        fill.assign(start.begin(), start.end() - 1);
         for (int i = 0; i < n; ++i) order[fill[binOf[i]]++] = i;
     }
 
@@ -735,9 +751,12 @@ void Engine<D>::build()
 
     // Positions, radii and skins in bin order, for a sequential scan (a
     // ghost or image has the skin of its source)
-    std::vector<Vec<D>> bx(n);
-    std::vector<double> br(n), bs(n);
-    std::vector<int> fastSorted;
+    std::vector<Vec<D>>& bx = S.bx;
+    std::vector<double>& br = S.br;
+    std::vector<double>& bs = S.bs;
+    std::vector<int>& fastSorted = S.fastSorted;
+    bx.resize(n); br.resize(n); bs.resize(n);
+    fastSorted.clear();
     for (int s = 0; s < n; ++s)
     {
         const int i = order[s];
@@ -746,7 +765,8 @@ void Engine<D>::build()
         bs[s] = i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
         if (bs[s] > set_.skin) fastSorted.push_back(s);
     }
-    std::vector<char> fast(n, 0);
+    std::vector<char>& fast = S.fast;
+    fast.assign(n, 0);
     for (const int s : fastSorted) fast[s] = 1;
 
     // Forward half of the stencil: offsets whose most significant nonzero
@@ -804,7 +824,8 @@ void Engine<D>::build()
 
     // The occupied bins, in order (from the sorted particles: a tall box
     // of a few flying grains over a bed is mostly empty bins)
-    std::vector<int> occupied;
+    std::vector<int>& occupied = S.occupied;
+    occupied.clear();
     for (int s = 0; s < n; ++s)
     {
         const int b = binOf[order[s]];
@@ -975,7 +996,8 @@ void Engine<D>::build()
     // Pairs in contact at the last step first: until the next build the
     // contact test then takes the same branch for long runs of pairs
     {
-        std::vector<std::size_t> order;
+        std::vector<std::size_t>& order = S.permutation;
+        order.clear();
         order.reserve(pa_.size());
         for (std::size_t c = 0; c < pa_.size(); ++c)
         {
@@ -985,10 +1007,11 @@ void Engine<D>::build()
         {
             if (pFn_[c] == 0) order.push_back(c);
         }
-        permuteList(pa_, order); permuteList(pb_, order);
-        permuteList(pown_, order);
-        permuteList(pta_, order); permuteList(ptb_, order);
-        permuteList(pDt_, order); permuteList(pFn_, order);
+        permuteList(pa_, order, S.ints); permuteList(pb_, order, S.ints);
+        permuteList(pown_, order, S.ints);
+        permuteList(pta_, order, S.ints); permuteList(ptb_, order, S.ints);
+        permuteList(pDt_, order, S.tangents);
+        permuteList(pFn_, order, S.doubles);
     }
 
     x0_.assign(x_.begin(), x_.begin() + nLocal_);

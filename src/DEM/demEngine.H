@@ -324,6 +324,20 @@ private:
     bool accumulatorsZero_ = false;     // imp_, mom_, timp_ zero (locals)
     double rMax_ = 0;
 
+    // Scratch arrays of build(), kept between builds
+    struct BuildScratch
+    {
+        std::vector<int> binOf, start, fill, order, fastSorted, occupied;
+        std::vector<int> ints;
+        std::vector<double> doubles;
+        std::vector<Tangent> tangents;
+        std::vector<Vec<D>> bx;
+        std::vector<double> br, bs;
+        std::vector<char> fast;
+        std::vector<std::size_t> permutation;
+    };
+    BuildScratch scratch_;
+
     GhostExchange<D>* exchange_ = nullptr;
     ContactSampler<D>* sampler_ = nullptr;
     GuardHandler* guard_ = nullptr;
