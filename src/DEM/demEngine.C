@@ -1100,10 +1100,10 @@ namespace
     //  over the whole step, or in a free flight that does not reach
     //  contact within the step; a couple with a lane in any other case
     //  (onset or release within the step) goes through pair().
-    template<bool Friction, class F>
+    template<bool Friction, bool Sample, class F, class G>
     inline std::size_t pairsSSE2
     (
-        const std::size_t np, F& pair,
+        const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
@@ -1253,7 +1253,7 @@ namespace
             const __m128d negP = _mm_xor_pd(P, sign);
             __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
             __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
-            __m128d T = zero, dT = zero, TD = zero;
+            __m128d T = zero, dT = zero, TD = zero, FtX = zero, FtY = zero;
             if (Friction)
             {
                 // lever arms (delta > 0 here); t = z x n = (-ny, nx)
@@ -1297,8 +1297,8 @@ namespace
                     _mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT)
                 );
 
-                const __m128d FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
-                const __m128d FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
+                FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
+                FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
                 IX = _mm_add_pd(IX, FtX); IY = _mm_add_pd(IY, FtY);
                 MX = _mm_add_pd(MX, _mm_mul_pd(halfDt, FtX));
                 MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
@@ -1318,6 +1318,12 @@ namespace
             _mm_storeu_pd(rL, ratio); _mm_storeu_pd(tL, T);
             _mm_storeu_pd(ixL, IX); _mm_storeu_pd(iyL, IY);
             _mm_storeu_pd(mxL, MX); _mm_storeu_pd(myL, MY);
+            double nxL[2], nyL[2], fxL[2], fyL[2];
+            if (Sample)
+            {
+                _mm_storeu_pd(nxL, NX); _mm_storeu_pd(nyL, NY);
+                _mm_storeu_pd(fxL, FtX); _mm_storeu_pd(fyL, FtY);
+            }
             for (int k = 0; k < 2; ++k)
             {
                 const std::size_t ck = c + k;
@@ -1342,6 +1348,10 @@ namespace
                 mom[ta].c[0] += mxL[k]; mom[ta].c[1] += myL[k];
                 imp[tb].c[0] -= ixL[k]; imp[tb].c[1] -= iyL[k];
                 mom[tb].c[0] -= mxL[k]; mom[tb].c[1] -= myL[k];
+                if (Sample)
+                {
+                    sample(ck, fnL[k], nxL[k], nyL[k], fxL[k], fyL[k]);
+                }
             }
         }
         return c;
@@ -1514,21 +1524,40 @@ void Engine<D>::computeContacts()
 
     std::size_t c0 = 0;
 #ifdef AEOLIAN_DEM_SSE2
-    // Two pairs at a time (2D, one species, no sampler, the paper's
-    // unclamped law): the same operations in the same order as pair(), on
-    // both lanes of SSE2 registers, so the results are bitwise those of
+    // Two pairs at a time (2D, one species, the paper's unclamped law): the
+    // same operations in the same order as pair(), on both lanes of SSE2
+    // registers, so the results (and the samples) are bitwise those of
     // pair(); a couple of pairs that is not in the common case (both in
     // contact over the whole step, or both apart) goes through pair().
     if
     (
-        D == 2 && Mono && !Sample && set_.vectorisePairs
-     && !osc0.fastPath().clamp
+        D == 2 && Mono && set_.vectorisePairs && !osc0.fastPath().clamp
     )
     {
-        // (the casts are the identity in 2D, the only case that gets here)
-        c0 = pairsSSE2<Friction>
+        // A contact over the whole step, for the sampler: pair c, its
+        // normal force fn (along -n on a), normal n and tangential impulse
+        // Ft over the step (as pair() makes them)
+        auto sampleLane = [&]
         (
-            np, pair, pa, pb, pta, ptb,
+            const std::size_t c, const double fn, const double nx,
+            const double ny, const double fx, const double fy
+        ) __attribute__((always_inline))
+        {
+            const int a = pa[c], b = pb[c];
+            ContactSample<D> s;
+            s.a = gid_[a]; s.b = gid_[b];
+            s.xa = x[a]; s.xb = x[b];
+            s.fn[0] = -fn*nx; s.fn[1] = -fn*ny;
+            s.ft[0] = invDt*fx; s.ft[1] = invDt*fy;
+            s.shared =
+                (a >= nLocal_ && ghostSrc_[a - nLocal_] < 0)
+             || (b >= nLocal_ && ghostSrc_[b - nLocal_] < 0);
+            sampler_->contact(s);
+        };
+        // (the casts are the identity in 2D, the only case that gets here)
+        c0 = pairsSSE2<Friction, Sample>
+        (
+            np, pair, sampleLane, pa, pb, pta, ptb,
             reinterpret_cast<const Vec<2>*>(x),
             reinterpret_cast<const Vec<2>*>(v),
             reinterpret_cast<const Vec<2>*>(ap),

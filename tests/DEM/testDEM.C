@@ -426,13 +426,34 @@ int main(int argc, char* argv[])
         // releases, sliding and sticking, contacts across the periodic
         // boundary): the pair loop that takes two pairs at a time gives
         // bitwise the same grains as the one that takes them one by one
+        // (every 10th step sampled: the samples of the contacts, in the
+        // order the sampler sees them, are compared too)
+        struct Recorder : ContactSampler<2>
+        {
+            std::vector<double> v;
+            void contact(const ContactSample<2>& s) override
+            {
+                v.push_back(double(s.a)); v.push_back(double(s.b));
+                for (int k = 0; k < 2; ++k)
+                {
+                    v.push_back(s.xa[k]); v.push_back(s.xb[k]);
+                    v.push_back(s.fn[k]); v.push_back(s.ft[k]);
+                }
+                v.push_back(s.shared);
+            }
+        };
+        std::vector<double> samples[2];
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
         {
             Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
             Engine<2> e(s, law(), law());
             bed600(e, true);
-            for (int n = 0; n < 15000; ++n) e.step();
+            Recorder rec;
+            e.setSampler(&rec);
+            for (int n = 0; n < 15000; ++n) e.step(n % 10 == 0);
+            e.setSampler(nullptr);
+            samples[vec].swap(rec.v);
             state.clear();
             for (int i = 0; i < e.nLocal(); ++i)
             {
@@ -453,12 +474,24 @@ int main(int argc, char* argv[])
         }
         CHECK(s1.size() == s2.size() && differ == 0,
             "%ld of %zu values differ", differ, s1.size());
+        long sDiffer = 0;
+        for (std::size_t i = 0; i < samples[0].size() && i < samples[1].size(); ++i)
+        {
+            if (std::memcmp(&samples[0][i], &samples[1][i], sizeof(double)) != 0)
+            {
+                ++sDiffer;
+            }
+        }
+        CHECK(samples[0].size() == samples[1].size() && sDiffer == 0
+           && !samples[0].empty(),
+            "samples: %zu vs %zu values, %ld differ", samples[1].size(),
+            samples[0].size(), sDiffer);
         CHECK(n2 == 0, "%ld pairs vectorised with vectorisePairs off", n2);
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
         CHECK(n1 > 1000000, "only %ld pair evaluations vectorised", n1);
 #endif
-        std::printf("  %ld pair evaluations two at a time, all %zu values equal\n",
-            n1, s1.size());
+        std::printf("  %ld pair evaluations two at a time, all %zu values"
+            " and %zu sample values equal\n", n1, s1.size(), samples[1].size());
     });
 
     run("tangentialHistorySurvivesRebuild", [&]()
