@@ -123,6 +123,40 @@ int main()
         SPB s(u, 1.0, 1);
         CHECK(s.bin(-0.1) == -1 && s.bin(0) == 0 && s.bin(0.25) == 1
            && s.bin(0.99) == 3 && s.bin(1) == -1, "bin lookup");
+
+        // The table lookup of bin() against a binary search of the edges:
+        // at every edge, one ulp either side of it and at 1e5 random
+        // heights, for equal, graded (the tutorial's 60 from 0.1 mm) and
+        // irregular bins
+        std::vector<double> irregular{-0.01, 0, 1e-7, 0.003, 0.0031, 0.2, 0.35};
+        for (const auto& e :
+            {u, g, SPB::gradedEdges(0, 0.35, 1e-4, 60), irregular})
+        {
+            SPB b(e, 1.0, 1);
+            auto search = [&e](double y)
+            {
+                if (!(y >= e.front()) || !(y < e.back())) return -1;
+                return int(std::upper_bound(e.begin(), e.end(), y) - e.begin()) - 1;
+            };
+            std::vector<double> ys;
+            for (double y : e)
+            {
+                ys.push_back(y);
+                ys.push_back(std::nextafter(y, -1e9));
+                ys.push_back(std::nextafter(y, 1e9));
+            }
+            unsigned long z = 12345;
+            for (int k = 0; k < 100000; ++k)
+            {
+                z = z*6364136223846793005UL + 1442695040888963407UL;
+                const double r = double(z >> 11)/9007199254740992.0;
+                ys.push_back(e.front() + (e.back() - e.front())*(1.2*r - 0.1));
+            }
+            int bad = 0;
+            for (double y : ys) bad += b.bin(y) != search(y);
+            CHECK(bad == 0, "%d of %zu heights in another bin than the search",
+                bad, ys.size());
+        }
     });
 
     run("particleMomentsExact", [&]()

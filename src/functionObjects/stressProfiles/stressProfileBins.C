@@ -49,6 +49,26 @@ StressProfileBins::StressProfileBins
     {
         throw std::invalid_argument("StressProfileBins: area must be > 0");
     }
+
+    const double y0 = edges_.front(), L = edges_.back() - y0;
+    double hMin = L;
+    for (std::size_t i = 1; i < edges_.size(); ++i)
+    {
+        hMin = std::min(hMin, edges_[i] - edges_[i-1]);
+    }
+    const double m =
+        std::min(std::max(std::ceil(L/hMin), 1.0), double(1 << 16));
+    lookup_.resize(std::size_t(m));
+    lookupInvH_ = m/L;
+    int i = 0;
+    for (std::size_t c = 0; c < lookup_.size(); ++c)
+    {
+        // (the bin of the cell's lower end, one lower for the rounding of
+        // bin()'s cell index; bin() corrects it against the edges)
+        const double y = y0 + double(c)/lookupInvH_;
+        while (i + 2 < int(edges_.size()) && y >= edges_[i+1]) ++i;
+        lookup_[c] = std::max(i - 1, 0);
+    }
 }
 
 
@@ -102,8 +122,12 @@ std::vector<double> StressProfileBins::gradedEdges
 int StressProfileBins::bin(double y) const
 {
     if (!(y >= edges_.front()) || !(y < edges_.back())) return -1;
-    const auto it = std::upper_bound(edges_.begin(), edges_.end(), y);
-    return int(it - edges_.begin()) - 1;
+    std::size_t c = std::size_t((y - edges_.front())*lookupInvH_);
+    if (c >= lookup_.size()) c = lookup_.size() - 1;
+    int i = lookup_[c];
+    while (y < edges_[i]) --i;
+    while (y >= edges_[i+1]) ++i;
+    return i;
 }
 
 
@@ -142,11 +166,11 @@ void StressProfileBins::pairContact
     const double s = (ya < yb) ? 1.0 : -1.0;
     const double fx = s*Fx, fy = s*Fy;
 
-    // Edges strictly inside (lo, hi)
-    auto it = std::upper_bound(edges_.begin(), edges_.end(), lo);
-    for (; it != edges_.end() && *it < hi; ++it)
+    // Edges strictly inside (lo, hi): from the first above lo
+    const int b = bin(lo);
+    int e0 = b >= 0 ? b + 1 : (lo < edges_.front() ? 0 : nEdges());
+    for (int e = e0; e < nEdges() && edges_[e] < hi; ++e)
     {
-        const int e = int(it - edges_.begin());
         E(batch_, eSx, e) += w*fx;
         E(batch_, eSy, e) -= w*fy;
         E(batch_, eNs, e) += w;

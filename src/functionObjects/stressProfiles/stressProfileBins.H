@@ -115,6 +115,13 @@ public:
 private:
 
     std::vector<double> edges_;
+
+    // Lookup of bin(): the bin near each of m equal cells of [h_0, h_n)
+    // (cells no larger than the smallest bin; bin() then checks one or
+    // two edges instead of a binary search over all)
+    std::vector<int> lookup_;
+    double lookupInvH_ = 0;
+
     double area_;
     int nBatches_;
     int batch_;
