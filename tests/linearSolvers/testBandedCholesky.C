@@ -202,6 +202,30 @@ struct Problem
     }
 };
 
+//- One solve that must be exact: one PCG iteration, round-off residual and
+//  (where the factorisations are counted, on the master) one new factor
+solverPerformance checkExactSolve
+(
+    Problem& P,
+    const dictionary& controls,
+    const bool countFactor,
+    scalar& relRes
+)
+{
+    const label f0 = bandedCholesky::nFactorised;
+    const solverPerformance sp = P.solve(controls, relRes);
+    CHECK(sp.nIterations() == 1, "%d iterations (1 expected)",
+        int(sp.nIterations()));
+    CHECK(relRes < 1e-12, "max |b - A x| = %g of the terms", relRes);
+    if (countFactor)
+    {
+        CHECK(bandedCholesky::nFactorised == f0 + 1,
+            "%d factorisations (1 expected)",
+            int(bandedCholesky::nFactorised - f0));
+    }
+    return sp;
+}
+
 } // namespace
 
 
@@ -240,18 +264,9 @@ int parallelTests(int argc, char* argv[])
 
     report("parallelExactInverse", [&]
     {
-        const label f0 = bandedCholesky::nFactorised;
         scalar relRes = 0;
-        const solverPerformance sp = P.solve(gathered, relRes);
-        CHECK(sp.nIterations() == 1, "%d iterations (1 expected)",
-            int(sp.nIterations()));
-        CHECK(relRes < 1e-12, "max |b - A x| = %g of the terms", relRes);
-        if (master)
-        {
-            CHECK(bandedCholesky::nFactorised == f0 + 1,
-                "%d factorisations on the master (1 expected)",
-                int(bandedCholesky::nFactorised - f0));
-        }
+        const solverPerformance sp =
+            checkExactSolve(P, gathered, master, relRes);
         if (master) std::printf("  %d processors, %d cells: %d iteration, residual %.2e\n",
             int(Pstream::nProcs()), int(n), int(sp.nIterations()), relRes);
     });
@@ -358,15 +373,9 @@ int main(int argc, char* argv[])
 
         aeolianTest::run(("exactInverse, " + tag).c_str(), [&]
         {
-            const label f0 = bandedCholesky::nFactorised;
             scalar relRes = 0;
-            const solverPerformance sp = P.solve(banded, relRes);
-            CHECK(sp.nIterations() == 1, "%d iterations (1 expected)",
-                int(sp.nIterations()));
-            CHECK(relRes < 1e-12, "max |b - A x| = %g of the terms", relRes);
-            CHECK(bandedCholesky::nFactorised == f0 + 1,
-                "%d factorisations (1 expected)",
-                int(bandedCholesky::nFactorised - f0));
+            const solverPerformance sp =
+                checkExactSolve(P, banded, true, relRes);
             std::printf("  %s: %d cells, %d iterations, residual %.2e\n",
                 tag.c_str(), int(n), int(sp.nIterations()), relRes);
         });
