@@ -18,6 +18,10 @@ Description
       iterations, and the solve after one that needed more factorises;
     - a too wide band and a singular matrix stop with a message.
     Each case is written to a temporary directory and meshed by blockMesh.
+    With -parallel (mpirun, on a decomposed case: tests/cases/
+    parallelPressure) it checks 'parallel gathered' instead: one
+    iteration to round-off across the processors, the converged DIC
+    solution, the factor reused and remade; 'blockJacobi' iterates.
 
 \*---------------------------------------------------------------------------*/
 
