@@ -1515,9 +1515,8 @@ void Engine<D>::computeContacts()
             s.a = gid_[a]; s.b = gid_[b];
             s.xa = x[a]; s.xb = x[b];
             s.fn = -fn*n; s.ft = ftVec;
-            s.shared =
-                (a >= nLocal_ && ghostSrc_[a - nLocal_] < 0)
-             || (b >= nLocal_ && ghostSrc_[b - nLocal_] < 0);
+            // (a partner is another processor's ghost: no local target)
+            s.shared = target(a) < 0 || target(b) < 0;
             sampler_->contact(s);
         }
     };
@@ -1549,9 +1548,8 @@ void Engine<D>::computeContacts()
             s.xa = x[a]; s.xb = x[b];
             s.fn[0] = -fn*nx; s.fn[1] = -fn*ny;
             s.ft[0] = invDt*fx; s.ft[1] = invDt*fy;
-            s.shared =
-                (a >= nLocal_ && ghostSrc_[a - nLocal_] < 0)
-             || (b >= nLocal_ && ghostSrc_[b - nLocal_] < 0);
+            // (a partner is another processor's ghost: no local target)
+            s.shared = target(a) < 0 || target(b) < 0;
             sampler_->contact(s);
         };
         // (the casts are the identity in 2D, the only case that gets here)

@@ -168,7 +168,7 @@ void StressProfileBins::pairContact
 
     // Edges strictly inside (lo, hi): from the first above lo
     const int b = bin(lo);
-    int e0 = b >= 0 ? b + 1 : (lo < edges_.front() ? 0 : nEdges());
+    const int e0 = b >= 0 ? b + 1 : (lo < edges_.front() ? 0 : nEdges());
     for (int e = e0; e < nEdges() && edges_[e] < hi; ++e)
     {
         E(batch_, eSx, e) += w*fx;

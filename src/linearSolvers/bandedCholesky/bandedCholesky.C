@@ -132,10 +132,33 @@ bool Foam::bandedCholesky::Key::matches(const lduMatrix& A, const Key& c) const
 
 // * * * * * * * * * * * * * * * * Factorisation * * * * * * * * * * * * * * //
 
-Foam::bandedCholesky::Slot& Foam::bandedCholesky::factorise
+bool Foam::bandedCholesky::gatheredMode
 (
     const lduMatrix::solver& sol,
     const dictionary& controls
+)
+{
+    const word mode = controls.getOrDefault<word>("parallel", "gathered");
+    if (mode != "gathered" && mode != "blockJacobi")
+    {
+        FatalIOErrorInFunction(controls)
+            << "Preconditioner bandedCholesky of the solver of '"
+            << sol.fieldName() << "' (system/fvSolution): 'parallel' "
+            << mode << " is not known. Use gathered (the default: the"
+            << " matrix of all processors factorised on the master, PCG"
+            << " converges in one iteration as in serial) or blockJacobi"
+            << " (each processor its own cells, PCG iterates over the"
+            << " processor couplings)." << exit(FatalIOError);
+    }
+    return Pstream::parRun() && mode == "gathered";
+}
+
+
+Foam::bandedCholesky::Slot& Foam::bandedCholesky::factorise
+(
+    const lduMatrix::solver& sol,
+    const dictionary& controls,
+    const bool gathered
 )
 {
     const label maxBandwidth =
@@ -154,19 +177,7 @@ Foam::bandedCholesky::Slot& Foam::bandedCholesky::factorise
             << " slowly between time steps)." << exit(FatalIOError);
     }
 
-    const word mode = controls.getOrDefault<word>("parallel", "gathered");
-    if (mode != "gathered" && mode != "blockJacobi")
-    {
-        FatalIOErrorInFunction(controls)
-            << "Preconditioner bandedCholesky of the solver of '"
-            << sol.fieldName() << "' (system/fvSolution): 'parallel' "
-            << mode << " is not known. Use gathered (the default: the"
-            << " matrix of all processors factorised on the master, PCG"
-            << " converges in one iteration as in serial) or blockJacobi"
-            << " (each processor its own cells, PCG iterates over the"
-            << " processor couplings)." << exit(FatalIOError);
-    }
-    if (Pstream::parRun() && mode == "gathered")
+    if (gathered)
     {
         return factoriseGathered(sol, controls, maxBandwidth, reuseIterations);
     }
@@ -414,7 +425,7 @@ void Foam::bandedCholesky::makePlan
     // The neighbour's global cell number of each face of a processor
     // interface (its faces are in the same order on both sides)
     std::vector<labelList> remote(interfaces.size());
-    const label request0 = UPstream::nRequests();
+    std::vector<std::pair<label, const processorLduInterface*>> procs;
     for (const label patchi : plan.patches)
     {
         const processorLduInterface* pp =
@@ -422,23 +433,21 @@ void Foam::bandedCholesky::makePlan
             (
                 &interfaces[patchi].interface()
             );
-        if (!pp) continue;
-        const labelUList& fc = addr.patchAddr(patchi);
+        if (pp) procs.emplace_back(patchi, pp);
+    }
+    const label request0 = UPstream::nRequests();
+    for (const auto& p : procs)
+    {
+        const labelUList& fc = addr.patchAddr(p.first);
         labelList g(fc.size());
         forAll(fc, f) g[f] = offset + fc[f];
-        pp->send(Pstream::commsTypes::nonBlocking, g);
+        p.second->send(Pstream::commsTypes::nonBlocking, g);
     }
     UPstream::waitRequests(request0);
-    for (const label patchi : plan.patches)
+    for (const auto& p : procs)
     {
-        const processorLduInterface* pp =
-            dynamic_cast<const processorLduInterface*>
-            (
-                &interfaces[patchi].interface()
-            );
-        if (!pp) continue;
-        remote[patchi].setSize(addr.patchAddr(patchi).size());
-        pp->receive(Pstream::commsTypes::nonBlocking, remote[patchi]);
+        remote[p.first].setSize(addr.patchAddr(p.first).size());
+        p.second->receive(Pstream::commsTypes::nonBlocking, remote[p.first]);
     }
 
     // This processor's coefficients, in the order they are sent at every
@@ -760,14 +769,9 @@ Foam::bandedCholesky::bandedCholesky
 :
     lduMatrix::preconditioner(sol),
     factor_(),
-    slot_(&factorise(sol, preconditionerControls)),
-    nApplied_(0),
-    gathered_
-    (
-        Pstream::parRun()
-     && preconditionerControls.getOrDefault<word>("parallel", "gathered")
-     == "gathered"
-    )
+    gathered_(gatheredMode(sol, preconditionerControls)),
+    slot_(&factorise(sol, preconditionerControls, gathered_)),
+    nApplied_(0)
 {
     factor_ = slot_->factor;
 }

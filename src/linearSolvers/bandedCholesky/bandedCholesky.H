@@ -149,6 +149,11 @@ private:
 
     std::shared_ptr<const Factor> factor_;
 
+    //- Decomposed case, 'parallel gathered': the whole matrix is
+    //  factorised on the master, which solves for every processor
+    //  (before slot_: factorise() is told it)
+    bool gathered_;
+
     //- This field's slot of the cache (the solve's iterations are counted
     //  into it)
     Slot* slot_;
@@ -156,15 +161,20 @@ private:
     //- Applications of this preconditioner (= PCG iterations)
     mutable label nApplied_;
 
-    //- Decomposed case, 'parallel gathered': the whole matrix is
-    //  factorised on the master, which solves for every processor
-    bool gathered_;
+    //- Whether the controls ask for the gathered solve in a parallel run
+    //  ('parallel': gathered, the default, or blockJacobi; checked)
+    static bool gatheredMode
+    (
+        const lduMatrix::solver& sol,
+        const dictionary& controls
+    );
 
     //- The factor of this solver's matrix (cached or new) in its slot
     static Slot& factorise
     (
         const lduMatrix::solver& sol,
-        const dictionary& controls
+        const dictionary& controls,
+        const bool gathered
     );
 
     //- The same for a decomposed case: the matrix of all processors is
