@@ -523,6 +523,14 @@ int main(int argc, char* argv[])
                     "no error naming reuseIterations: '%s'", msg.c_str());
             });
 
+            aeolianTest::run("unknownParallelModeRefused", [&]
+            {
+                const std::string msg = refusal("parallel sideways;");
+                CHECK(msg.find("'parallel' sideways") != std::string::npos,
+                    "no error naming 'parallel' and its value: '%s'",
+                    msg.c_str());
+            });
+
             aeolianTest::run("wideBandRefused", [&]
             {
                 const std::string msg = refusal("maxBandwidth 10;");
