@@ -402,6 +402,94 @@ void Engine<D>::remove(int i)
 }
 
 
+namespace
+{
+    //- a[k] = a_old[order[k]] for k < order.size()
+    template<class T>
+    void gather(std::vector<T>& a, const std::vector<int>& order)
+    {
+        std::vector<T> b(a.size());
+        for (std::size_t k = 0; k < order.size(); ++k) b[k] = a[order[k]];
+        a.swap(b);
+    }
+}
+
+
+template<int D>
+std::vector<int> Engine<D>::spatialOrder(double h) const
+{
+    if (!(h > 0))
+    {
+        throw std::invalid_argument("spatialOrder: column width must be > 0");
+    }
+    // Column keys relative to the lowest position (periodic positions are
+    // wrapped only at builds: a grain just across the box keeps its column
+    // beyond the last, which costs nothing here)
+    Vec<D> lo;
+    for (int k = 0; k < D; ++k) lo[k] = std::numeric_limits<double>::max();
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        for (int k = 0; k < D; ++k) lo[k] = std::min(lo[k], x_[i][k]);
+    }
+    struct Key { long col; double y; GlobalId id; int i; };
+    std::vector<Key> keys(nLocal_);
+    for (int i = 0; i < nLocal_; ++i)
+    {
+        long col = long(std::floor((x_[i][0] - lo[0])/h));
+        if (D == 3)
+        {
+            const long cz = long(std::floor((x_[i][D - 1] - lo[D - 1])/h));
+            col = (col << 24) + cz;
+        }
+        keys[i] = Key{col, x_[i][1], gid_[i], i};
+    }
+    std::sort
+    (
+        keys.begin(), keys.end(),
+        [](const Key& a, const Key& b)
+        {
+            if (a.col != b.col) return a.col < b.col;
+            if (a.y != b.y) return a.y < b.y;
+            return a.id < b.id;
+        }
+    );
+    std::vector<int> order(nLocal_);
+    for (int k = 0; k < nLocal_; ++k) order[k] = keys[k].i;
+    return order;
+}
+
+
+template<int D>
+void Engine<D>::permute(const std::vector<int>& order)
+{
+    std::vector<char> seen(nLocal_, 0);
+    bool valid = int(order.size()) == nLocal_;
+    for (std::size_t k = 0; valid && k < order.size(); ++k)
+    {
+        const int i = order[k];
+        valid = i >= 0 && i < nLocal_ && !seen[i];
+        if (valid) seen[i] = 1;
+    }
+    if (!valid)
+    {
+        throw std::invalid_argument
+        (
+            "permute: the order is not a permutation of the local particles"
+        );
+    }
+    // (the histories refer to indices: by global id from here to the build)
+    dropGhosts();
+    indicesStable_ = false;
+    gather(gid_, order); gather(spc_, order);
+    gather(x_, order); gather(v_, order); gather(w_, order);
+    gather(aPrev_, order); gather(r_, order); gather(invM_, order);
+    gather(uf_, order); gather(alpha_, order);
+    gather(dragBeta_, order); gather(dragUr_, order);
+    gather(dragSlope_, order); gather(dragImpulse_, order);
+    needBuild_ = true;
+}
+
+
 template<int D>
 void Engine<D>::clear()
 {

@@ -452,6 +452,19 @@ public:
             x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
         }
 
+        //- The locals in spatial order, as a list of their indices: by
+        //  column of width h (along x, and z in 3D), upwards within a
+        //  column, ties by global id. A function of the positions and ids
+        //  alone (the same order after a restart from a written state);
+        //  for permute()
+        std::vector<int> spatialOrder(double h) const;
+
+        //- Reorder the locals: new index k holds the particle of old index
+        //  order[k] (a permutation of [0, nLocal)); contact histories are
+        //  kept (by global id); the next step builds. Neighbours in space
+        //  close in memory make the pair loop and the builds cache-friendly
+        void permute(const std::vector<int>& order);
+
         //- Contact histories involving local particle i
         std::vector<HistoryEntry<D>> exportHistory(int i) const;
 

@@ -112,6 +112,7 @@ Foam::aeolianCloud::aeolianCloud
     Uc_(Uc),
     g_(g.value()),
     nSubSteps_(10),
+    sortInterval_(50),
     alphaMin_(0.2),
     thickness_(0),
     zMid_(0),
@@ -195,6 +196,14 @@ void Foam::aeolianCloud::readSettings()
             << "Entry 'nSubSteps' in " << d.name() << " must be at least 1"
             << " (DEM steps per gas step; the paper uses 10); it is "
             << nSubSteps_ << "." << exit(FatalIOError);
+    }
+    sortInterval_ = d.getOrDefault<label>("sortInterval", 50);
+    if (sortInterval_ < 0)
+    {
+        FatalIOErrorInFunction(d)
+            << "Entry 'sortInterval' in " << d.name() << " (gas steps between"
+            << " spatial sorts of the grains; 0: never) must not be negative;"
+            << " it is " << sortInterval_ << "." << exit(FatalIOError);
     }
     alphaMin_ = d.getOrDefault<scalar>("alphaMin", 0.2);
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
@@ -661,6 +670,30 @@ void Foam::aeolianCloud::locate()
 }
 
 
+void Foam::aeolianCloud::sortGrains()
+{
+    // The grains in columns of 4 diameters, upwards within a column: the
+    // partners of a pair lie close in the engine's arrays. The order decays
+    // slowly (grains in the bed stay, the airborne few move on); a sort
+    // costs one build with the histories looked up by id. Counted by the
+    // time index, so a run restarted from a write keeps the schedule (the
+    // written order is the engine's: the same results)
+    if (sortInterval_ == 0 || mesh_.time().timeIndex() % sortInterval_ != 0)
+    {
+        return;
+    }
+    engineType& e = engine_();
+    scalar dMax = 0;
+    for (const dem::Species& sp : e.species()) dMax = max(dMax, sp.d);
+    if (e.nLocal() == 0) return;
+    const std::vector<int> order = e.spatialOrder(4*dMax);
+    e.permute(order);
+    labelList cells(cellOf_.size());
+    forAll(cells, k) cells[k] = cellOf_[order[k]];
+    cellOf_.transfer(cells);
+}
+
+
 void Foam::aeolianCloud::computeAlpha()
 {
     const engineType& e = engine_();
@@ -754,6 +787,7 @@ void Foam::aeolianCloud::seeGas()
     // sub-steps (the gas of its cell at the start of the gas step)
     engineType& e = engine_();
     locate();
+    sortGrains();
     computeAlpha();
     UcSeen_ = Uc_.primitiveField();
     for (label i = 0; i < e.nLocal(); ++i)
@@ -1172,7 +1206,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         d,
         wordList
         ({
-            "nSubSteps", "minStepsPerContact", "alphaMin", "skin",
+            "nSubSteps", "sortInterval", "minStepsPerContact", "alphaMin", "skin",
             "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contact", "wallContact", "walls",

@@ -104,6 +104,9 @@ private:
         //- DEM sub-steps per gas step
         label nSubSteps_;
 
+        //- Gas steps between spatial sorts of the grains (0: never)
+        label sortInterval_;
+
         //- Floor of the fluid fraction
         scalar alphaMin_;
 
@@ -203,6 +206,9 @@ private:
         point meshPoint(const label i) const;
 
         void locate();
+        //- Every sortInterval gas steps: the engine's grains (and cellOf_)
+        //  in spatial order
+        void sortGrains();
         void computeAlpha();
         //- locate, computeAlpha, and the gas each particle sees
         void seeGas();

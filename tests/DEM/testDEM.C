@@ -673,6 +673,80 @@ int main(int argc, char* argv[])
         CHECK(dmax < 1e-9*d0, "restart deviates by %g m", dmax);
     });
 
+    run("spatialPermutationKeepsState", [&]()
+    {
+        // A frictional bed falls and settles, with contacts and tangential
+        // springs; one copy is put in spatial order half way (indices permuted, the
+        // histories carried by id): it follows the unpermuted run to
+        // round-off (the force sums run in another order). The same
+        // permutation with the histories lost departs by far more
+        auto settle = [&](Engine<2>& e)
+        {
+            bed600(e, true);
+            for (int n = 0; n < 4000; ++n) e.step();
+        };
+        const Settings<2> s = bedSettings();
+        Engine<2> a(s, law(), law()), b(s, law(), law()), c(s, law(), law());
+        settle(a); settle(b); settle(c);
+        CHECK(a.stats().nContacts > 40, "few contacts: %ld", a.stats().nContacts);
+
+        const std::vector<int> order = b.spatialOrder(4*d0);
+        int nMoved = 0;
+        for (int k = 0; k < int(order.size()); ++k) nMoved += order[k] != k;
+        CHECK(nMoved > 300, "the lattice order is nearly spatial: %d moved", nMoved);
+        b.permute(order);
+        // Columns of 4 d0, upwards within a column, and a fixed point
+        long col0 = -1; double y0 = -1;
+        double xlo = 1e9;
+        for (int i = 0; i < b.nLocal(); ++i) xlo = std::min(xlo, b.x(i)[0]);
+        bool ordered = true;
+        for (int i = 0; i < b.nLocal(); ++i)
+        {
+            const long col = long(std::floor((b.x(i)[0] - xlo)/(4*d0)));
+            ordered = ordered && (col > col0 || (col == col0 && b.x(i)[1] >= y0));
+            col0 = col; y0 = b.x(i)[1];
+        }
+        CHECK(ordered, "not in columns, upwards");
+        const std::vector<int> again = b.spatialOrder(4*d0);
+        bool fixed = true;
+        for (int k = 0; k < int(again.size()); ++k) fixed = fixed && again[k] == k;
+        CHECK(fixed, "sorting a sorted engine moves grains");
+
+        // c: the same permutation, its histories lost (a fresh engine
+        // holding c's state in b's order)
+        Engine<2> d(s, law(), law());
+        d.addSpecies(d0, rho0);
+        d.addWall(v2(0, 0), v2(0, 1), "bottom");
+        for (int k = 0; k < c.nLocal(); ++k)
+        {
+            const int i = order[k];
+            const int j = d.add(c.id(i), 0, c.x(i), c.v(i), c.w(i));
+            d.setAPrev(j, c.aPrev(i));
+        }
+
+        // (a chaotic gas of grains: round-off doubles every ~10 steps,
+        // measured 2e-15 d after 100 steps, 1e-5 d after 1000; without the
+        // histories 4e-6 d after one step, 2e-4 d after 100)
+        for (int n = 0; n < 100; ++n) { a.step(); b.step(); d.step(); }
+        std::vector<int> ofId(a.nLocal() + 1);
+        for (int i = 0; i < a.nLocal(); ++i) ofId[a.id(i)] = i;
+        for (int i = 0; i < a.nLocal(); ++i) ofId[a.id(i)] = i;
+        double dB = 0, dD = 0;
+        for (int i = 0; i < b.nLocal(); ++i)
+        {
+            dB = std::max(dB, mag(b.x(i) - a.x(ofId[b.id(i)])));
+            dD = std::max(dD, mag(d.x(i) - a.x(ofId[d.id(i)])));
+        }
+        CHECK(dB < 1e-12*d0, "permuted run deviates by %g d", dB/d0);
+        CHECK(dD > 1e-5*d0,
+            "histories lost: %g d (permuted with histories: %g d)", dD/d0, dB/d0);
+
+        bool refused = false;
+        try { std::vector<int> bad(order); bad[1] = bad[0]; b.permute(bad); }
+        catch (const std::invalid_argument&) { refused = true; }
+        CHECK(refused, "a non-permutation was accepted");
+    });
+
     run("threeDimensionalCollision", [&]()
     {
         // 3D oblique pair collision: restitution along the line of centres
