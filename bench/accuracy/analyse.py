@@ -97,7 +97,8 @@ dem = [('5.2 st/contact (n8)', 'dem_n8'), ('6.5 st/contact (n10)', 'base')] + [
 demref = [r for _, r in dem if r in ok][-1]
 add('dem', dem, demref)
 gas = [('dt 2e-5 (n10)', 'base')] + [('dt %s (n%s)' % (d, n), 'gas_dt' + d)
-       for d, n in (('3e-5', 15), ('4e-5', 20), ('8e-5', 40), ('1.6e-4', 80))]
+       for d, n in (('3e-5', 15), ('4e-5', 20), ('5e-5', 25), ('6e-5', 30), ('7e-5', 35),
+                    ('8e-5', 40), ('1.6e-4', 80))]
 add('gas', gas, 'base')
 mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine-x 12x60', 'mesh_finex'),
         ('fine 12x120', 'mesh_fine')]

@@ -249,7 +249,10 @@ void Foam::aeolianCloud::readSettings()
 void Foam::aeolianCloud::buildEngine()
 {
     const dictionary& d = dict_;
-    const scalar dtGas = mesh_.time().deltaTValue();
+    // The DEM step: deltaT of the controlDict over nSubSteps (the gas step
+    // of a restart may have been adjusted: adjustTimeStep in the solver)
+    const scalar dtGas =
+        mesh_.time().controlDict().get<scalar>("deltaT");
 
     dem::Settings<2> s;
     s.dt = dtGas/nSubSteps_;
@@ -536,7 +539,8 @@ void Foam::aeolianCloud::loadParcels()
         FatalIOErrorInFunction(dict_)
             << ex.what() << nl
             << "    (DEM time step = deltaT/nSubSteps = "
-            << mesh_.time().deltaTValue() << "/" << nSubSteps_
+            << mesh_.time().controlDict().get<scalar>("deltaT") << "/"
+            << nSubSteps_
             << "; entries 'nSubSteps', 'contact' and 'minStepsPerContact'"
             << " in " << dict_.name() << ")" << exit(FatalIOError);
     }
@@ -804,11 +808,14 @@ void Foam::aeolianCloud::evolve()
     clockTime clock;
     engineType& e = engine_();
     const scalar dtGas = mesh_.time().deltaTValue();
-    if (mag(e.settings().dt*nSubSteps_ - dtGas) > 1e-9*dtGas)
+    const label nSub = label(std::round(dtGas/e.settings().dt));
+    if (nSub < 1 || mag(e.settings().dt*nSub - dtGas) > 1e-9*dtGas)
     {
         FatalErrorInFunction
-            << "The gas time step changed (" << dtGas << " s); aeolianCloud"
-            << " needs a fixed deltaT (DEM step = deltaT/nSubSteps)."
+            << "The gas time step " << dtGas << " s is not a whole number of"
+            << " DEM steps of " << e.settings().dt << " s (the DEM step is"
+            << " deltaT/nSubSteps of the controlDict; a solver that adjusts"
+            << " deltaT must keep it a multiple of the DEM step)."
             << exit(FatalError);
     }
 
@@ -825,7 +832,7 @@ void Foam::aeolianCloud::evolve()
         }
     }
 
-    for (label s = 0; s < nSubSteps_; ++s, ++demStep_)
+    for (label s = 0; s < nSub; ++s, ++demStep_)
     {
         DynamicList<aeolianSampler*> now;
         for (aeolianSampler* smp : active)
@@ -1128,7 +1135,9 @@ void Foam::aeolianCloud::writeLogLine()
     Info<< nl << "Cloud CPU: DEM " << cpuDEM_ << " s  coupling "
         << cpuCoupling_ << " s  progress " << 100*frac << " %  ETA "
         << (frac > 0 ? elapsed*(1 - frac)/frac : 0) << " s  list builds "
-        << st.nRebuilds << " in " << st.nSteps << " DEM steps" << endl;
+        << st.nRebuilds << " in " << st.nSteps << " DEM steps  pairs listed "
+        << engine_->nPairCandidates() << " in contact " << st.nContacts
+        << endl;
 }
 
 

@@ -305,6 +305,9 @@ public:
         //- Number of particles (global)
         label nParticles() const;
 
+        //- The DEM time step [s] (a gas step is a whole number of them)
+        scalar demDeltaT() const { return engine_->settings().dt; }
+
         //- Bed surface height: where the horizontally averaged solid
         //  fraction (bins two diameters thick) falls below half of its
         //  maximum, interpolated between bin centres

@@ -56,15 +56,24 @@ int main(int argc, char *argv[])
 
     while (runTime.run())
     {
+        // Courant number per second of step of the last flux
+        const scalar coPerDt = 0.5*gMax
+        (
+            fvc::surfaceSum(mag(phic))().primitiveField()/mesh.V().field()
+        );
+        #include "setGasDeltaT.H"
+
         ++runTime;
 
         Info<< "Time = " << runTime.timeName() << nl
-            << "Courant Number max: "
-            << 0.5*gMax
-               (
-                   fvc::surfaceSum(mag(phic))().primitiveField()/mesh.V().field()
-               )*runTime.deltaTValue()
-            << endl;
+            << "Courant Number max: " << coPerDt*runTime.deltaTValue();
+        if (runTime.controlDict().getOrDefault<bool>("adjustTimeStep", false))
+        {
+            Info<< "  deltaT = " << runTime.deltaTValue() << " ("
+                << label(std::round(runTime.deltaTValue()/cloud.demDeltaT()))
+                << " DEM steps)";
+        }
+        Info<< endl;
 
         // --- Particles: DEM sub-steps in the current gas field
         cloud.evolve();
