@@ -505,7 +505,8 @@ Foam::functionObjects::stressProfiles::stressProfiles
     nBatches_(10),
     topStress_(0),
     cloud_(nullptr),
-    geometryDone_(false)
+    geometryDone_(false),
+    gasDeltaT_(-1)
 {
     read(dict);
     // -postProcess starts its own averages over the saved times
@@ -595,6 +596,26 @@ bool Foam::functionObjects::stressProfiles::execute()
 
     const bool first = !bins_->batchHasGas();
     bins_->countGas(t);
+
+    // The gas averages weight every gas step alike: right for a fixed step
+    // (adjustTimeStep: once at maxDeltaT before timeStart)
+    const scalar dt = time().deltaTValue();
+    if (!functionObject::postProcess && gasDeltaT_ > 0
+     && mag(dt - gasDeltaT_) > 1e-9*gasDeltaT_)
+    {
+        WarningInFunction
+            << name() << ": the gas step changed inside the statistics"
+            << " window at t = " << t << " s (" << gasDeltaT_ << " -> " << dt
+            << " s). The gas profiles average gas steps alike, so a varying"
+            << " step weights them unevenly in time: start the window"
+            << " (timeStart) after the step has settled (maxDeltaT, or a"
+            << " fixed deltaT). Reported once." << endl;
+        gasDeltaT_ = 0;     // (warned)
+    }
+    else if (gasDeltaT_ < 0)
+    {
+        gasDeltaT_ = dt;
+    }
 
     const volVectorField& U = lookupObject<volVectorField>(UName_);
     if (functionObject::postProcess)

@@ -143,6 +143,11 @@ class stressProfiles
 
         bool geometryDone_;
 
+        //- Gas step of the window's gas samples (they are averaged per gas
+        //  step: a step that changes inside the window is warned about;
+        //  -1: none yet, 0: warned)
+        scalar gasDeltaT_;
+
         //- -postProcess: the first saved time processed (output folder)
         word postStart_;
 
