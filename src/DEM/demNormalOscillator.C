@@ -53,20 +53,47 @@ void NormalOscillator::evolve
 
 double NormalOscillator::releaseTime
 (
-    double d0, double v0, double Fe, double tEnd
+    double d0, double v0, double Fe, double tEnd, double d1, double v1
 ) const
 {
     // Bracketed root of the release function: Newton steps safeguarded by
     // bisection; the bracket [lo, hi] has f(lo) > 0 >= f(hi).
     const double uInf = Fe/k_;
     double lo = 0, hi = tEnd;
-    double t = 0.5*tEnd;
+
+    // Start: the root of the cubic Hermite interpolant of the release
+    // function from its values and slopes at both ends (a few Newton steps
+    // on the cubic, in s = t/tEnd), within ~1e-3 of the root, so that the
+    // exact iteration below takes some 3 steps instead of 5 from tEnd/2
+    const double f0 = releaseFunction(d0, v0), f1 = releaseFunction(d1, v1);
+    auto slope = [&](double d, double v)
+    {
+        return clamp_ ? k_*v + eta_*(-2*gamma_*v - w0sqr_*(d - uInf)) : v;
+    };
+    const double g0 = slope(d0, v0)*tEnd, g1 = slope(d1, v1)*tEnd;
+    double s = (f0 > f1) ? f0/(f0 - f1) : 0.5;
+    for (int k = 0; k < 4; ++k)
+    {
+        const double s2 = s*s, s3 = s2*s;
+        const double p =
+            f0*(2*s3 - 3*s2 + 1) + g0*(s3 - 2*s2 + s)
+          + f1*(3*s2 - 2*s3) + g1*(s3 - s2);
+        const double dp =
+            (f0 - f1)*(6*s2 - 6*s) + g0*(3*s2 - 4*s + 1) + g1*(3*s2 - 2*s);
+        const double sn = dp != 0 ? s - p/dp : s;
+        if (!(sn > 0 && sn < 1)) break;
+        s = sn;
+    }
+    double t = s*tEnd;
     for (int iter = 0; iter < 60; ++iter)
     {
         double u, v;
         evolve(d0 - uInf, v0, t, u, v);
         const double d = u + uInf;
         const double f = releaseFunction(d, v);
+        // (an exact root: the bracket update below would take it as the
+        // upper end, reject the Newton step onto it and bisect away)
+        if (f == 0) break;
         // derivative of the release function
         const double acc = -2*gamma_*v - w0sqr_*u;
         const double df = clamp_ ? k_*v + eta_*acc : v;
@@ -74,9 +101,17 @@ double NormalOscillator::releaseTime
         if (f > 0) lo = t; else hi = t;
         if (hi - lo < 1e-15*tEnd) break;
 
-        double tn = (df != 0) ? t - f/df : 0.5*(lo + hi);
+        // Converged: a Newton step below the resolution (it may round onto
+        // t, which is now an end of the bracket: bisection would leave the
+        // root and take some 50 halvings to come back)
+        const double step = (df != 0) ? f/df : 0;
+        if (df != 0 && std::abs(step) < 1e-14*tEnd)
+        {
+            t = std::min(std::max(t - step, lo), hi);
+            break;
+        }
+        double tn = (df != 0) ? t - step : 0.5*(lo + hi);
         if (!(tn > lo && tn < hi)) tn = 0.5*(lo + hi);
-        if (std::abs(tn - t) < 1e-14*tEnd) { t = tn; break; }
         t = tn;
     }
     return std::min(std::max(t, 0.0), tEnd);

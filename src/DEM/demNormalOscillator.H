@@ -63,10 +63,11 @@ class NormalOscillator
     //- Evolve u from (u0, v0) over time t
     void evolve(double u0, double v0, double t, double& u, double& v) const;
 
-    //- First root in (0, tEnd] of the release function, given the state at 0
+    //- First root in (0, tEnd] of the release function, given the state at
+    //  0 (overlap d0, its rate v0) and at tEnd (d1, v1)
     double releaseTime
     (
-        double d0, double v0, double Fe, double tEnd
+        double d0, double v0, double Fe, double tEnd, double d1, double v1
     ) const;
 
     //- Release function: delta, or the normal force for the clamped variant
@@ -187,7 +188,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     }
     else
     {
-        const double tr = releaseTime(da, va, Fe, tLeft);
+        const double tr = releaseTime(da, va, Fe, tLeft, db, vb);
         evolve(da - uInf, va, tr, ub, vb);
         tb = ta + tr;
         db = ub + uInf;
