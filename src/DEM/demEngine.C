@@ -1182,6 +1182,102 @@ namespace
         return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a));
     }
 
+    //- The update of the locals in 2D (integrateLocals' second pass) with
+    //  the x and y components of each vector in one SSE2 register: the
+    //  operations of the plain loop in its order, so bitwise the same
+    //  results. notFinite and moved as there (the finiteness sums in
+    //  another order: only their being zero counts)
+    template<bool Drag>
+    inline void updateSSE2
+    (
+        const int n, const double dt, const double invDt, const double gx,
+        const double gy, const double* __restrict invM,
+        const int* __restrict spc,
+        Vec<2>* __restrict x, Vec<2>* __restrict v, double* __restrict w,
+        Vec<2>* __restrict aPrev, Vec<2>* __restrict imp,
+        Vec<2>* __restrict mom, double* __restrict timp,
+        double* __restrict tdamp, const Vec<2>* __restrict x0,
+        const double* __restrict skin0, const Vec<2>* __restrict uf,
+        const double* __restrict coef, Vec<2>* __restrict dragImpulse,
+        const double* sm, const double* si, double& notFinite,
+        double& moved
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d dtv = _mm_set1_pd(dt);
+        const __m128d invDtv = _mm_set1_pd(invDt);
+        const __m128d gv = _mm_set_pd(gy, gx);
+        const __m128d dtg = _mm_mul_pd(gv, dtv);
+        const __m128d hg = _mm_mul_pd(gv, _mm_set1_pd(0.5*dt*dt));
+        __m128d nf = zero;
+        double nfw = 0, mv = moved;
+        for (int i = 0; i < n; ++i)
+        {
+            const int sp = spc[i];
+            const __m128d im = _mm_set1_pd(invM[i]);
+            const __m128d v0 = _mm_loadu_pd(v[i].c);
+            // v1 = v0 + dt g + im imp, x1 = x + dt v0 + dt^2/2 g + im mom
+            __m128d v1 = _mm_add_pd
+            (
+                _mm_add_pd(v0, dtg), _mm_mul_pd(_mm_loadu_pd(imp[i].c), im)
+            );
+            __m128d x1 = _mm_add_pd
+            (
+                _mm_add_pd
+                (
+                    _mm_add_pd(_mm_loadu_pd(x[i].c), _mm_mul_pd(v0, dtv)),
+                    hg
+                ),
+                _mm_mul_pd(_mm_loadu_pd(mom[i].c), im)
+            );
+            _mm_storeu_pd(imp[i].c, zero);
+            _mm_storeu_pd(mom[i].c, zero);
+            if (Drag)
+            {
+                const __m128d ur = _mm_sub_pd(_mm_loadu_pd(uf[i].c), v0);
+                const __m128d A = _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv);
+                const __m128d f = _mm_set1_pd(coef[3*i]);
+                const __m128d g1 = _mm_set1_pd(coef[3*i + 1]);
+                const __m128d g2 = _mm_set1_pd(coef[3*i + 2]);
+                const __m128d dvd =
+                    _mm_sub_pd(_mm_mul_pd(ur, f), _mm_mul_pd(A, g1));
+                v1 = _mm_add_pd(v1, dvd);
+                x1 = _mm_add_pd
+                (
+                    x1, _mm_add_pd(_mm_mul_pd(ur, g1), _mm_mul_pd(A, g2))
+                );
+                _mm_storeu_pd
+                (
+                    dragImpulse[i].c,
+                    _mm_add_pd
+                    (
+                        _mm_loadu_pd(dragImpulse[i].c),
+                        _mm_mul_pd(dvd, _mm_set1_pd(sm[sp]))
+                    )
+                );
+            }
+            w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+            timp[i] = 0;
+            tdamp[i] = 0;
+            _mm_storeu_pd(aPrev[i].c, _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv));
+            _mm_storeu_pd(v[i].c, v1);
+            _mm_storeu_pd(x[i].c, x1);
+
+            nf = _mm_add_pd
+            (
+                nf, _mm_add_pd(_mm_sub_pd(x1, x1), _mm_sub_pd(v1, v1))
+            );
+            nfw += std::abs(w[i] - w[i]);
+            const __m128d d = _mm_sub_pd(x1, _mm_loadu_pd(x0[i].c));
+            const __m128d d2 = _mm_mul_pd(d, d);
+            const double s0 = skin0[i];
+            mv = std::max(mv, ((0 + lane0(d2)) + lane1(d2)) - 0.25*s0*s0);
+        }
+        notFinite += nfw + lane0(nf) + lane1(nf);
+        moved = mv;
+    }
+
+
     //- Two pairs at a time, 2D, one species: the operations of pair() in
     //  the same order on both lanes (bitwise the same results). Returns
     //  the number of pairs done (even). A lane may be apart, in contact
@@ -1848,6 +1944,27 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     // step's neighbour list (no separate sweeps)
     double notFinite = 0;
     double moved = -1;
+#ifdef AEOLIAN_DEM_SSE2
+    if (D == 2 && set_.vectorisePairs)
+    {
+        // (the casts are the identity in 2D, the only case that gets here)
+        updateSSE2<Drag>
+        (
+            n, dt, invDt, g[0], g[1], invM, spc,
+            reinterpret_cast<Vec<2>*>(x), reinterpret_cast<Vec<2>*>(v),
+            reinterpret_cast<double*>(w), reinterpret_cast<Vec<2>*>(aPrev),
+            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
+            reinterpret_cast<double*>(timp), tdamp,
+            reinterpret_cast<const Vec<2>*>(x0), skin0,
+            reinterpret_cast<const Vec<2>*>(uf),
+            reinterpret_cast<const double*>(coef),
+            reinterpret_cast<Vec<2>*>(dragImpulse), sm, si, notFinite, moved
+        );
+        moved_ = moved > 0;
+        accumulatorsZero_ = true;
+        return notFinite == 0;
+    }
+#endif
     for (int i = 0; i < n; ++i)
     {
         const double im = invM[i];

@@ -442,13 +442,31 @@ int main(int argc, char* argv[])
                 v.push_back(s.shared);
             }
         };
+        // (and with a drag law: the grains' update with its exact drag
+        // step, two components at a time, against the plain loop)
+        struct Stokes : DragLaw
+        {
+            double beta(double d, double, double) const override
+            {
+                return 3*3.14159265358979323846*1.8e-5*d;
+            }
+        } stokes;
         std::vector<double> samples[2];
+        bool withDrag = false;
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
         {
             Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
             Engine<2> e(s, law(), law());
             bed600(e, true);
+            if (withDrag)
+            {
+                e.setDrag(&stokes);
+                for (int i = 0; i < e.nLocal(); ++i)
+                {
+                    e.setFluid(i, v2(2.0 + 1e-3*i, 0.1), 0.9);
+                }
+            }
             Recorder rec;
             e.setSampler(&rec);
             for (int n = 0; n < 15000; ++n) e.step(n % 10 == 0);
@@ -460,9 +478,31 @@ int main(int argc, char* argv[])
                 state.push_back(e.x(i)[0]); state.push_back(e.x(i)[1]);
                 state.push_back(e.v(i)[0]); state.push_back(e.v(i)[1]);
                 state.push_back(e.w(i));
+                state.push_back(e.aPrev(i)[0]); state.push_back(e.aPrev(i)[1]);
+                state.push_back(e.dragImpulse(i)[0]);
+                state.push_back(e.dragImpulse(i)[1]);
             }
             nVec = e.stats().nPairsVectorised;
         };
+        // (with drag: the same checks of the states)
+        {
+            withDrag = true;
+            std::vector<double> d1, d2;
+            long m1 = 0, m2 = 0;
+            settle(true, d1, m1);
+            settle(false, d2, m2);
+            long differ = 0;
+            double dragSum = 0;
+            for (std::size_t i = 0; i < d1.size(); ++i)
+            {
+                if (std::memcmp(&d1[i], &d2[i], sizeof(double)) != 0) ++differ;
+                if (i % 9 == 7) dragSum += std::abs(d1[i]);
+            }
+            CHECK(d1.size() == d2.size() && differ == 0 && dragSum > 0,
+                "with drag: %ld of %zu values differ (drag impulse %g)",
+                differ, d1.size(), dragSum);
+            withDrag = false;
+        }
         std::vector<double> s1, s2;
         long n1 = 0, n2 = 0;
         settle(true, s1, n1);
@@ -491,7 +531,8 @@ int main(int argc, char* argv[])
         CHECK(n1 > 1000000, "only %ld pair evaluations vectorised", n1);
 #endif
         std::printf("  %ld pair evaluations two at a time, all %zu values"
-            " and %zu sample values equal\n", n1, s1.size(), samples[1].size());
+            " and %zu sample values equal (with drag too)\n", n1, s1.size(),
+            samples[1].size());
     });
 
     run("tangentialHistorySurvivesRebuild", [&]()
