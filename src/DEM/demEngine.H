@@ -110,8 +110,10 @@ struct Settings
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
     double overlapWarn = 0.1;           // max overlap/d that is reported
     double overlapAbort = 0.4;          // max overlap/d that stops the run
-    bool vectorisePairs = true;         // 2D: two pairs at a time (SSE2),
-                                        // bitwise the same as one at a time
+    bool vectorisePairs = true;         // 2D: two pairs at a time and the
+                                        // grains' update with x, y in one
+                                        // register (SSE2), bitwise the same
+                                        // as the plain loops
     Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
     bool periodic[D] = {};              // periodic directions
     Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
