@@ -484,20 +484,34 @@ int main(int argc, char* argv[])
             }
             nVec = e.stats().nPairsVectorised;
         };
+        // values that differ bitwise (of the common length)
+        auto bitwiseDiffer = [](const std::vector<double>& a, const std::vector<double>& b)
+        {
+            long n = 0;
+            for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+            {
+                if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0) ++n;
+            }
+            return n;
+        };
+        // both loops: their states, vectorised counts, bitwise differences
+        auto bothLoops = [&]
+        (
+            std::vector<double>& a, std::vector<double>& b, long& na, long& nb
+        )
+        {
+            settle(true, a, na);
+            settle(false, b, nb);
+            return bitwiseDiffer(a, b);
+        };
         // (with drag: the same checks of the states)
         {
             withDrag = true;
             std::vector<double> d1, d2;
             long m1 = 0, m2 = 0;
-            settle(true, d1, m1);
-            settle(false, d2, m2);
-            long differ = 0;
+            const long differ = bothLoops(d1, d2, m1, m2);
             double dragSum = 0;
-            for (std::size_t i = 0; i < d1.size(); ++i)
-            {
-                if (std::memcmp(&d1[i], &d2[i], sizeof(double)) != 0) ++differ;
-                if (i % 9 == 7) dragSum += std::abs(d1[i]);
-            }
+            for (std::size_t i = 7; i < d1.size(); i += 9) dragSum += std::abs(d1[i]);
             CHECK(d1.size() == d2.size() && differ == 0 && dragSum > 0,
                 "with drag: %ld of %zu values differ (drag impulse %g)",
                 differ, d1.size(), dragSum);
@@ -505,23 +519,10 @@ int main(int argc, char* argv[])
         }
         std::vector<double> s1, s2;
         long n1 = 0, n2 = 0;
-        settle(true, s1, n1);
-        settle(false, s2, n2);
-        long differ = 0;
-        for (std::size_t i = 0; i < s1.size(); ++i)
-        {
-            if (std::memcmp(&s1[i], &s2[i], sizeof(double)) != 0) ++differ;
-        }
+        const long differ = bothLoops(s1, s2, n1, n2);
         CHECK(s1.size() == s2.size() && differ == 0,
             "%ld of %zu values differ", differ, s1.size());
-        long sDiffer = 0;
-        for (std::size_t i = 0; i < samples[0].size() && i < samples[1].size(); ++i)
-        {
-            if (std::memcmp(&samples[0][i], &samples[1][i], sizeof(double)) != 0)
-            {
-                ++sDiffer;
-            }
-        }
+        const long sDiffer = bitwiseDiffer(samples[0], samples[1]);
         CHECK(samples[0].size() == samples[1].size() && sDiffer == 0
            && !samples[0].empty(),
             "samples: %zu vs %zu values, %ld differ", samples[1].size(),
