@@ -9,9 +9,10 @@ Description
         maxCo           0.5;    // Courant number bound
         maxDeltaT       8e-5;   // [s]
     As OpenFOAM's setDeltaT (decrease at once, grow by at most 20 % or one
-    DEM step a step), but always a whole number of DEM steps (deltaT/nSubSteps of the
-    controlDict: the DEM step itself never changes), landing on the end
-    time and on the write times of a runTime or adjustable writeControl.
+    DEM step a step), but always a whole number of DEM steps (deltaT over
+    nSubSteps of the controlDict: the DEM step itself never changes),
+    landing on the end time and on the write times of a runTime or
+    adjustable writeControl.
     Needs coPerDt: the Courant number per second of step of the last flux.
 \*---------------------------------------------------------------------------*/
 
