@@ -65,12 +65,15 @@ double NormalOscillator::releaseTime
     // function from its values and slopes at both ends (a few Newton steps
     // on the cubic, in s = t/tEnd), within ~1e-3 of the root, so that the
     // exact iteration below takes some 3 steps instead of 5 from tEnd/2
-    const double f0 = releaseFunction(d0, v0), f1 = releaseFunction(d1, v1);
-    auto slope = [&](double d, double v)
+    // (the rate of the release function, from u = d - uInf and v)
+    auto slope = [&](double u, double v)
     {
-        return clamp_ ? k_*v + eta_*(-2*gamma_*v - w0sqr_*(d - uInf)) : v;
+        const double acc = -2*gamma_*v - w0sqr_*u;
+        return clamp_ ? k_*v + eta_*acc : v;
     };
-    const double g0 = slope(d0, v0)*tEnd, g1 = slope(d1, v1)*tEnd;
+    const double f0 = releaseFunction(d0, v0), f1 = releaseFunction(d1, v1);
+    const double g0 = slope(d0 - uInf, v0)*tEnd;
+    const double g1 = slope(d1 - uInf, v1)*tEnd;
     double s = (f0 > f1) ? f0/(f0 - f1) : 0.5;
     for (int k = 0; k < 4; ++k)
     {
@@ -94,9 +97,7 @@ double NormalOscillator::releaseTime
         // (an exact root: the bracket update below would take it as the
         // upper end, reject the Newton step onto it and bisect away)
         if (f == 0) break;
-        // derivative of the release function
-        const double acc = -2*gamma_*v - w0sqr_*u;
-        const double df = clamp_ ? k_*v + eta_*acc : v;
+        const double df = slope(u, v);
 
         if (f > 0) lo = t; else hi = t;
         if (hi - lo < 1e-15*tEnd) break;
