@@ -19,9 +19,10 @@ Description
          matrix diagonal;
       4. the cloud receives the implicit part of the drag exchange.
 
-    The time step is fixed (the DEM step is deltaT/nSubSteps); the Courant
-    number is only reported. Without particles alpha_f = 1 and this is a
-    plain single-phase PIMPLE solver.
+    The DEM step is controlDict deltaT/nSubSteps. The gas step is that
+    deltaT, or with adjustTimeStep a whole number of DEM steps set by maxCo
+    and maxDeltaT (setGasDeltaT.H). Without particles alpha_f = 1 and
+    this is a plain single-phase PIMPLE solver.
 
 \*---------------------------------------------------------------------------*/
 
@@ -31,11 +32,14 @@ Description
 #include "pimpleControl.H"
 #include "aeolianCloud.H"
 #include "faceFluxReconstruct.H"
+#include "heapPolicy.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
 int main(int argc, char *argv[])
 {
+    keepFreedHeap();
+
     argList::addNote
     (
         "Gas (volume-averaged, incompressible, turbulent) coupled to a DEM"
