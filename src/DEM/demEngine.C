@@ -682,7 +682,7 @@ void Engine<D>::makePeriodicGhosts(double range)
 
 
 template<int D>
-void Engine<D>::forwardGhosts()
+void Engine<D>::refreshPeriodicGhosts()
 {
     const int n = int(x_.size());
     for (int g = nLocal_; g < n; ++g)
@@ -696,10 +696,8 @@ void Engine<D>::forwardGhosts()
             aPrev_[g] = aPrev_[s];
         }
     }
-    if (exchange_) exchange_->forward(*this);
-    // Periodic images of remote ghosts follow their (refreshed) sources:
-    // they are rebuilt at each build; between builds a remote ghost's
-    // images are refreshed by the exchange itself.
+    // Periodic images of remote ghosts: between builds the exchange
+    // refreshes them itself (Engine::step)
 }
 
 
@@ -2084,10 +2082,12 @@ void Engine<D>::step(bool sample)
 {
     if (!lawsValid_) buildLaws();
 
+    // One exchange with the neighbours: the rebuild decision and, without
+    // a build, the remote ghosts' refresh
     bool rebuild = needBuild_ || moved_;
-    if (exchange_) rebuild = exchange_->reduceOr(rebuild);
+    if (exchange_) rebuild = exchange_->forwardOr(*this, rebuild);
     if (rebuild) build();
-    else forwardGhosts();
+    else refreshPeriodicGhosts();
 
     // One extra slot: the sink of forces on other processors' ghosts
     // (integrate() leaves the locals' slots zero)

@@ -224,6 +224,17 @@ public:
     virtual bool reduceOr(bool) = 0;
     //- Global maximum (the widest skin sets the ghost range everywhere)
     virtual double reduceMax(double x) { return x; }
+    //- The step's one exchange: the global 'or' of the rebuild flag and,
+    //  when it is false, the ghosts refreshed. An exchange that can carry
+    //  the flag in the refresh messages themselves (one message per
+    //  neighbour and step, no separate reduction) may refresh in either
+    //  case: a build follows a true result and drops the ghosts.
+    virtual bool forwardOr(Engine<D>& e, bool rebuild)
+    {
+        rebuild = reduceOr(rebuild);
+        if (!rebuild) forward(e);
+        return rebuild;
+    }
 };
 
 
@@ -362,7 +373,7 @@ private:
         void dropGhosts();
         void build();
         void makePeriodicGhosts(double range);
-        void forwardGhosts();
+        void refreshPeriodicGhosts();
 
         template<bool Friction, bool Sample, bool Mono>
         void computeContacts();

@@ -68,6 +68,7 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
     boxes_(Pstream::nProcs()),
     Lx_(Lx),
     Ly_(Ly),
+    allNeighbours_(false),
     debugBuild_(std::getenv("AEOLIAN_DEBUG_EXCHANGE") != nullptr),
     nMsgBuild_(0),
     nBytesBuild_(0),
@@ -75,6 +76,7 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
     nBytesForward_(0),
     nBuilds_(0),
     nForwards_(0),
+    nForwardsBuilt_(0),
     totMsg_(0),
     totBytes_(0)
 {
@@ -124,6 +126,11 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
         }
     }
     links_ = links;
+
+    label nOthers = 0;
+    for (const Link& l : links_) if (l.proc != Pstream::myProcNo()) ++nOthers;
+    allNeighbours_ =
+        returnReduce(nOthers == Pstream::nProcs() - 1, andOp<bool>());
 }
 
 
@@ -225,7 +232,7 @@ void Foam::aeolianGhostExchange::exchange
 
 Foam::aeolianGhostExchange::~aeolianGhostExchange()
 {
-    const label steps = nBuilds_ + nForwards_;
+    const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
     if (steps)
     {
         label nbr = 0;
@@ -333,11 +340,31 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
 
 void Foam::aeolianGhostExchange::forward(engineType& e)
 {
+    refresh(e, nullptr);
+}
+
+
+bool Foam::aeolianGhostExchange::forwardOr(engineType& e, bool rebuild)
+{
+    if (!allNeighbours_)
+    {
+        return aeolian::dem::GhostExchange<2>::forwardOr(e, rebuild);
+    }
+    return refresh(e, &rebuild);
+}
+
+
+bool Foam::aeolianGhostExchange::refresh(engineType& e, const bool* flag)
+{
+    // With a flag, each message leads with the sender's flag (0 or 1) and
+    // the ghosts are set only when no processor asked for a build
+    const label lead = flag ? 1 : 0;
     nMsgForward_ = nBytesForward_ = 0;
     List<DynamicList<scalar>> sendS(links_.size());
     forAll(links_, k)
     {
         const Link& l = links_[k];
+        if (flag) sendS[k].append(*flag ? 1 : 0);
         forAll(l.shifts, si)
         {
             const V2& s = l.shifts[si];
@@ -350,23 +377,35 @@ void Foam::aeolianGhostExchange::forward(engineType& e)
     List<List<scalar>> recvS(links_.size());
     forAll(links_, k)
     {
-        recvS[k].setSize(nGhostScalars*links_[k].recvGhost.size());
+        recvS[k].setSize(lead + nGhostScalars*links_[k].recvGhost.size());
     }
     exchange(sendS, recvS, true, nMsgForward_, nBytesForward_);
     ++nForwards_;
     totMsg_ += nMsgForward_;
     totBytes_ += nBytesForward_;
 
+    bool any = flag && *flag;
+    if (flag)
+    {
+        forAll(links_, k) any = any || recvS[k][0] != 0;
+        if (any)
+        {
+            ++nForwardsBuilt_;
+            return true;
+        }
+    }
+
     forAll(links_, k)
     {
         const List<scalar>& S = recvS[k];
-        label ps = 0;
+        label ps = lead;
         for (const label g : links_[k].recvGhost)
         {
             const State st = unpackState(S, ps);
             e.setGhost(g, st.x, st.v, st.w, st.a);
         }
     }
+    return false;
 }
 
 

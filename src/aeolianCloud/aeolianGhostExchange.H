@@ -30,7 +30,10 @@ Description
     twice, and no reverse communication is needed.
 
     The engine's rebuild decision is made global (any processor that needs
-    a build makes all build), since builds exchange ghosts.
+    a build makes all build), since builds exchange ghosts. When every
+    processor neighbours all the others (two or three slabs) the flag
+    travels in the refresh messages themselves: one message per neighbour
+    and DEM step, no reduction.
 
 \*---------------------------------------------------------------------------*/
 
@@ -80,14 +83,19 @@ private:
 
         List<Link> links_;
 
+        //- Every processor is a neighbour of every other: the or of the
+        //  neighbours' flags is the global one (forwardOr)
+        bool allNeighbours_;
+
         //- Print the links at the first build (AEOLIAN_DEBUG_EXCHANGE set)
         mutable bool debugBuild_;
 
         //- Traffic of the last build and of the last forward (this rank)
         label nMsgBuild_, nBytesBuild_, nMsgForward_, nBytesForward_;
 
-        //- Totals over the run (this rank): builds, forwards, messages, bytes
-        label nBuilds_, nForwards_;
+        //- Totals over the run (this rank): builds, forwards (those whose
+        //  flag then called for a build among them), messages, bytes
+        label nBuilds_, nForwards_, nForwardsBuilt_;
         double totMsg_, totBytes_;
 
         //- Exchange one buffer per link; sizes are sent first unless known
@@ -100,6 +108,11 @@ private:
             label& nMsg,
             label& nBytes
         ) const;
+
+        //- Refresh the ghosts; with a flag, it travels in the messages
+        //  and the result is the or over this processor and its
+        //  neighbours (the ghosts are then set only if it is false)
+        bool refresh(engineType&, const bool* flag);
 
         //- Whether point x lies within r of box b
         static bool near(const boundBox& b, const V2& x, scalar r);
@@ -123,6 +136,7 @@ public:
         virtual void forward(engineType&);
         virtual bool reduceOr(bool);
         virtual double reduceMax(double);
+        virtual bool forwardOr(engineType&, bool rebuild);
 
     //- Move the local particles listed in 'leaving' to the neighbours
     //  whose region contains them, with their contact histories; the
