@@ -312,6 +312,24 @@ int main()
         CHECK(near(r2.edge(SPB::rStorage, 0).value, 1), "dPdt %g", r2.edge(SPB::rStorage, 0).value);
     });
 
+    run("gasMeansWeightedByStep", [&]()
+    {
+        // Two gas samples of tau 2 Pa (step 1) and 6 Pa (a step three
+        // times as long, weight 3), area 1: the time mean is
+        // (2*1 + 6*3)/4 = 5 Pa (the plain mean of the samples would be 4);
+        // the fluid fraction 1 in both stays 1; the sample count stays 2
+        SPB s(SPB::uniformEdges(0, 1, 1), 1.0, 1);
+        s.setBatch(0);
+        s.countGas(0.0, 1); s.edgeSum(SPB::eTau, 0) += 1*2.0;
+        s.binSum(SPB::bAlpha, 0) += 1*1.0*s.binVolume(0);
+        s.countGas(1.0, 3); s.edgeSum(SPB::eTau, 0) += 3*6.0;
+        s.binSum(SPB::bAlpha, 0) += 3*1.0*s.binVolume(0);
+        const Res r = results(s);
+        CHECK(near(r.edge(SPB::rTau, 0).value, 5), "tau %g", r.edge(SPB::rTau, 0).value);
+        CHECK(near(r.bin(SPB::rAlpha, 0).value, 1), "alpha %g", r.bin(SPB::rAlpha, 0).value);
+        CHECK(near(r.edge(SPB::rTau, 0).n, 2), "n %g", r.edge(SPB::rTau, 0).n);
+    });
+
     run("staticColumnCollisionStressEqualsWeight", [&]()
     {
         // Three grains on the wall (MercuryCG's self-test): sigma_yy at

@@ -28,6 +28,7 @@ StressProfileBins::StressProfileBins
     edge_(std::size_t(nBatches_)*nEdgeSums*edges.size(), 0.0),
     nS_(nBatches_, 0.0),
     nG_(nBatches_, 0.0),
+    wG_(nBatches_, 0.0),
     tFirst_(nBatches_, 0.0),
     tLast_(nBatches_, 0.0)
 {
@@ -197,11 +198,12 @@ void StressProfileBins::wallContact
 }
 
 
-void StressProfileBins::countGas(double t)
+void StressProfileBins::countGas(double t, double w)
 {
     if (nG_[batch_] == 0) tFirst_[batch_] = t;
     tLast_[batch_] = t;
     nG_[batch_] += 1;
+    wG_[batch_] += w;
 }
 
 
@@ -245,7 +247,7 @@ void StressProfileBins::evaluate
     for (int k = k0; k <= k1; ++k)
     {
         S += nS_[k];
-        G += nG_[k];
+        G += wG_[k];
         if (nG_[k] > 1) dt += tLast_[k] - tFirst_[k];
     }
 

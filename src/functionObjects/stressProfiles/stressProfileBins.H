@@ -128,8 +128,10 @@ private:
 
     // [batch][sum][bin or edge]
     std::vector<double> bin_, edge_;
-    // per batch: DEM samples, gas samples, time of first/last gas sample
-    std::vector<double> nS_, nG_, tFirst_, tLast_;
+    // per batch: DEM samples, gas samples, their weights (the gas sums
+    // are weighted sums: a sample's weight is its gas step over the
+    // reference step, 1 for a fixed step), time of first/last gas sample
+    std::vector<double> nS_, nG_, wG_, tFirst_, tLast_;
 
     double& B(int k, int s, int i)
     {
@@ -204,8 +206,11 @@ public:
         //  the particle (by the wall: the lower body)
         void wallContact(double ya, double yc, double Fx, double Fy);
 
-        //- One gas sample at time t begins
-        void countGas(double t);
+        //- One gas sample at time t begins, of weight w: the gas sums of
+        //  this sample are added times w, and the gas results are the
+        //  weighted means (w = the sample's gas step / a reference step:
+        //  time means with an adjustable step)
+        void countGas(double t, double w = 1);
 
         //- Gas sums of the current batch
         double& binSum(BinSum s, int i) { return B(batch_, s, i); }
@@ -237,6 +242,7 @@ public:
         //- Counters (not summed over processors)
         std::vector<double>& sampleCounts() { return nS_; }
         std::vector<double>& gasCounts() { return nG_; }
+        std::vector<double>& gasWeights() { return wG_; }
         std::vector<double>& firstTimes() { return tFirst_; }
         std::vector<double>& lastTimes() { return tLast_; }
 

@@ -307,6 +307,8 @@ void Foam::functionObjects::stressProfiles::storeState()
     setProperty("edgeSums", e);
     setProperty("nSamples", L(bins_->sampleCounts()));
     setProperty("nGas", L(bins_->gasCounts()));
+    setProperty("gasWeights", L(bins_->gasWeights()));
+    setProperty("gasDeltaT", gasDeltaT_);
     setProperty("tFirst", L(bins_->firstTimes()));
     setProperty("tLast", L(bins_->lastTimes()));
 }
@@ -365,6 +367,12 @@ void Foam::functionObjects::stressProfiles::restoreState()
     }
     std::copy(s.begin(), s.end(), bins_->sampleCounts().begin());
     std::copy(g.begin(), g.end(), bins_->gasCounts().begin());
+    // (state written before the weights: samples of a fixed step)
+    scalarList gw;
+    if (!getProperty("gasWeights", gw) || gw.size() != g.size()) gw = g;
+    std::copy(gw.begin(), gw.end(), bins_->gasWeights().begin());
+    scalar dtRef;
+    if (getProperty("gasDeltaT", dtRef) && dtRef > 0) gasDeltaT_ = dtRef;
     std::copy(t0.begin(), t0.end(), bins_->firstTimes().begin());
     std::copy(t1.begin(), t1.end(), bins_->lastTimes().begin());
     Info<< name() << ": continuing the stored averages ("
@@ -404,17 +412,27 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
     OFstream os(dir/"profiles.dat");
     os.precision(8);
 
-    scalar S = 0, G = 0;
+    scalar S = 0, G = 0, Gw = 0;
     for (double x : tot.sampleCounts()) S += x;
     for (double x : tot.gasCounts()) G += x;
+    for (double x : tot.gasWeights()) Gw += x;
 
     os  << "# stressProfiles " << name() << " (aeolianDPMFoam), time "
         << time().timeName() << nl
         << "# window [" << timeStart_ << ", " << timeEnd_ << "] s, "
         << "sampleInterval " << sampleInterval_ << " DEM steps, "
         << S << " particle samples, " << G << " gas samples, "
-        << nBatches_ << " batches" << nl
-        << "# area Lx*thickness " << tot.area() << " m2, topStress "
+        << nBatches_ << " batches" << nl;
+    if (gasDeltaT_ > 0)
+    {
+        os  << "# gas samples weighted by their step: " << Gw*gasDeltaT_
+            << " s of gas time (reference step " << gasDeltaT_ << " s)" << nl;
+    }
+    else
+    {
+        os  << "# gas samples (saved times) weighted alike" << nl;
+    }
+    os  << "# area Lx*thickness " << tot.area() << " m2, topStress "
         << topStress_ << " Pa" << nl
         << "# each quantity: value, its standard error (batch means), its"
         << " sample count (_n)" << nl
@@ -506,7 +524,8 @@ Foam::functionObjects::stressProfiles::stressProfiles
     topStress_(0),
     cloud_(nullptr),
     geometryDone_(false),
-    gasDeltaT_(-1)
+    gasDeltaT_(-1),
+    gasStepVaried_(false)
 {
     read(dict);
     // -postProcess starts its own averages over the saved times
@@ -594,28 +613,25 @@ bool Foam::functionObjects::stressProfiles::execute()
         cloud_->sampleState(*this);
     }
 
-    const bool first = !bins_->batchHasGas();
-    bins_->countGas(t);
-
-    // The gas averages weight every gas step alike: right for a fixed step
-    // (adjustTimeStep: once at maxDeltaT before timeStart)
+    // Each gas sample weighs its step over the window's first (exactly 1
+    // for a fixed step): time means with an adjustable step too. The saved
+    // times of -postProcess weigh alike.
     const scalar dt = time().deltaTValue();
-    if (!functionObject::postProcess && gasDeltaT_ > 0
-     && mag(dt - gasDeltaT_) > 1e-9*gasDeltaT_)
+    scalar w = 1;
+    if (!functionObject::postProcess)
     {
-        WarningInFunction
-            << name() << ": the gas step changed inside the statistics"
-            << " window at t = " << t << " s (" << gasDeltaT_ << " -> " << dt
-            << " s). The gas profiles average gas steps alike, so a varying"
-            << " step weights them unevenly in time: start the window"
-            << " (timeStart) after the step has settled (maxDeltaT, or a"
-            << " fixed deltaT). Reported once." << endl;
-        gasDeltaT_ = 0;     // (warned)
+        if (gasDeltaT_ < 0) gasDeltaT_ = dt;
+        w = dt/gasDeltaT_;
+        if (w != 1 && !gasStepVaried_)
+        {
+            gasStepVaried_ = true;
+            Info<< name() << ": the gas step changed inside the window at t = "
+                << t << " s (" << gasDeltaT_ << " -> " << dt << " s); the"
+                << " gas samples are weighted by their step" << endl;
+        }
     }
-    else if (gasDeltaT_ < 0)
-    {
-        gasDeltaT_ = dt;
-    }
+    const bool first = !bins_->batchHasGas();
+    bins_->countGas(t, w);
 
     const volVectorField& U = lookupObject<volVectorField>(UName_);
     if (functionObject::postProcess)
@@ -666,11 +682,11 @@ bool Foam::functionObjects::stressProfiles::execute()
     for (int k = 0; k < bins_->nEdges(); ++k)
     {
         if (edgeL0_[k] < 0) continue;
-        const scalar w = edgeW_[k];
+        const scalar f = edgeW_[k];
         bins_->edgeSum(aeolian::StressProfileBins::eTau, k) +=
-            (1 - w)*tauL[edgeL0_[k]] + w*tauL[edgeL1_[k]];
+            w*((1 - f)*tauL[edgeL0_[k]] + f*tauL[edgeL1_[k]]);
         bins_->edgeSum(aeolian::StressProfileBins::eAdv, k) +=
-            (1 - w)*advL[edgeL0_[k]] + w*advL[edgeL1_[k]];
+            w*((1 - f)*advL[edgeL0_[k]] + f*advL[edgeL1_[k]]);
     }
 
     // Drag force density on the particles (explicit + implicit parts),
@@ -684,7 +700,7 @@ bool Foam::functionObjects::stressProfiles::execute()
     forAll(cbCell_, j)
     {
         const label c = cbCell_[j], b = cbBin_[j];
-        const scalar wV = cbFrac_[j]*V[c];
+        const scalar wV = w*cbFrac_[j]*V[c];
         bins_->binSum(aeolian::StressProfileBins::bDrag, b) += wV*fp[c].x();
         bins_->binSum(aeolian::StressProfileBins::bUgas, b) += wV*U[c].x();
         bins_->binSum(aeolian::StressProfileBins::bAlpha, b) += wV*alpha[c];

@@ -143,10 +143,14 @@ class stressProfiles
 
         bool geometryDone_;
 
-        //- Gas step of the window's gas samples (they are averaged per gas
-        //  step: a step that changes inside the window is warned about;
-        //  -1: none yet, 0: warned)
+        //- Reference gas step: that of the window's first gas sample; each
+        //  gas sample weighs its step over it (1 for a fixed step), so the
+        //  gas profiles are time means with an adjustable step too
+        //  (-1: none yet)
         scalar gasDeltaT_;
+
+        //- The step changed inside the window (reported once)
+        bool gasStepVaried_;
 
         //- -postProcess: the first saved time processed (output folder)
         word postStart_;
