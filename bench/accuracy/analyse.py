@@ -22,15 +22,22 @@ def timing(run):
 
 
 def cloud_means(run, t1):
+    """Time means over t >= t1 of Q and the bed surface: each gas step's
+    row weighted by its step (a row per gas step; with an adjustable step
+    a plain mean of the rows would weight the short steps' conditions up)"""
     f = glob.glob(os.path.join(work, run, 'postProcessing/cloud/*/cloudLog.dat'))[0]
-    q = b = n = 0
+    q = b = w = 0
+    tPrev = None
     for line in open(f):
         if line.startswith('#'):
             continue
         c = line.split()
-        if float(c[0]) >= t1 - 1e-12:
-            q += float(c[5]); b += float(c[4]); n += 1
-    return (q/n, b/n) if n else (math.nan, math.nan)
+        t = float(c[0])
+        if tPrev is not None and t >= t1 - 1e-12:
+            dt = t - tPrev
+            q += dt*float(c[5]); b += dt*float(c[4]); w += dt
+        tPrev = t
+    return (q/w, b/w) if w > 0 else (math.nan, math.nan)
 
 
 def planes(run, w):
@@ -98,7 +105,8 @@ demref = [r for _, r in dem if r in ok][-1]
 add('dem', dem, demref)
 gas = [('dt 2e-5 (n10)', 'base')] + [('dt %s (n%s)' % (d, n), 'gas_dt' + d)
        for d, n in (('3e-5', 15), ('4e-5', 20), ('5e-5', 25), ('6e-5', 30), ('7e-5', 35),
-                    ('8e-5', 40), ('1.6e-4', 80))]
+                    ('8e-5', 40), ('1.6e-4', 80))] + [
+       ('adjustable, max %s' % m, 'gas_adj' + m) for m in ('8e-5', '1e-4')]
 add('gas', gas, 'base')
 mesh = [('coarse 3x30', 'mesh_coarse'), ('default 6x60', 'base'), ('fine-x 12x60', 'mesh_finex'),
         ('fine 12x120', 'mesh_fine')]
