@@ -12,10 +12,10 @@ Description
     under MPI, whose progress thread shares the address space, each
     release is a TLB shoot-down across the cores (an inter-processor
     interrupt, expensive in a virtual machine): a clear-air run on two
-    ranks took 1.27-1.37 times as long for it (with grains the cloud's
-    own memory keeps the heap's top in use and the difference is within
-    1 %). Freed memory is therefore kept for reuse (trim above 256 MB,
-    16 MB of top pad, mmap only above 64 MB).
+    ranks took 1.27-1.37 times as long for it (with grains the
+    difference was within the noise: 4 alternating pairs, mean -1.5 %).
+    Freed memory is therefore kept for reuse (trim above 256 MB, 16 MB of
+    top pad, mmap only above 64 MB).
 
     glibc's own settings win: with MALLOC_TRIM_THRESHOLD_,
     MALLOC_MMAP_THRESHOLD_, MALLOC_TOP_PAD_ or GLIBC_TUNABLES in the
