@@ -423,14 +423,14 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
         << "sampleInterval " << sampleInterval_ << " DEM steps, "
         << S << " particle samples, " << G << " gas samples, "
         << nBatches_ << " batches" << nl;
-    if (gasDeltaT_ > 0)
+    if (functionObject::postProcess)
+    {
+        os  << "# gas samples (saved times) weighted alike" << nl;
+    }
+    else if (gasDeltaT_ > 0)
     {
         os  << "# gas samples weighted by their step: " << Gw*gasDeltaT_
             << " s of gas time (reference step " << gasDeltaT_ << " s)" << nl;
-    }
-    else
-    {
-        os  << "# gas samples (saved times) weighted alike" << nl;
     }
     os  << "# area Lx*thickness " << tot.area() << " m2, topStress "
         << topStress_ << " Pa" << nl
