@@ -701,6 +701,33 @@ void Engine<D>::refreshPeriodicGhosts()
 }
 
 
+namespace
+{
+    //- A bound of how far a pair can close within a step dt in free
+    //  flight, from its relative velocity dv, relative acceleration da
+    //  and the acceleration aFn of its own force of the last step (the
+    //  approach dot(dv, n) dt + (dot(da, n) + aFn) dt^2/2 of the contact
+    //  test, bounded for any normal n: L1 norms bound the Euclidean ones,
+    //  no square roots). Grains of a bed move together: their relative
+    //  motion is far smaller than the travel of each
+    template<int D>
+    inline double relativeTravel
+    (
+        const Vec<D>& dv, const Vec<D>& da, const double aFn, const double dt
+    )
+    {
+        double vs = 0, as = 0;
+        for (int k = 0; k < D; ++k)
+        {
+            vs += std::abs(dv[k]);
+            as += std::abs(da[k]);
+        }
+        as += std::abs(aFn);
+        return (vs + (0.5*dt)*as)*dt;
+    }
+}
+
+
 template<int D>
 void Engine<D>::build()
 {
@@ -1079,19 +1106,33 @@ void Engine<D>::build()
         pending_.clear();
     }
 
-    // Pairs in contact at the last step first: until the next build the
-    // contact test then takes the same branch for long runs of pairs
+    // Pairs in contact at the last step first, then those the contact
+    // test's quick rejection would not reject now (a gap within what the
+    // pair can close in one step), then the rest: until the next build
+    // the test then takes the same branch for long runs of pairs, and the
+    // two-at-a-time path seldom pairs a rejected lane with a computed one
     {
         std::vector<std::size_t>& order = S.permutation;
+        std::vector<char>& near = S.near;
         order.clear();
         order.reserve(pa_.size());
+        near.assign(pa_.size(), 0);
+        const double dt = set_.dt;
         for (std::size_t c = 0; c < pa_.size(); ++c)
         {
-            if (pFn_[c] != 0) order.push_back(c);
+            if (pFn_[c] != 0) { order.push_back(c); continue; }
+            const int a = pa_[c], b = pb_[c];
+            const double rr = r_[a] + r_[b]
+              + relativeTravel(v_[a] - v_[b], aPrev_[a] - aPrev_[b], 0, dt);
+            near[c] = magSqr(x_[b] - x_[a]) <= rr*rr;
         }
         for (std::size_t c = 0; c < pa_.size(); ++c)
         {
-            if (pFn_[c] == 0) order.push_back(c);
+            if (near[c]) order.push_back(c);
+        }
+        for (std::size_t c = 0; c < pa_.size(); ++c)
+        {
+            if (pFn_[c] == 0 && !near[c]) order.push_back(c);
         }
         permuteList(pa_, order, S.ints); permuteList(pb_, order, S.ints);
         permuteList(pown_, order, S.ints);
@@ -1276,6 +1317,45 @@ namespace
     }
 
 
+    //- The quick rejection of pair() on two lanes, in the order of
+    //  relativeTravel(): all bits set in a lane apart by more than it can
+    //  close within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and
+    //  ap_a - ap_b; pf: the pairs' forces of the last step)
+    inline __m128d quickRejection
+    (
+        const __m128d DX, const __m128d DY, const __m128d DVX,
+        const __m128d DVY, const __m128d DAX, const __m128d DAY,
+        const __m128d pf, const __m128d invMsum, const __m128d rs,
+        const __m128d dt, const __m128d halfDt
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d dist2 = _mm_add_pd
+        (
+            _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
+        );
+        const __m128d vs = _mm_add_pd
+        (
+            _mm_add_pd(zero, _mm_andnot_pd(sign, DVX)),
+            _mm_andnot_pd(sign, DVY)
+        );
+        const __m128d as = _mm_add_pd
+        (
+            _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_andnot_pd(sign, DAX)),
+                _mm_andnot_pd(sign, DAY)
+            ),
+            _mm_andnot_pd(sign, _mm_mul_pd(pf, invMsum))
+        );
+        const __m128d rr = _mm_add_pd
+        (
+            rs, _mm_mul_pd(_mm_add_pd(vs, _mm_mul_pd(halfDt, as)), dt)
+        );
+        return _mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr));
+    }
+
     //- Two pairs at a time, 2D, one species: the operations of pair() in
     //  the same order on both lanes (bitwise the same results). Returns
     //  the number of pairs done (even). A lane may be apart, in contact
@@ -1290,14 +1370,15 @@ namespace
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
         const Vec<2>* __restrict ap, const double* __restrict w,
-        const double* __restrict reach, double* __restrict pFn,
+        double* __restrict pFn,
         double* __restrict pDt, Vec<2>* __restrict imp,
         Vec<2>* __restrict mom, double* __restrict timp,
         double* __restrict tdamp,
         const NormalOscillator::FastPath& k, const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
         const double invKt, double& maxRatio, long& nContacts,
-        long& nVectorised
+        long& nVectorised, unsigned* __restrict work,
+        unsigned char* __restrict workApart
     )
     {
         const __m128d zero = _mm_setzero_pd();
@@ -1319,50 +1400,69 @@ namespace
         const __m128d mu = _mm_set1_pd(pm.mu);
         const __m128d negInvKt = _mm_set1_pd(-invKt);
 
+        // Pass 1, without branches: the quick rejection of every couple.
+        // A rejected lane's force and spring are zeroed here; the couples
+        // with a lane not rejected are listed for pass 2 (in order: the
+        // accumulations below keep the order of pair())
         std::size_t c = 0;
+        std::size_t nw = 0;
         for (; c + 1 < np; c += 2)
         {
             const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
-
-            __m128d DX, DY;
+            __m128d DX, DY, DVX, DVY, DAX, DAY;
             differenceXY(x, b0, a0, b1, a1, DX, DY);
+            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
+            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
+            const __m128d pf = _mm_loadu_pd(pFn + c);
+            const __m128d am =
+                quickRejection
+                (
+                    DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
+                );
+            _mm_storeu_pd(pFn + c, _mm_andnot_pd(am, pf));
+            if (Friction)
+            {
+                _mm_storeu_pd(pDt + c, _mm_andnot_pd(am, _mm_loadu_pd(pDt + c)));
+            }
+            const int apart = _mm_movemask_pd(am);
+            work[nw] = unsigned(c);
+            workApart[nw] = static_cast<unsigned char>(apart);
+            nw += (apart != 3);
+        }
+        const std::size_t cEnd = c;
+
+        // Pass 2: the couples with a lane not rejected
+        for (std::size_t q = 0; q < nw; ++q)
+        {
+            c = work[q];
+            const int apart = workApart[q];
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+
+            __m128d DX, DY, DVX, DVY, DAX, DAY;
+            differenceXY(x, b0, a0, b1, a1, DX, DY);
+            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
+            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
             const __m128d dist2 = _mm_add_pd
             (
                 _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
             );
-            const __m128d rr = _mm_add_pd
-            (
-                _mm_add_pd(rs, _mm_set_pd(reach[a1], reach[a0])),
-                _mm_set_pd(reach[b1], reach[b0])
-            );
-            const int apart =
-                _mm_movemask_pd(_mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr)));
-            if (apart == 3)
-            {
-                pFn[c] = 0; pFn[c + 1] = 0;
-                if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
-                continue;
-            }
+            const __m128d aFn = _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum);
             const __m128d dist = _mm_sqrt_pd(dist2);
             const __m128d inv = _mm_div_pd(one, dist);
             const __m128d NX = _mm_mul_pd(inv, DX);
             const __m128d NY = _mm_mul_pd(inv, DY);
-            __m128d DVX, DVY;
-            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
             const __m128d delta = _mm_sub_pd(rs, dist);
             const __m128d ddelta = _mm_add_pd
             (
                 _mm_add_pd(zero, _mm_mul_pd(DVX, NX)), _mm_mul_pd(DVY, NY)
             );
-            __m128d DAX, DAY;
-            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
             const __m128d ao = _mm_add_pd
             (
                 _mm_add_pd
                 (
                     _mm_add_pd(zero, _mm_mul_pd(DAX, NX)), _mm_mul_pd(DAY, NY)
                 ),
-                _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum)
+                aFn
             );
             const __m128d Fe = _mm_mul_pd(meff, ao);
 
@@ -1536,7 +1636,7 @@ namespace
                 }
             }
         }
-        return c;
+        return cEnd;
     }
 }
 #endif
@@ -1557,20 +1657,6 @@ void Engine<D>::computeContacts()
     double maxRatio = 0;
     long nContacts = 0;
 
-    // Distance each particle can travel within the step (bound)
-    const int nAll = int(x_.size());
-    reach_.resize(nAll);
-    for (int i = 0; i < nAll; ++i)
-    {
-        // (L1 norms bound the Euclidean ones: no square roots)
-        double vs = 0, as = 0;
-        for (int k = 0; k < D; ++k)
-        {
-            vs += std::abs(v_[i][k]);
-            as += std::abs(aPrev_[i][k]);
-        }
-        reach_[i] = (vs + as*dt)*dt;
-    }
 
     // One species (the paper's case): the law's constants stay in
     // registers instead of being looked up per pair
@@ -1591,7 +1677,6 @@ void Engine<D>::computeContacts()
     const Spin* __restrict w = w_.data();
     const double* __restrict r = r_.data();
     const double* __restrict invM = invM_.data();
-    const double* __restrict reach = reach_.data();
     double* __restrict pFn = pFn_.data();
     Tangent* __restrict pDt = pDt_.data();
     Vec<D>* __restrict imp = imp_.data();
@@ -1607,10 +1692,14 @@ void Engine<D>::computeContacts()
         const Vec<D> dx = x[b] - x[a];
         const double dist2 = magSqr(dx);
         const double rs = Mono ? 2*r0 : r[a] + r[b];
+        const Vec<D> dv = v[a] - v[b];
+        const Vec<D> da = ap[a] - ap[b];
+        const double invMab = Mono ? invMsum0 : invM[a] + invM[b];
 
         // Quick rejection without a square root: apart by more than the
-        // distance both can travel within the step
-        const double rr = rs + reach[a] + reach[b];
+        // pair can close within the step (a bound of the free flight's
+        // approach below)
+        const double rr = rs + relativeTravel(dv, da, pFn[c]*invMab, dt);
         if (dist2 > rr*rr)
         {
             pFn[c] = 0;
@@ -1620,7 +1709,6 @@ void Engine<D>::computeContacts()
 
         const double dist = std::sqrt(dist2);
         const Vec<D> n = (1.0/dist)*dx;
-        const Vec<D> dv = v[a] - v[b];
         const double delta = rs - dist;
         const double ddelta = dot(dv, n);
         const NormalOscillator& osc =
@@ -1628,9 +1716,7 @@ void Engine<D>::computeContacts()
         const double meff = osc.meff();
 
         // Other forces on the pair, predicted from the previous step
-        const double ao =
-            dot(ap[a] - ap[b], n)
-          + pFn[c]*(Mono ? invMsum0 : invM[a] + invM[b]);
+        const double ao = dot(da, n) + pFn[c]*invMab;
 
         const NormalOscillator::Result res =
             osc.step(delta, ddelta, meff*ao);
@@ -1734,6 +1820,8 @@ void Engine<D>::computeContacts()
             s.shared = target(a) < 0 || target(b) < 0;
             sampler_->contact(s);
         };
+        pairWork_.resize(np/2 + 1);
+        pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 2D, the only case that gets here)
         c0 = pairsSSE2<Friction, Sample>
         (
@@ -1741,12 +1829,13 @@ void Engine<D>::computeContacts()
             reinterpret_cast<const Vec<2>*>(x),
             reinterpret_cast<const Vec<2>*>(v),
             reinterpret_cast<const Vec<2>*>(ap),
-            reinterpret_cast<const double*>(w), reach, pFn,
+            reinterpret_cast<const double*>(w), pFn,
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
             osc0.fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
-            maxRatio, nContacts, stats_.nPairsVectorised
+            maxRatio, nContacts, stats_.nPairsVectorised,
+            pairWork_.data(), pairWorkApart_.data()
         );
     }
 #endif
@@ -1761,7 +1850,7 @@ void Engine<D>::computeContacts()
         const double h = dot(x_[i] - wl.p, wl.n);
         const double delta = r_[i] - h;
         const double ddelta = -dot(v_[i], wl.n);
-        if (delta < -reach_[i])
+        if (delta < -stepTravel(i, dt))
         {
             wFn_[c] = 0;
             if (Friction) wDt_[c] = Rot<D>::zero();

@@ -295,8 +295,10 @@ private:
     struct DragCoef { double f, dtg1, dt2g2; };
     std::vector<DragCoef> dragCoef_;
 
-    // Travel bound within the step (all particles)
-    std::vector<double> reach_;
+    // Scratch of the two-at-a-time contact pass: the couples of pairs
+    // not rejected at once, and which of their lanes were
+    std::vector<unsigned> pairWork_;
+    std::vector<unsigned char> pairWorkApart_;
 
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;
@@ -348,6 +350,7 @@ private:
         std::vector<double> br, bs;
         std::vector<char> fast;
         std::vector<std::size_t> permutation;
+        std::vector<char> near;
     };
     BuildScratch scratch_;
 
@@ -365,6 +368,20 @@ private:
         {
             return (std::uint64_t(std::uint32_t(a)) << 32)
                  | std::uint64_t(std::uint32_t(b));
+        }
+
+        //- A bound of the distance particle i can travel within a step dt
+        //  (from its velocity and last acceleration; L1 norms bound the
+        //  Euclidean ones: no square roots)
+        double stepTravel(int i, double dt) const
+        {
+            double vs = 0, as = 0;
+            for (int k = 0; k < D; ++k)
+            {
+                vs += std::abs(v_[i][k]);
+                as += std::abs(aPrev_[i][k]);
+            }
+            return (vs + as*dt)*dt;
         }
 
         void buildLaws();
