@@ -904,7 +904,9 @@ void Engine<D>::build()
         }
     }
 
-    auto add = [&](int sp, int sq)
+    // A pair within the cutoff (in bin order) to the list, by the rules
+    // above
+    auto addPair = [&](int sp, int sq)
     {
         int i = order[sp], j = order[sq];
         const bool li = i < nLocal_, lj = j < nLocal_;
@@ -919,21 +921,16 @@ void Engine<D>::build()
             const int src = ghostSrc_[j - nLocal_];
             if (src >= 0 && src <= i) return;
         }
+        if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
+        else { pa_.push_back(j); pb_.push_back(i); }
+        pown_.push_back(i);
+    };
+    auto add = [&](int sp, int sq)
+    {
         const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
-        if (magSqr(bx[sq] - bx[sp]) < rc*rc)
-        {
-            if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
-            else { pa_.push_back(j); pb_.push_back(i); }
-            pown_.push_back(i);
-        }
+        if (magSqr(bx[sq] - bx[sp]) < rc*rc) addPair(sp, sq);
     };
 
-    auto consider = [&](int sp, int sq)
-    {
-        // (pairs with a fast grain: the fast pass below)
-        if (fast[sp] || fast[sq]) return;
-        add(sp, sq);
-    };
 
     // The occupied bins, in order (from the sorted particles: a tall box
     // of a few flying grains over a bed is mostly empty bins)
@@ -945,6 +942,19 @@ void Engine<D>::build()
         if (occupied.empty() || occupied.back() != b) occupied.push_back(b);
     }
 
+    // The candidates within the cutoff are first listed without a branch
+    // (whether a candidate is within it is unpredictable), then added in
+    // the order they were found
+    std::vector<std::array<int, 2>>& cand = S.candidates;
+    std::size_t nc = 0;
+    auto probe = [&](int sp, int sq)
+    {
+        const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
+        const bool within = magSqr(bx[sq] - bx[sp]) < rc*rc;
+        cand[nc] = {{sp, sq}};
+        nc += within & !fast[sq];
+    };
+    long nbr[27];                       // (the forward half: 4 in 2D, 13 in 3D)
     for (const int b : occupied)
     {
         const int s0 = start[b], s1 = start[b + 1];
@@ -953,12 +963,10 @@ void Engine<D>::build()
             long bb = b;
             for (int k = 0; k < D; ++k) { c[k] = int(bb % nb[k]); bb /= nb[k]; }
         }
-        // Same bin
-        for (int sp = s0; sp < s1; ++sp)
-        {
-            for (int sq = sp + 1; sq < s1; ++sq) consider(sp, sq);
-        }
-        // Forward neighbours
+        // (the forward neighbours inside the box, and room for every
+        // candidate of this bin)
+        int nn = 0;
+        std::size_t room = std::size_t(s1 - s0)*(s1 - s0);
         for (const std::array<int, D>& o : fwd)
         {
             long nbIdx = 0;
@@ -970,13 +978,29 @@ void Engine<D>::build()
                 nbIdx = nbIdx*nb[k] + ck;
             }
             if (!inside) continue;
-            const int t0 = start[nbIdx], t1 = start[nbIdx + 1];
+            nbr[nn++] = nbIdx;
+            room += std::size_t(s1 - s0)*(start[nbIdx + 1] - start[nbIdx]);
+        }
+        if (cand.size() < nc + room) cand.resize(2*(nc + room));
+
+        // Same bin
+        for (int sp = s0; sp < s1; ++sp)
+        {
+            if (fast[sp]) continue;
+            for (int sq = sp + 1; sq < s1; ++sq) probe(sp, sq);
+        }
+        // Forward neighbours
+        for (int q = 0; q < nn; ++q)
+        {
+            const int t0 = start[nbr[q]], t1 = start[nbr[q] + 1];
             for (int sp = s0; sp < s1; ++sp)
             {
-                for (int sq = t0; sq < t1; ++sq) consider(sp, sq);
+                if (fast[sp]) continue;
+                for (int sq = t0; sq < t1; ++sq) probe(sp, sq);
             }
         }
     }
+    for (std::size_t k = 0; k < nc; ++k) addPair(cand[k][0], cand[k][1]);
 
     // Fast grains: every candidate within the widest cutoff, over as many
     // bins as it spans (a pair of two fast grains from the first of them)

@@ -62,6 +62,7 @@ Description
 #include "demVector.H"
 #include "demNormalOscillator.H"
 
+#include <array>
 #include <vector>
 #include <string>
 #include <cstdint>
@@ -350,6 +351,7 @@ private:
         std::vector<double> br, bs;
         std::vector<char> fast;
         std::vector<std::size_t> permutation;
+        std::vector<std::array<int, 2>> candidates;
         std::vector<char> near;
     };
     BuildScratch scratch_;
