@@ -98,6 +98,7 @@ void Engine<D>::addReflector
     const double m = mag(n);
     if (!(m > 0)) throw std::invalid_argument("reflector normal is zero");
     reflectors_.push_back(Reflector<D>{p, (1.0/m)*n, nm});
+    reflectorsClear_ = false;
 }
 
 
@@ -1166,6 +1167,18 @@ void Engine<D>::build()
     }
 
     x0_.assign(x_.begin(), x_.begin() + nLocal_);
+
+    // Whether every local is more than its skin from every reflecting
+    // plane: then, until a grain has moved by half its skin (moved_, which
+    // forces the next build), none can have reached one
+    reflectorsClear_ = true;
+    for (const Reflector<D>& rf : reflectors_)
+    {
+        for (int i = 0; i < nLocal_ && reflectorsClear_; ++i)
+        {
+            reflectorsClear_ = dot(x_[i] - rf.p, rf.n) > skin0_[i];
+        }
+    }
     needBuild_ = false;
     moved_ = false;
     indicesStable_ = true;
@@ -2166,7 +2179,9 @@ bool Engine<D>::integrate()
     const bool finite =
         drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
 
-    // Specular reflection at the reflecting planes
+    // Specular reflection at the reflecting planes (no grain within reach
+    // of one: no scan)
+    if (reflectorsClear_ && !moved_) return finite;
     for (const Reflector<D>& rf : reflectors_)
     {
         for (int i = 0; i < nLocal_; ++i)

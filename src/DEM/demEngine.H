@@ -336,6 +336,7 @@ private:
     std::vector<Vec<D>> x0_;
     std::vector<double> skin0_;
     bool needBuild_ = true;
+    bool reflectorsClear_ = false;      // no local within reach of a reflector
     bool moved_ = false;                // a local used up half its skin
     bool accumulatorsZero_ = false;     // imp_, mom_, timp_ zero (locals)
     double rMax_ = 0;

@@ -370,6 +370,56 @@ int main(int argc, char* argv[])
         CHECK(std::abs(a1[0] - 0.3) > 1e-3, "no collision happened");
     });
 
+    run("specularReflectionExact", [&]()
+    {
+        // Grains fly up without gravity into the reflecting plane y = 0.01 m:
+        // each step the height must be the mirror image of free flight,
+        // p - |p - (y0 + v t)|, and the vertical velocity must come back
+        // reversed exactly (round-off of the 20000 position updates aside:
+        // 1e-10 m; a reflection a step late or early is off by v dt = 1e-6
+        // to 2e-4 m). The grains start far from the plane: the engine skips
+        // its scan until one has used half its skin, so the second run
+        // (one skin for all, maxSkin 1) has a grain of 100 m/s that moves
+        // two skins a step and is 1.5 skins below the plane one step before
+        // it crosses
+        auto fly = [&](double maxSkin, std::vector<double> vy)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.3*d0; s.maxSkin = maxSkin;
+            s.lo = v2(0, -1); s.hi = v2(1, 1);
+            Engine<2> e(s, law(), law());
+            int sp = e.addSpecies(d0, rho0);
+            const double top = 0.01, y0 = top - 20*d0 - 1.5e-4;
+            e.addReflector(v2(0, top), v2(0, -1), "top");
+            const int n = int(vy.size());
+            for (int k = 0; k < n; ++k)
+            {
+                e.add(k + 1, sp, v2(0.01*(k + 1), y0), v2(0, vy[k]), 0);
+            }
+            double worst = 0, above = 0;
+            for (int step = 1; step <= 20000; ++step)
+            {
+                e.step();
+                for (int k = 0; k < n; ++k)
+                {
+                    const double free = y0 + vy[k]*step*s.dt;
+                    const double y = top - std::abs(top - free);
+                    worst = std::max(worst, std::abs(e.x(k)[1] - y));
+                    above = std::max(above, e.x(k)[1] - top);
+                }
+            }
+            bool reversed = true;
+            for (int k = 0; k < n; ++k) reversed = reversed && e.v(k)[1] == -vy[k];
+            CHECK(worst < 1e-10 && above <= 0 && reversed,
+                "maxSkin %g: largest height error %g m, largest height above "
+                "the plane %g m, velocities reversed: %d", maxSkin, worst,
+                above, int(reversed));
+            CHECK(e.stats().nReflections == n, "maxSkin %g: %ld reflections "
+                "(%d expected)", maxSkin, e.stats().nReflections, n);
+        };
+        fly(8, {0.5, 3, 12, 25});
+        fly(1, {0.5, 3, 25, 100});
+    });
+
     run("fastGrainsOwnSkinSameCollisions", [&]()
     {
         // Grains at 20-25 m/s hit a resting row on the wall, some across
