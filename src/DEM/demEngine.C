@@ -1694,7 +1694,6 @@ void Engine<D>::computeContacts()
     double maxRatio = 0;
     long nContacts = 0;
 
-
     // One species (the paper's case): the law's constants stay in
     // registers instead of being looked up per pair
     const NormalOscillator osc0 = pairOsc_[0];
