@@ -926,12 +926,16 @@ void Engine<D>::build()
         else { pa_.push_back(j); pb_.push_back(i); }
         pown_.push_back(i);
     };
-    auto add = [&](int sp, int sq)
+    // Within the pair cutoff (radii and half the two skins)
+    auto within = [&](int sp, int sq)
     {
         const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
-        if (magSqr(bx[sq] - bx[sp]) < rc*rc) addPair(sp, sq);
+        return magSqr(bx[sq] - bx[sp]) < rc*rc;
     };
-
+    auto add = [&](int sp, int sq)
+    {
+        if (within(sp, sq)) addPair(sp, sq);
+    };
 
     // The occupied bins, in order (from the sorted particles: a tall box
     // of a few flying grains over a bed is mostly empty bins)
@@ -950,10 +954,8 @@ void Engine<D>::build()
     std::size_t nc = 0;
     auto probe = [&](int sp, int sq)
     {
-        const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
-        const bool within = magSqr(bx[sq] - bx[sp]) < rc*rc;
         cand[nc] = {{sp, sq}};
-        nc += within & !fast[sq];
+        nc += within(sp, sq) & !fast[sq];
     };
     long nbr[27];                       // (the forward half: 4 in 2D, 13 in 3D)
     for (const int b : occupied)
