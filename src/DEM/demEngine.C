@@ -763,7 +763,18 @@ void Engine<D>::build()
     if (set_.maxSkin > 1)
     {
         const double T = set_.skinSteps*set_.dt;
-        const double cap = set_.maxSkin*set_.skin;
+        // (and no wider than a periodic box allows: a grain must not reach
+        // its own image)
+        double cap = set_.maxSkin*set_.skin;
+        for (int k = 0; k < D; ++k)
+        {
+            if (!set_.periodic[k]) continue;
+            const double L = set_.hi[k] - set_.lo[k];
+            cap = std::min
+            (
+                cap, std::max(set_.skin, 0.5*L*(1 - 1e-9) - 2*rMax_)
+            );
+        }
         for (int i = 0; i < nLocal_; ++i)
         {
             const double travel = T*(mag(v_[i]) + 0.5*T*mag(aPrev_[i]));

@@ -13,6 +13,10 @@
 #include "clockTime.H"
 #include "mathematicalConstants.H"
 #include "zeroGradientFvPatchFields.H"
+#include "emptyPolyPatch.H"
+#include "HashSet.H"
+#include <unordered_map>
+#include <vector>
 
 namespace Foam
 {
@@ -24,6 +28,24 @@ using namespace aeolian;
 namespace
 {
     typedef dem::Vec<2> V2;
+
+    //- Run engine code; a C++ exception (the engine refusing a state) stops
+    //  the run as a FatalError naming the time, never as an abort
+    template<class Fn>
+    void guarded(const Foam::Time& t, const char* what, const Fn& fn)
+    {
+        try
+        {
+            fn();
+        }
+        catch (const std::exception& ex)
+        {
+            using namespace Foam;
+            FatalErrorInFunction
+                << "DEM " << what << " at time " << t.timeName() << " s: "
+                << ex.what() << "." << exit(FatalError);
+        }
+    }
 
     inline V2 toV2(const Foam::vector& v)
     {
@@ -175,8 +197,13 @@ Foam::aeolianCloud::aeolianCloud
         aeolianParcel::readFields(*this);
     }
     readSettings();
+    if (readFields)
+    {
+        checkStartState();
+    }
     buildEngine();
     loadParcels();
+    checkGrainsApart();
 }
 
 
@@ -232,7 +259,25 @@ void Foam::aeolianCloud::readSettings()
             << "." << exit(FatalIOError);
     }
 
-    // The scene must be 2D with z empty
+    startEmpty_ = d.getOrDefault<Switch>("startEmpty", false);
+
+    // The gas: density and viscosity enter the drag (a negative density
+    // would reverse it, a zero viscosity divide by zero)
+    if
+    (
+        !(rhoc_.value() > 0) || !std::isfinite(rhoc_.value())
+     || !(muc_.value() > 0) || !std::isfinite(muc_.value())
+    )
+    {
+        FatalErrorInFunction
+            << "The gas of " << mesh_.time().constant()/"transportProperties"
+            << " has density " << rhoc_.value() << " kg/m3 (entry '"
+            << rhoc_.name() << "') and dynamic viscosity " << muc_.value()
+            << " Pa s (rho times entry 'nu'): both must be positive and"
+            << " finite (air: rho 1.2, nu 1.5e-05)." << exit(FatalError);
+    }
+
+    // The scene must be 2D with z empty, one cell thick
     if (mesh_.nSolutionD() != 2 || mesh_.solutionD()[vector::Z] != -1)
     {
         FatalErrorInFunction
@@ -243,6 +288,212 @@ void Foam::aeolianCloud::readSettings()
     const boundBox& bb = mesh_.bounds();
     thickness_ = bb.span().z();
     zMid_ = 0.5*(bb.min().z() + bb.max().z());
+    {
+        // (an empty patch also takes a mesh several cells thick out of
+        // the solution directions: every point must lie on the front or
+        // the back plane)
+        const scalar tol = 1e-6*thickness_;
+        bool oneCell = thickness_ > 0;
+        for (const point& pt : mesh_.points())
+        {
+            if
+            (
+                mag(pt.z() - bb.min().z()) > tol
+             && mag(pt.z() - bb.max().z()) > tol
+            )
+            {
+                oneCell = false;
+                break;
+            }
+        }
+        if (!returnReduce(oneCell, andOp<bool>()))
+        {
+            FatalErrorInFunction
+                << "aeolianCloud runs 2D cases in x-y: the mesh must be one"
+                << " cell thick in z, but it has points between its front"
+                << " and back planes (z = " << bb.min().z() << " and "
+                << bb.max().z() << " m). Make the mesh with one cell in z"
+                << " (blockMeshDict: (nx ny 1))." << exit(FatalError);
+        }
+    }
+
+    // Gravity must lie in the solution plane (the 2D engine drops z)
+    if (mag(g_.z()) > 1e-12*mag(g_))
+    {
+        FatalErrorInFunction
+            << "Gravity " << g_ << " m/s2 of "
+            << mesh_.time().constant()/"g" << " has a z component, but the"
+            << " 2D cloud moves in x-y (z is the empty direction): the grains"
+            << " would be weightless. Give it in the x-y plane, e.g. value"
+            << " (0 -9.81 0);" << exit(FatalError);
+    }
+}
+
+
+void Foam::aeolianCloud::checkStartState() const
+{
+    const Time& t = mesh_.time();
+    const label n = returnReduce(size(), sumOp<label>());
+    const fileName lagDir(t.timePath()/cloud::prefix/name());
+
+    // The per-grain files missing on this processor (or any)
+    auto missing = [&]()
+    {
+        string list;
+        for
+        (
+            const word& f
+          : wordList({"coordinates", "d", "rho", "U", "omega", "id"})
+        )
+        {
+            const bool has = isFile(lagDir/f) || isFile(lagDir/f + ".gz");
+            if (!has) list += (list.empty() ? "" : ", ") + f;
+        }
+        if (!isDir(lagDir)) list = "the whole folder";
+        // (the first processor's list that is not empty)
+        List<string> all(Pstream::nProcs());
+        all[Pstream::myProcNo()] = list;
+        Pstream::gatherList(all);
+        Pstream::scatterList(all);
+        for (const string& l : all)
+        {
+            if (!l.empty()) return l;
+        }
+        return list;
+    };
+
+    IOobject io
+    (
+        aeolianParcel::stateDictName, t.timeName(),
+        "uniform"/cloud::prefix/name(), mesh_,
+        IOobject::MUST_READ, IOobject::NO_WRITE, false
+    );
+    if (io.typeHeaderOk<IOdictionary>(true))
+    {
+        const IOdictionary sd(io);
+        const label n0 = sd.get<label>("nParticles");
+        if (n != n0)
+        {
+            const string miss = missing();
+            // (FatalError, not FatalIOError: post-processing skips a time
+            // with an IOerror as a warning, and this time is damaged)
+            FatalErrorInFunction
+                << "Time " << t.timeName() << " was saved with " << n0
+                << " grains (" << sd.objectPath() << "), but " << n
+                << " were read from " << lagDir
+                << (miss.empty() ? std::string() : " (missing: " + miss + ")").c_str()
+                << ". The time directory is damaged or incomplete (an"
+                << " interrupted write?): start from an earlier complete time"
+                << " (startFrom/startTime in system/controlDict, or remove"
+                << " this time directory), or remake the bed (aeolianBedInit)."
+                << exit(FatalError);
+        }
+    }
+    else if (n == 0 && !startEmpty_)
+    {
+        const string miss = missing();
+        FatalErrorInFunction
+            << "No grains at the start time " << t.timeName() << ": "
+            << lagDir << " holds no cloud"
+            << (miss.empty() ? std::string() : " (missing: " + miss + ")").c_str()
+            << ". Make the bed first (aeolianBedInit), start from a time that"
+            << " has grains, or, for a run that starts without grains on"
+            << " purpose, set 'startEmpty true;' in " << dict_.name() << "."
+            << exit(FatalError);
+    }
+}
+
+
+void Foam::aeolianCloud::checkGrainsApart() const
+{
+    const engineType& e = engine_();
+    const label n = e.nLocal();
+    if (!n) return;
+
+    // Duplicate ids (all processors): the contact histories are keyed by id
+    {
+        labelList ids(n);
+        for (label i = 0; i < n; ++i) ids[i] = label(e.id(int(i)));
+        List<labelList> all(Pstream::nProcs());
+        all[Pstream::myProcNo()] = ids;
+        Pstream::gatherList(all);
+        label dup = -1;
+        if (Pstream::master())
+        {
+            labelHashSet seen;
+            for (const labelList& l : all)
+            {
+                for (const label id : l)
+                {
+                    if (!seen.insert(id)) { dup = id; break; }
+                }
+                if (dup != -1) break;
+            }
+        }
+        Pstream::scatter(dup);
+        if (dup != -1)
+        {
+            FatalErrorInFunction
+                << "Particle id " << dup << " appears more than once in the"
+                << " state of time " << mesh_.time().timeName() << " ("
+                << mesh_.time().timePath()/cloud::prefix/name()/"id"
+                << "): every grain needs its own id (the contact histories"
+                << " are keyed by it)." << exit(FatalError);
+        }
+    }
+
+    // Pairs closer than the overlap guard allows (on this processor; the
+    // first DEM step checks the pairs across processors): binned by the
+    // largest diameter, the neighbouring bins searched
+    scalar dMax = 0;
+    for (label i = 0; i < n; ++i) dMax = max(dMax, 2*e.radius(int(i)));
+    const scalar h = dMax;
+    std::unordered_map<long long, std::vector<int>> bins;
+    auto key = [&](const V2& x, int di, int dj)
+    {
+        const long long ix = static_cast<long long>(std::floor(x[0]/h)) + di;
+        const long long iy = static_cast<long long>(std::floor(x[1]/h)) + dj;
+        return ix*2000003LL + iy;
+    };
+    for (label i = 0; i < n; ++i)
+    {
+        bins[key(e.x(int(i)), 0, 0)].push_back(int(i));
+    }
+    const scalar abortRatio = e.settings().overlapAbort;
+    for (label i = 0; i < n; ++i)
+    {
+        const V2& xi = e.x(int(i));
+        for (int di = -1; di <= 1; ++di)
+        {
+            for (int dj = -1; dj <= 1; ++dj)
+            {
+                const auto it = bins.find(key(xi, di, dj));
+                if (it == bins.end()) continue;
+                for (const int j : it->second)
+                {
+                    if (j <= i) continue;
+                    const V2 dx = e.x(j) - xi;
+                    const scalar rs = e.radius(int(i)) + e.radius(j);
+                    const scalar dist = std::sqrt(dem::magSqr(dx));
+                    if ((rs - dist)/rs > abortRatio)
+                    {
+                        FatalErrorInFunction
+                            << "Particles " << label(e.id(int(i))) << " at " << xi[0]
+                            << " " << xi[1] << " and " << label(e.id(j)) << " at "
+                            << e.x(j)[0] << " " << e.x(j)[1] << " (time "
+                            << mesh_.time().timeName() << ") overlap by "
+                            << (rs - dist)/rs << " of their diameter, more"
+                            << " than overlapAbort = " << abortRatio << " of "
+                            << dict_.name() << (dist > 0 ? "" : " (they lie at"
+                            " the same point)") << ": the contact would shoot"
+                            << " them apart. Correct the state (or the bed"
+                            << " settings: bedInit spacing, jitter)."
+                            << exit(FatalError);
+                    }
+                }
+            }
+        }
+    }
 }
 
 
@@ -281,6 +532,15 @@ void Foam::aeolianCloud::buildEngine()
     const scalar dRef = positive(partDict, "d");
     positive(partDict, "rho");
     s.skin = dRef*positive(d, "skin", 0.3);
+    if (dRef > thickness_*(1 + 1e-6))
+    {
+        FatalIOErrorInFunction(partDict)
+            << "Entry 'd' in " << partDict.name() << " is " << dRef << " m,"
+            << " more than the mesh thickness " << thickness_ << " m: in 2D"
+            << " each grain must fit in the slab (its volume over the cell"
+            << " volume gives alpha_f). Make the mesh at least one diameter"
+            << " thick in z (the paper: exactly one)." << exit(FatalIOError);
+    }
     // A grain that would use up the skin within skinSteps DEM steps gets a
     // wider one of its own, up to maxSkin x skin (1: one skin for all)
     s.maxSkin = d.getOrDefault<scalar>("maxSkin", 8);
@@ -329,6 +589,23 @@ void Foam::aeolianCloud::buildEngine()
         s.periodic[k] = periodic[k] && !Pstream::parRun();
         s.lo[k] = bb.min()[k];
         s.hi[k] = bb.max()[k];
+    }
+    for (direction k = 0; k < 2; ++k)
+    {
+        // A grain must not meet its own periodic image: the box at least
+        // twice the interaction range (the base skin; fast grains' wider
+        // skins are capped by the engine)
+        const scalar L = bb.span()[k];
+        if (periodic[k] && L < 2*(dRef + s.skin))
+        {
+            FatalIOErrorInFunction(d)
+                << "The periodic length in " << (k ? "y" : "x") << " is " << L
+                << " m, less than twice the interaction range d + skin = "
+                << dRef + s.skin << " m (entries 'skin' of " << d.name()
+                << " and 'd' of its 'particle'): a grain would meet its own"
+                << " image. Widen the mesh or reduce 'skin'."
+                << exit(FatalIOError);
+        }
     }
     width_ = bb.span().x();
     Lx_ = periodic[0] ? bb.span().x() : 0;
@@ -380,6 +657,15 @@ void Foam::aeolianCloud::buildEngine()
         // The plane from the processors that hold faces of the patch (in
         // parallel a processor may hold none)
         const polyPatch& pp = mesh_.boundaryMesh()[patchi];
+        if (pp.coupled() || isA<emptyPolyPatch>(pp))
+        {
+            FatalIOErrorInFunction(d)
+                << "Patch '" << name << "' listed in '" << what << "' of "
+                << d.name() << " is of type " << pp.type() << ": walls and"
+                << " reflectors must be planar boundaries of the domain that"
+                << " are neither coupled (cyclic, processor) nor empty. Remove"
+                << " it from '" << what << "'." << exit(FatalIOError);
+        }
         const label nFaces = returnReduce(pp.size(), sumOp<label>());
         if (!nFaces)
         {
@@ -415,6 +701,43 @@ void Foam::aeolianCloud::buildEngine()
         n = toV2(-n0);
     };
 
+    // No patch twice, none both wall and reflector
+    {
+        const wordList walls(d.get<wordList>("walls"));
+        const wordList refl(d.getOrDefault<wordList>("reflectors", wordList()));
+        wordHashSet seen;
+        forAll(walls, i)
+        {
+            const word& name = walls[i];
+            if (!seen.insert(name))
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << name << "' appears twice in 'walls' of "
+                    << d.name() << ": list each wall once."
+                    << exit(FatalIOError);
+            }
+        }
+        wordHashSet seenR;
+        for (const word& name : refl)
+        {
+            if (seen.found(name))
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << name << "' is listed both in 'walls' and"
+                    << " in 'reflectors' of " << d.name() << ": a boundary is"
+                    << " either a soft-sphere wall or a specular reflector."
+                    << " Keep it in one of the two lists."
+                    << exit(FatalIOError);
+            }
+            if (!seenR.insert(name))
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << name << "' appears twice in 'reflectors'"
+                    << " of " << d.name() << ": list each reflector once."
+                    << exit(FatalIOError);
+            }
+        }
+    }
     for (const word& name : d.get<wordList>("walls"))
     {
         V2 p, n;
@@ -528,7 +851,7 @@ void Foam::aeolianCloud::loadParcels()
         // give the neighbours the entries, the build keeps those it needs
         exchange_->shareHistory(hist);
     }
-    e.importHistory(hist);
+    guarded(mesh_.time(), "history import", [&]{ e.importHistory(hist); });
 
     try
     {
@@ -841,7 +1164,7 @@ void Foam::aeolianCloud::evolve()
         }
         if (now.empty())
         {
-            e.step();
+            guarded(mesh_.time(), "step", [&]{ e.step(); });
         }
         else
         {
@@ -849,7 +1172,7 @@ void Foam::aeolianCloud::evolve()
             for (aeolianSampler* smp : now) smp->beginSample(e);
             multiSampler_.targets = now;
             e.setSampler(&multiSampler_);
-            e.step(true);
+            guarded(mesh_.time(), "step", [&]{ e.step(true); });
             e.setSampler(nullptr);
             for (aeolianSampler* smp : now) smp->endSample();
         }
@@ -892,7 +1215,7 @@ void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
 
     sampler.beginSample(e);
     e.setSampler(&sampler);
-    e.step(true);
+    guarded(mesh_.time(), "step", [&]{ e.step(true); });
     e.setSampler(nullptr);
     sampler.endSample();
 
@@ -919,7 +1242,7 @@ void Foam::aeolianCloud::settle(const scalar duration)
         << " s (" << nSteps << " DEM steps, no gas)" << endl;
     for (label s = 0; s < nSteps; ++s)
     {
-        e.step();
+        guarded(mesh_.time(), "settling step", [&]{ e.step(); });
         if (s % 10000 == 0 || s == nSteps - 1)
         {
             scalar vmax = 0;
@@ -1219,7 +1542,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
             "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
-            "reflectors", "drag", "bedInit"
+            "reflectors", "drag", "bedInit", "startEmpty"
         })
     );
 

@@ -189,6 +189,10 @@ private:
         //- Fraction of the cells at alphaMin above which the log warns
         scalar alphaFloorWarn_ = 0.05;
 
+        //- The case starts without grains on purpose (cloudProperties
+        //  startEmpty): no grains read is then no error
+        bool startEmpty_ = false;
+
         //- Log
         autoPtr<OFstream> logFile_;
         scalar cpuDEM_, cpuCoupling_;
@@ -198,6 +202,16 @@ private:
 
         void readSettings();
         void buildEngine();
+
+        //- The state read at the start against the count it was saved
+        //  with (time/uniform/lagrangian/<cloud>/cloudState) and itself:
+        //  a damaged or missing state is a FatalError naming the file
+        void checkStartState() const;
+
+        //- No two grains closer than (1 - overlapAbort) of their contact
+        //  distance, and no duplicate ids (at a start and after the bed is
+        //  made): such a state would blow up or divide by zero
+        void checkGrainsApart() const;
         void loadParcels();
         //- x wrapped into the periodic domain (unchanged if not periodic)
         scalar wrapX(const scalar x) const;
@@ -264,7 +278,10 @@ public:
         void evolve();
 
         //- Re-read the parcels into the engine (after adding parcels)
-        void reload() { loadParcels(); locate(); computeAlpha(); }
+        void reload()
+        {
+            loadParcels(); checkGrainsApart(); locate(); computeAlpha();
+        }
 
         //- DEM alone (wind off, no drag) for a given time
         void settle(const scalar duration);

@@ -8,11 +8,14 @@
 #include "IOField.H"
 #include "CompactIOField.H"
 #include "Cloud.H"
+#include "IOdictionary.H"
 
 namespace Foam
 {
     defineTemplateTypeNameAndDebug(Cloud<aeolianParcel>, 0);
 }
+
+const Foam::word Foam::aeolianParcel::stateDictName("cloudState");
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
@@ -97,20 +100,73 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
     IOField<label> id(c.fieldIOobject("id", IOobject::MUST_READ), valid);
     c.checkFieldIOobject(c, id);
 
-    // Optional: absent in a bed written by hand
+    // Optional: absent in a bed written by hand; if present, complete
     IOobject aIO(c.fieldIOobject("aPrev", IOobject::READ_IF_PRESENT));
-    IOField<vector> aPrev(aIO, valid && aIO.typeHeaderOk<IOField<vector>>(true));
-    // (existence only: in ASCII the compact field's header names the
-    // plain field-of-fields class)
+    const bool hasAPrev = valid && aIO.typeHeaderOk<IOField<vector>>(true);
+    IOField<vector> aPrev(aIO, hasAPrev);
+    if (hasAPrev && aPrev.size() != c.size())
+    {
+        FatalIOErrorInFunction(aPrev.objectPath())
+            << "The file " << aPrev.objectPath() << " holds " << aPrev.size()
+            << " values for " << c.size() << " particles: the time directory"
+            << " is damaged (an interrupted write?). Restart from an earlier"
+            << " time, or remove the file (the first step then starts without"
+            << " the previous accelerations)." << exit(FatalIOError);
+    }
+
+    // The contact histories: both files or none, one entry per particle and
+    // two state values per contact. (Existence only: in ASCII the compact
+    // field's header names the plain field-of-fields class.)
     IOobject ciIO(c.fieldIOobject("contactIds", IOobject::READ_IF_PRESENT));
-    const bool hasContacts =
+    IOobject csIO(c.fieldIOobject("contactState", IOobject::READ_IF_PRESENT));
+    const bool hasIds =
         valid && ciIO.typeHeaderOk<CompactIOField<Field<label>, label>>(false);
+    const bool hasState =
+        valid && csIO.typeHeaderOk<CompactIOField<Field<scalar>, scalar>>(false);
+    if (hasIds != hasState)
+    {
+        FatalIOErrorInFunction(hasIds ? csIO.objectPath() : ciIO.objectPath())
+            << "The contact history of " << c.time().timeName() << " is"
+            << " incomplete: " << (hasIds ? ciIO : csIO).objectPath()
+            << " exists but " << (hasIds ? csIO : ciIO).objectPath()
+            << " does not (an interrupted write?). Restart from an earlier"
+            << " time, or remove both files to start without contact"
+            << " histories." << exit(FatalIOError);
+    }
+    const bool hasContacts = hasIds && hasState;
     CompactIOField<Field<label>, label> cIds(ciIO, hasContacts);
-    CompactIOField<Field<scalar>, scalar> cState
-    (
-        c.fieldIOobject("contactState", IOobject::READ_IF_PRESENT),
-        hasContacts
-    );
+    CompactIOField<Field<scalar>, scalar> cState(csIO, hasContacts);
+    if (hasContacts)
+    {
+        label bad = -1;
+        if (cIds.size() == c.size() && cState.size() == c.size())
+        {
+            forAll(cIds, i)
+            {
+                if (cState[i].size() != 2*cIds[i].size()) { bad = i; break; }
+            }
+        }
+        else
+        {
+            bad = 0;
+        }
+        if (bad >= 0)
+        {
+            FatalIOErrorInFunction(cState.objectPath())
+                << "The contact history of " << c.time().timeName()
+                << " does not fit its particles: " << cIds.objectPath()
+                << " has " << cIds.size() << " entries and "
+                << cState.objectPath() << " " << cState.size() << " for "
+                << c.size() << " particles"
+                << (cIds.size() == c.size() && cState.size() == c.size()
+                    ? " (their contacts differ at particle " + name(bad) + ")"
+                    : std::string()).c_str()
+                << ". The files come from different times or an interrupted"
+                << " write: restart from an earlier time, or remove both"
+                << " files to start without contact histories."
+                << exit(FatalIOError);
+        }
+    }
 
     label i = 0;
     for (aeolianParcel& p : c)
@@ -120,8 +176,8 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         p.U_ = U[i];
         p.omega_ = omega[i];
         p.id_ = id[i];
-        if (aPrev.size() == c.size()) p.aPrev_ = aPrev[i];
-        if (hasContacts && cIds.size() == c.size())
+        if (hasAPrev) p.aPrev_ = aPrev[i];
+        if (hasContacts)
         {
             p.contactIds_ = cIds[i];
             p.contactState_ = cState[i];
@@ -184,6 +240,24 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     (
         IOstream::BINARY, IOstream::currentVersion,
         c.time().writeCompression(), np > 0
+    );
+
+    // Written last: the number of particles of the saved state (all
+    // processors), which a start from this time checks against what it reads
+    IOdictionary state
+    (
+        IOobject
+        (
+            stateDictName, c.time().timeName(),
+            "uniform"/cloud::prefix/c.name(), c.pMesh(),
+            IOobject::NO_READ, IOobject::NO_WRITE, false
+        )
+    );
+    state.add("nParticles", returnReduce(np, sumOp<label>()));
+    state.regIOobject::writeObject
+    (
+        IOstream::ASCII, IOstream::currentVersion,
+        c.time().writeCompression(), true
     );
 }
 

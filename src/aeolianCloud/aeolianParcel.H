@@ -53,6 +53,10 @@ class aeolianParcel
 
 public:
 
+    //- Name of the dictionary (time/uniform/lagrangian/<cloud>/) holding
+    //  the particle count of a saved state, written after the fields
+    static const word stateDictName;
+
     friend class Cloud<aeolianParcel>;
 
     // Constructors

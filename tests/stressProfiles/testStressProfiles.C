@@ -12,7 +12,9 @@ Description
     the exact bin values; a static stack and a small periodic bed settled
     under gravity with the DEM engine give a collision stress sigma_yy equal
     to the weight above each plane per unit area (MercuryCG-style static
-    balance). Prints PASS/FAIL lines; exit code 1 on failure.
+    balance); the bin edge cases (one geometric bin, many graded bins
+    without a floating-point exception) and the refusal of bad bin values.
+    Prints PASS/FAIL lines; exit code 1 on failure.
 
 \*---------------------------------------------------------------------------*/
 
@@ -20,8 +22,10 @@ Description
 #include "demEngine.H"
 #include "aeolianTest.H"
 
+#include <cfenv>
 #include <cstdio>
 #include <cmath>
+#include <stdexcept>
 #include <functional>
 #include <string>
 #include <vector>
@@ -157,6 +161,70 @@ int main()
             CHECK(bad == 0, "%d of %zu heights in another bin than the search",
                 bad, ys.size());
         }
+    });
+
+    run("binsEdgeCasesAndBadValues", [&]()
+    {
+        // (OpenFOAM traps these: a raised flag is a SIGFPE in a run)
+        const int trapped = FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW;
+        auto invalid = [](const std::function<void()>& f)
+        {
+            try { f(); }
+            catch (const std::invalid_argument&) { return true; }
+            catch (...) {}
+            return false;
+        };
+
+        // One geometric bin: [y0, y1] (any firstHeight in (0, y1 - y0]),
+        // without a floating-point exception
+        for (double h1 : {0.35, 1e-4})
+        {
+            std::feclearexcept(FE_ALL_EXCEPT);
+            const std::vector<double> g1 = SPB::gradedEdges(0, 0.35, h1, 1);
+            const int fe = std::fetestexcept(trapped);
+            CHECK(g1.size() == 2 && g1[0] == 0 && g1[1] == 0.35,
+                "nBins 1 geometric (firstHeight %g): %zu edges, not [0, 0.35]",
+                h1, g1.size());
+            CHECK(fe == 0, "nBins 1 geometric (firstHeight %g): floating-point"
+                " exception %d", h1, fe);
+            CHECK(!invalid([&]() { SPB b(g1, 1.0, 2); }), "one bin refused");
+        }
+
+        // Many graded bins: r^n must not overflow
+        std::feclearexcept(FE_ALL_EXCEPT);
+        const std::vector<double> gm = SPB::gradedEdges(0, 0.35, 1e-7, 3000);
+        const int fe = std::fetestexcept(trapped);
+        CHECK(fe == 0, "3000 graded bins: floating-point exception %d", fe);
+        CHECK(gm.size() == 3001 && near(gm[1], 1e-7) && gm[3000] == 0.35,
+            "3000 graded bins: ends");
+
+        // Bad values are refused (std::invalid_argument)
+        CHECK(invalid([]() { SPB::uniformEdges(0, 1, 0); }), "uniform n 0");
+        CHECK(invalid([]() { SPB::uniformEdges(0, 1, -3); }), "uniform n -3");
+        CHECK(invalid([]() { SPB::uniformEdges(1, 0, 4); }), "uniform y1 < y0");
+        CHECK(invalid([]() { SPB::uniformEdges(0, 0, 4); }), "uniform y1 = y0");
+        CHECK
+        (
+            invalid([]() { SPB::uniformEdges(0, INFINITY, 4); }),
+            "uniform y1 inf"
+        );
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, 0.1, 0); }), "graded n 0");
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, 0.1, -3); }), "graded n -3");
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, 0, 4); }), "graded h1 0");
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, -0.1, 4); }), "graded h1 < 0");
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, 0.3, 4); }), "graded h1 n > L");
+        CHECK(invalid([]() { SPB::gradedEdges(0, 1, NAN, 4); }), "graded h1 nan");
+        CHECK(invalid([]() { SPB::gradedEdges(1, 0, 0.1, 4); }), "graded y1 < y0");
+        CHECK
+        (
+            invalid([]() { SPB b(std::vector<double>{0, 0.2, 0.2, 1}, 1.0, 2); }),
+            "edges not strictly increasing"
+        );
+        CHECK
+        (
+            invalid([]() { SPB b(std::vector<double>{0}, 1.0, 2); }),
+            "a single edge"
+        );
     });
 
     run("particleMomentsExact", [&]()

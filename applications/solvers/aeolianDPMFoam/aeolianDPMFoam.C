@@ -58,8 +58,15 @@ int main(int argc, char *argv[])
 
     Info<< "\nStarting time loop\n" << endl;
 
+    bool functionsChecked = false;
     while (runTime.run())
     {
+        if (!functionsChecked)
+        {
+            functionsChecked = true;
+            #include "checkFunctionObjects.H"
+        }
+
         // Courant number per second of step of the last flux
         const scalar coPerDt = 0.5*gMax
         (

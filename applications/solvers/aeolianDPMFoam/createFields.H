@@ -10,6 +10,17 @@ Description
     alpha.air, k.air, ...; the pressure p is kinematic (p/rho).
 \*---------------------------------------------------------------------------*/
 
+// (post-processing with -time selecting no saved time falls back on
+// 'constant', where no field is)
+if (runTime.timeName() == runTime.constant())
+{
+    FatalErrorInFunction
+        << "No saved time of " << runTime.path() << " is selected (the"
+        << " time options select none, e.g. -time '1:' beyond the last"
+        << " time): see foamListTimes for the times there are."
+        << exit(FatalError);
+}
+
 #include "readGravitationalAcceleration.H"
 
 const word continuousPhaseName

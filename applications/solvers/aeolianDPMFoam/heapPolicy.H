@@ -11,9 +11,8 @@ Description
     many times per step (brk/munmap). In a serial run that costs little;
     under MPI, whose progress thread shares the address space, each
     release is a TLB shoot-down across the cores (an inter-processor
-    interrupt, expensive in a virtual machine): a clear-air run on two
-    ranks took 1.27-1.37 times as long for it (with grains the
-    difference was within the noise: 4 alternating pairs, mean -1.5 %).
+    interrupt, expensive in a virtual machine), which slows the gas of a
+    decomposed run markedly (bench/parallel/README.md has the figure).
     Freed memory is therefore kept for reuse (trim above 256 MB, 16 MB of
     top pad, mmap only above 64 MB).
 

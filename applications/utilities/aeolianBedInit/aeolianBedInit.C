@@ -103,11 +103,53 @@ int main(int argc, char *argv[])
     const scalar settleTime = bd.get<scalar>("settleTime");
     Random rnd(bd.getOrDefault<label>("seed", 1));
 
-    if (N < 0 || !(spacing >= 1) || !(settleTime >= 0))
+    if (N < 0 || !(spacing >= 1) || !std::isfinite(spacing) || !(settleTime >= 0))
     {
         FatalIOErrorInFunction(bd)
             << "bedInit needs nParticles >= 0, spacing >= 1 (in diameters)"
-            << " and settleTime >= 0." << exit(FatalIOError);
+            << " and settleTime >= 0; they are " << N << ", " << spacing
+            << " and " << settleTime << "." << exit(FatalIOError);
+    }
+    // Neighbours in a row are spacing*d apart: a larger random offset than
+    // half the gap could make them overlap at the start
+    const scalar jitterMax = 0.5*(spacing - 1);
+    if (!(jitter >= 0) || jitter > jitterMax*(1 + 1e-12))
+    {
+        FatalIOErrorInFunction(bd)
+            << "Entry 'jitter' in " << bd.name() << " (the random x offset of"
+            << " a lattice grain, in diameters) is " << jitter << "; it must"
+            << " lie in [0, (spacing - 1)/2] = [0, " << jitterMax << "], so"
+            << " that neighbours in a row cannot overlap. Reduce jitter or"
+            << " raise spacing." << exit(FatalIOError);
+    }
+    if (!std::isfinite(firstRow))
+    {
+        FatalIOErrorInFunction(bd)
+            << "Entry 'firstRow' in " << bd.name() << " must be a finite"
+            << " height [m]; it is " << firstRow << "." << exit(FatalIOError);
+    }
+
+    // The initial wind's entries, checked before anything is written
+    const dictionary* wdPtr = bd.findDict("initialWind");
+    scalar uStar = 0, z0 = d/30, kappa = 0.41, Cmu = 0.09;
+    if (wdPtr)
+    {
+        const dictionary& wd = *wdPtr;
+        uStar = wd.get<scalar>("uStar");
+        z0 = wd.getOrDefault<scalar>("z0", d/30);
+        kappa = wd.getOrDefault<scalar>("kappa", 0.41);
+        Cmu = wd.getOrDefault<scalar>("Cmu", 0.09);
+        auto check = [&](const char* key, scalar v, bool ok, const char* range)
+        {
+            if (ok && std::isfinite(v)) return;
+            FatalIOErrorInFunction(wd)
+                << "Entry '" << key << "' in " << wd.name() << " is " << v
+                << "; it must be " << range << "." << exit(FatalIOError);
+        };
+        check("uStar", uStar, uStar >= 0, "zero or positive [m/s]");
+        check("z0", z0, z0 > 0, "positive [m] (default d/30)");
+        check("kappa", kappa, kappa > 0, "positive (von Karman, default 0.41)");
+        check("Cmu", Cmu, Cmu > 0, "positive (k-epsilon, default 0.09)");
     }
 
     const boundBox& bb = mesh.bounds();
@@ -145,19 +187,8 @@ int main(int argc, char *argv[])
     const scalar ys = cloud.bedSurface();
     Info<< "Bed surface after settling: " << ys << " m" << nl << endl;
 
-    if (bd.found("initialWind"))
+    if (wdPtr)
     {
-        const dictionary& wd = bd.subDict("initialWind");
-        const scalar uStar = wd.get<scalar>("uStar");
-        const scalar z0 = wd.getOrDefault<scalar>("z0", d/30);
-        const scalar kappa = wd.getOrDefault<scalar>("kappa", 0.41);
-        const scalar Cmu = wd.getOrDefault<scalar>("Cmu", 0.09);
-        if (!(uStar >= 0) || !(z0 > 0))
-        {
-            FatalIOErrorInFunction(wd)
-                << "initialWind needs uStar >= 0 and z0 > 0." << exit(FatalIOError);
-        }
-
         auto readField = [&](const word& name)
         {
             return IOobject

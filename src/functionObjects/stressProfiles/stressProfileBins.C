@@ -78,6 +78,14 @@ std::vector<double> StressProfileBins::uniformEdges
     double y0, double y1, int n
 )
 {
+    if (n < 1 || !std::isfinite(y0) || !std::isfinite(y1) || !(y1 > y0))
+    {
+        throw std::invalid_argument
+        (
+            "StressProfileBins: uniform bins need n >= 1 and finite"
+            " y0 < y1"
+        );
+    }
     std::vector<double> e(n + 1);
     for (int i = 0; i <= n; ++i) e[i] = y0 + (y1 - y0)*double(i)/n;
     e[n] = y1;
@@ -92,17 +100,28 @@ std::vector<double> StressProfileBins::gradedEdges
 {
     // Geometric growth r with h1 (r^n - 1)/(r - 1) = y1 - y0 (bisection)
     const double L = y1 - y0;
-    if (!(h1 > 0) || n < 1 || h1*n > L)
+    if
+    (
+        !std::isfinite(y0) || !std::isfinite(y1) || !(L > 0)
+     || !(h1 > 0) || n < 1 || h1*n > L
+    )
     {
         throw std::invalid_argument
         (
-            "StressProfileBins: graded bins need 0 < firstHeight*n <= y1-y0"
+            "StressProfileBins: graded bins need finite y0 < y1, n >= 1"
+            " and 0 < firstHeight*n <= y1-y0"
         );
     }
+    // One bin: the whole range (the series has the one term y1 - y0;
+    // the growth ratio is arbitrary and the bisection below would not end)
+    if (n == 1) return std::vector<double>{y0, y1};
     double lo = 1, hi = 2;
     auto len = [&](double r)
     {
-        return std::abs(r - 1) < 1e-12 ? h1*n : h1*(std::pow(r, n) - 1)/(r - 1);
+        if (std::abs(r - 1) < 1e-12) return h1*n;
+        // (r^n would overflow: longer than any range)
+        if (n*std::log(r) > 700) return std::numeric_limits<double>::max();
+        return h1*(std::pow(r, n) - 1)/(r - 1);
     };
     while (len(hi) < L) hi *= 2;
     for (int it = 0; it < 200; ++it)

@@ -11,6 +11,7 @@
 #include "OSspecific.H"
 #include "IOdictionary.H"
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
@@ -25,46 +26,253 @@ namespace functionObjects
 }
 
 
+// * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
+
+namespace
+{
+
+using namespace Foam;
+
+//- Edit distance (case-insensitive), for a "Did you mean" hint
+label editDistance(const word& a, const word& b)
+{
+    labelList prev(b.size() + 1), cur(b.size() + 1);
+    forAll(prev, j) prev[j] = j;
+    for (label i = 1; i <= label(a.size()); ++i)
+    {
+        cur[0] = i;
+        for (label j = 1; j <= label(b.size()); ++j)
+        {
+            const bool same =
+                std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+            cur[j] = min(min(prev[j], cur[j - 1]) + 1, prev[j - 1] + !same);
+        }
+        prev = cur;
+    }
+    return prev[b.size()];
+}
+
+
+//- Refuse the entries of dict that are not in allowed: a misspelt entry
+//  would otherwise be ignored and its default used
+void checkKeys(const dictionary& dict, const wordList& allowed)
+{
+    for (const word& key : dict.toc())
+    {
+        if (key == "FoamFile" || allowed.found(key)) continue;
+
+        word hint;
+        label best = 3;
+        for (const word& a : allowed)
+        {
+            const label dist = editDistance(key, a);
+            if (dist < best) { best = dist; hint = a; }
+        }
+        const std::string didYouMean =
+            hint.size() ? " Did you mean '" + hint + "'?" : "";
+        FatalIOErrorInFunction(dict)
+            << "Unknown entry '" << key << "' in " << dict.name() << "."
+            << didYouMean.c_str() << nl << "    Allowed entries here: "
+            << flatOutput(allowed)
+            << nl << "    (unknown entries are refused: a misspelt one would"
+            << " otherwise be ignored and its default used)"
+            << exit(FatalIOError);
+    }
+}
+
+
+//- The value of a mandatory entry that must be one number (an integer if
+//  integer): FatalIOError naming the entry otherwise
+scalar numberEntry(const dictionary& dict, const word& key, bool integer)
+{
+    const ITstream& is = dict.lookup(key);
+    const bool ok =
+        is.size() == 1 && (integer ? is[0].isLabel() : is[0].isNumber());
+    if (!ok)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entry '" << key << "' in " << dict.name() << " is '"
+            << is.toString().c_str() << "': expected "
+            << (integer ? "one integer" : "one number") << exit(FatalIOError);
+    }
+    return is[0].number();
+}
+
+
+//- FatalIOError: entry key = val is outside its valid range
+template<class T>
+void outOfRange
+(
+    const dictionary& dict,
+    const word& key,
+    const T& val,
+    const std::string& range
+)
+{
+    FatalIOErrorInFunction(dict)
+        << "Entry '" << key << "' = " << val << " in " << dict.name()
+        << " is out of range: valid " << key << " " << range.c_str()
+        << exit(FatalIOError);
+}
+
+
+//- A mandatory integer entry in [lo, hi]
+label labelEntry
+(
+    const dictionary& dict,
+    const word& key,
+    const label lo,
+    const label hi
+)
+{
+    const label v = label(numberEntry(dict, key, true));
+    if (v < lo || v > hi)
+    {
+        OStringStream r;
+        if (hi == labelMax) r << ">= " << lo;
+        else r << "in [" << lo << ", " << hi << "]";
+        outOfRange(dict, key, v, r.str());
+    }
+    return v;
+}
+
+
+//- An optional integer entry in [lo, hi]
+label labelEntry
+(
+    const dictionary& dict,
+    const word& key,
+    const label deflt,
+    const label lo,
+    const label hi
+)
+{
+    return dict.found(key) ? labelEntry(dict, key, lo, hi) : deflt;
+}
+
+
+//- A mandatory finite scalar entry
+scalar finiteEntry(const dictionary& dict, const word& key)
+{
+    const scalar v = numberEntry(dict, key, false);
+    if (!std::isfinite(v)) outOfRange(dict, key, v, "finite");
+    return v;
+}
+
+
+//- An optional finite scalar entry
+scalar finiteEntry(const dictionary& dict, const word& key, scalar deflt)
+{
+    return dict.found(key) ? finiteEntry(dict, key) : deflt;
+}
+
+
+//- A finite scalar entry > 0
+scalar positiveEntry(const dictionary& dict, const word& key)
+{
+    const scalar v = finiteEntry(dict, key);
+    if (!(v > 0)) outOfRange(dict, key, v, "> 0 (finite)");
+    return v;
+}
+
+} // End anonymous namespace
+
+
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
 void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
 {
+    typedef aeolian::StressProfileBins SPB;
+
     std::vector<double> e;
     if (dict.found("edges"))
     {
-        const scalarList l(dict.lookup("edges"));
+        const scalarList l(dict.get<scalarList>("edges"));
+        if (l.size() < 2)
+        {
+            FatalIOErrorInFunction(dict)
+                << "Entry 'edges' in " << dict.name() << " has " << l.size()
+                << " values: at least two edges (one bin) are needed"
+                << exit(FatalIOError);
+        }
+        forAll(l, i)
+        {
+            if (!std::isfinite(l[i]))
+            {
+                FatalIOErrorInFunction(dict)
+                    << "Entry 'edges' in " << dict.name() << ": edge " << i
+                    << " is " << l[i] << "; the edges must be finite"
+                    << exit(FatalIOError);
+            }
+            if (i > 0 && !(l[i] > l[i-1]))
+            {
+                FatalIOErrorInFunction(dict)
+                    << "Entry 'edges' in " << dict.name() << ": edge " << i
+                    << " = " << l[i] << " is not above edge " << i - 1
+                    << " = " << l[i-1] << "; the edges must increase"
+                    << " strictly" << exit(FatalIOError);
+            }
+        }
         e.assign(l.begin(), l.end());
     }
     else
     {
-        const label n = dict.get<label>("nBins");
-        const scalar y0 = dict.get<scalar>("y0");
-        const scalar y1 = dict.get<scalar>("y1");
+        const label n = labelEntry(dict, "nBins", 1, 1000000);
+        const scalar y0 = finiteEntry(dict, "y0");
+        const scalar y1 = finiteEntry(dict, "y1");
+        if (!(y1 > y0))
+        {
+            FatalIOErrorInFunction(dict)
+                << "Entries 'y0' = " << y0 << " and 'y1' = " << y1 << " in "
+                << dict.name() << ": the bins need y1 > y0"
+                << exit(FatalIOError);
+        }
         const word g = dict.lookupOrDefault<word>("grading", "uniform");
+        if (g != "uniform" && g != "geometric")
+        {
+            FatalIOErrorInFunction(dict)
+                << "Entry 'grading' = " << g << " in " << dict.name()
+                << " is unknown: valid grading uniform or geometric"
+                << exit(FatalIOError);
+        }
+        scalar h1 = 0;
+        if (g == "geometric")
+        {
+            // (growth ratio >= 1: the first bin is the smallest)
+            h1 = finiteEntry(dict, "firstHeight");
+            if (!(h1 > 0) || h1*n > y1 - y0)
+            {
+                OStringStream r;
+                r << "in (0, (y1 - y0)/nBins] = (0, " << (y1 - y0)/n
+                    << "] m";
+                outOfRange(dict, "firstHeight", h1, r.str());
+            }
+        }
         try
         {
-            if (g == "uniform")
-            {
-                e = aeolian::StressProfileBins::uniformEdges(y0, y1, n);
-            }
-            else if (g == "geometric")
-            {
-                e = aeolian::StressProfileBins::gradedEdges
-                (
-                    y0, y1, dict.get<scalar>("firstHeight"), n
-                );
-            }
-            else
-            {
-                FatalIOErrorInFunction(dict)
-                    << "grading " << g << ": expected uniform or geometric"
-                    << exit(FatalIOError);
-            }
+            e =
+                g == "uniform"
+              ? SPB::uniformEdges(y0, y1, n)
+              : SPB::gradedEdges(y0, y1, h1, n);
         }
         catch (const std::exception& ex)
         {
             FatalIOErrorInFunction(dict) << ex.what() << exit(FatalIOError);
         }
+    }
+
+    // The sums: nBatches x (bins x bin sums + edges x edge sums) doubles
+    const scalar nSums =
+        scalar(nBatches_)
+       *(scalar(e.size() - 1)*SPB::nBinSums + scalar(e.size())*SPB::nEdgeSums);
+    if (nSums > 1e8)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entries 'nBatches' = " << nBatches_ << " and "
+            << (dict.found("edges") ? "'edges'" : "'nBins'") << " ("
+            << label(e.size()) - 1 << " bins) in " << dict.name()
+            << " need " << nSums << " sums (" << 8e-9*nSums << " GB): at most"
+            << " 1e8; use fewer bins or batches" << exit(FatalIOError);
     }
 
     const boundBox& bb = mesh_.bounds();
@@ -119,6 +327,107 @@ bool Foam::functionObjects::stressProfiles::findCloud()
     );
     cloud_->addSampler(this);
     return true;
+}
+
+
+void Foam::functionObjects::stressProfiles::checkSavedCloud() const
+{
+    const fileName rel(cloud::prefix/cloudName_);
+
+    // What a saved time lacks of its cloud (empty: nothing) on this
+    // processor
+    auto lacks = [&](const fileName& timeDir) -> std::string
+    {
+        const fileName dir(timeDir/rel);
+        if (!isDir(dir)) return "the folder " + dir + " is missing";
+        if (!isFile(dir/"coordinates") && !isFile(dir/"positions"))
+        {
+            return "the file " + dir/"coordinates" + " (or positions) is"
+                " missing";
+        }
+        return "";
+    };
+    // A time has cloud data if a processor has its folder with positions
+    // (a processor without grains writes none)
+    auto saved = [&](const word& timeName)
+    {
+        return returnReduce
+        (
+            lacks(time().path()/timeName).empty(), orOp<bool>()
+        );
+    };
+
+    // The saved times of the window since the last one processed: the
+    // cloud refuses a damaged one (a warning under -postProcess, and the
+    // time is skipped), which would leave a gap in the averages
+    if (!postStart_.empty() && saved(time().timeName()))
+    {
+        for (const instant& i : time().times())
+        {
+            if
+            (
+                i.name() == time().constant()
+             || i.value() <= postLast_ || i.value() >= time().value()
+             || i.value() < timeStart_ || i.value() > timeEnd_
+             || saved(i.name())
+            )
+            {
+                continue;
+            }
+            FatalErrorInFunction
+                << name() << ": the saved time " << i.name() << " ("
+                << time().path()/i.name() << "), between the processed"
+                << " times " << postLast_ << " and " << time().timeName()
+                << ", has no grains of the cloud '" << cloudName_ << "': "
+                << lacks(time().path()/i.name()).c_str() << "." << nl
+                << "    It was not processed (a saved time that the cloud"
+                << " refuses is skipped with the warning above); a damaged or"
+                << " incomplete saved time would leave a gap in the averages:"
+                << " restore its lagrangian data, remove the time directory,"
+                << " or leave it out of the window (timeStart, timeEnd)"
+                << exit(FatalError);
+        }
+    }
+
+    if (cloud_->nParticles() > 0) return;
+
+    // No grains at this saved time: an empty bed if no saved time has a
+    // cloud folder (an empty cloud writes none), else a damaged state
+    const bool hereSaved =
+        returnReduce(isDir(time().timePath()/rel), orOp<bool>());
+    word other;
+    for (const instant& i : time().times())
+    {
+        if (i.name() == time().constant() || i.name() == time().timeName())
+        {
+            continue;
+        }
+        if (saved(i.name()))
+        {
+            other = i.name();
+            break;
+        }
+    }
+    if (!hereSaved && other.empty()) return;
+
+    std::string what = lacks(time().timePath());
+    if (what.empty())
+    {
+        what = "the positions in " + time().timePath()/rel + " hold none";
+    }
+    FatalErrorInFunction
+        << name() << ": the saved time " << time().timeName() << " ("
+        << time().timePath() << ") has no grains of the cloud '"
+        << cloudName_ << "': " << what.c_str();
+    if (!other.empty())
+    {
+        FatalError<< ", while the saved time " << other << " has a cloud";
+    }
+    FatalError
+        << "." << nl << "    A damaged or incomplete saved time would count"
+        << " as an empty bed in the profiles: restore its lagrangian data,"
+        << " remove the time directory, or leave it out of the window"
+        << " (timeStart, timeEnd)" << exit(FatalError);
 }
 
 
@@ -525,7 +834,8 @@ Foam::functionObjects::stressProfiles::stressProfiles
     cloud_(nullptr),
     geometryDone_(false),
     gasDeltaT_(-1),
-    gasStepVaried_(false)
+    gasStepVaried_(false),
+    postLast_(-GREAT)
 {
     read(dict);
     // -postProcess starts its own averages over the saved times
@@ -549,27 +859,50 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
 {
     fvMeshFunctionObject::read(dict);
 
+    // Every entry read here, and those OpenFOAM (v1912) reads for a
+    // functionObject of this kind: functionObject (type, libs, log),
+    // functionObjectList (enabled), regionFunctionObject (region,
+    // subRegion), timeControl (the write/execute controls, the window and
+    // the trigger and time-step ramp controls). Not the writeFile entries
+    // (writePrecision, writeToFile, useUserTime): this class does not read
+    // them
+    checkKeys
+    (
+        dict,
+        wordList
+        ({
+            "cloud", "U", "nut", "rho", "nu", "timeStart", "timeEnd",
+            "sampleInterval", "nBatches", "topStress", "edges", "nBins", "y0",
+            "y1", "grading", "firstHeight",
+            "type", "libs", "functionObjectLibs", "log", "enabled", "region",
+            "subRegion", "writeControl", "writeInterval", "executeControl",
+            "executeInterval", "outputControl", "outputInterval",
+            "triggerStart", "triggerEnd", "controlMode", "deltaTCoeff",
+            "nStepsToStartTimeChange"
+        })
+    );
+
     cloudName_ = dict.lookupOrDefault<word>("cloud", "cloud");
     UName_ = dict.lookupOrDefault<word>("U", "U.air");
     nutName_ = dict.lookupOrDefault<word>("nut", "nut.air");
-    timeStart_ = dict.lookupOrDefault<scalar>("timeStart", -GREAT);
-    timeEnd_ = dict.lookupOrDefault<scalar>("timeEnd", GREAT);
-    sampleInterval_ = dict.lookupOrDefault<label>("sampleInterval", 10);
-    nBatches_ = dict.lookupOrDefault<label>("nBatches", 10);
-    topStress_ = dict.lookupOrDefault<scalar>("topStress", 0);
-    if (sampleInterval_ < 1 || nBatches_ < 1)
+    timeStart_ = finiteEntry(dict, "timeStart", -GREAT);
+    timeEnd_ = finiteEntry(dict, "timeEnd", GREAT);
+    if (!(timeEnd_ > timeStart_))
     {
         FatalIOErrorInFunction(dict)
-            << "sampleInterval and nBatches must be >= 1"
+            << "Entries 'timeStart' = " << timeStart_ << " and 'timeEnd' = "
+            << timeEnd_ << " in " << dict.name() << ": the averaging window"
+            << " [timeStart, timeEnd] is empty; timeEnd must be > timeStart"
             << exit(FatalIOError);
     }
+    sampleInterval_ = labelEntry(dict, "sampleInterval", 10, 1, labelMax);
+    nBatches_ = labelEntry(dict, "nBatches", 10, 1, 1000000);
+    topStress_ = finiteEntry(dict, "topStress", 0);
 
-    if (dict.found("rho") && dict.found("nu"))
-    {
-        rho_ = dict.get<scalar>("rho");
-        nu_ = dict.get<scalar>("nu");
-    }
-    else
+    const bool rhoGiven = dict.found("rho"), nuGiven = dict.found("nu");
+    if (rhoGiven) rho_ = positiveEntry(dict, "rho");
+    if (nuGiven) nu_ = positiveEntry(dict, "nu");
+    if (!rhoGiven || !nuGiven)
     {
         IOdictionary tp
         (
@@ -579,8 +912,8 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
                 IOobject::MUST_READ, IOobject::NO_WRITE, false
             )
         );
-        rho_ = dict.lookupOrDefault<scalar>("rho", tp.get<scalar>("rho.air"));
-        nu_ = dict.lookupOrDefault<scalar>("nu", tp.get<scalar>("nu"));
+        if (!rhoGiven) rho_ = tp.get<scalar>("rho.air");
+        if (!nuGiven) nu_ = tp.get<scalar>("nu");
     }
 
     readBins(dict);
@@ -609,7 +942,9 @@ bool Foam::functionObjects::stressProfiles::execute()
     setBatchOf(t);
     if (functionObject::postProcess)
     {
+        checkSavedCloud();
         if (postStart_.empty()) postStart_ = time().timeName();
+        postLast_ = t;
         cloud_->sampleState(*this);
     }
 

@@ -42,6 +42,16 @@ Description
     }
     \endverbatim
 
+    Input: an entry not listed above, nor one that OpenFOAM reads for a
+    functionObject (type, libs, log, enabled, region, subRegion, the
+    write/execute controls, the trigger and time-step ramp controls), is
+    refused (a misspelt one would be ignored); so are timeEnd <= timeStart,
+    nBins, sampleInterval or nBatches < 1, y1 <= y0, a firstHeight outside
+    (0, (y1 - y0)/nBins], edges that do not increase strictly, rho or
+    nu <= 0, a grading other than uniform or geometric and numbers that are
+    not finite. -postProcess: a saved time without grains while another
+    saved time has them (its lagrangian data lost) is an error.
+
     Sign conventions (see stressProfileBins.H): sigma_xy is the x-force of
     the upper bodies on the lower ones per area (tension-positive, like the
     gas shear stress); sigma_yy = minus the y-force of the upper on the
@@ -155,11 +165,19 @@ class stressProfiles
         //- -postProcess: the first saved time processed (output folder)
         word postStart_;
 
+        //- -postProcess: the last saved time processed (its value)
+        scalar postLast_;
+
 
     // Private member functions
 
         void readBins(const dictionary&);
         bool findCloud();
+        //- -postProcess: FatalError if this saved time has no grains while
+        //  its cloud folder, or that of another saved time, has them, or
+        //  if a saved time of the window since the last one processed has
+        //  no cloud data (the cloud refused it: skipped with a warning)
+        void checkSavedCloud() const;
         void buildGeometry();
         void setBatchOf(const scalar t);
         void writeProfiles();
