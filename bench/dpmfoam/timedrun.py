@@ -6,7 +6,7 @@ first step itself, so that start-up (mesh, cloud reading) can be told apart
 from the time loop.
 
 The command writes straight to the file and nothing runs beside it: read
-through a pipe (as before 2026-12-13 21:00), our solver, which logs ~70
+through a pipe, our solver, which logs ~70
 lines per gas step, waited on the reader at every line (OpenFOAM flushes
 each one) and took 3.72 instead of 3.44 s CPU on the bench/dpmfoam case,
 while DPMFoam, which logs little per second, did not pay it."""
