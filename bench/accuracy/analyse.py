@@ -9,6 +9,8 @@ import glob, math, os, re, subprocess, sys
 work = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.environ.get('AEOLIAN_PROJECT_DIR', os.path.join(here, '..', '..'))
+sys.path.insert(0, os.path.join(root, 'bin'))
+from aeolianData import CloudLog, Profiles  # noqa: E402
 T, T0 = [float(x) for x in open(os.path.join(work, 'settings.txt')).read().split()[1:4:2]]
 
 
@@ -22,35 +24,19 @@ def timing(run):
 
 
 def cloud_means(run, t1):
-    """Time means over t >= t1 of Q and the bed surface: each gas step's
-    row weighted by its step (a row per gas step; with an adjustable step
-    a plain mean of the rows would weight the short steps' conditions up)"""
+    """Time means over t >= t1 of Q and the bed surface (each gas step's row
+    weighted by its step: bin/aeolianData.py)"""
     f = glob.glob(os.path.join(work, run, 'postProcessing/cloud/*/cloudLog.dat'))[0]
-    q = b = w = 0
-    tPrev = None
-    for line in open(f):
-        if line.startswith('#'):
-            continue
-        c = line.split()
-        t = float(c[0])
-        if tPrev is not None and t >= t1 - 1e-12:
-            dt = t - tPrev
-            q += dt*float(c[5]); b += dt*float(c[4]); w += dt
-        tPrev = t
-    return (q/w, b/w) if w > 0 else (math.nan, math.nan)
+    m = CloudLog(f).timeMeans(['Q', 'bedSurface'], t1 - 1e-12)
+    return tuple(m[0]) if m else (math.nan, math.nan)
 
 
 def planes(run, w):
     fs = glob.glob(os.path.join(work, run, 'postProcessing/profiles_w%d/*/profiles.dat' % w))
     if not fs:
         return None
-    rows, bins, cols, blk = [], [], None, -1
-    for line in open(fs[0]):
-        if line.startswith('# 1:'):
-            blk += 1
-            cols = [c.split(':', 1)[1].split('[')[0] for c in line[2:].split()]
-        elif line.strip() and not line.startswith('#') and blk in (0, 1):
-            (bins if blk == 0 else rows).append(dict(zip(cols, map(float, line.split()))))
+    p = Profiles(fs[0])
+    bins, rows = p.table(0), p.table(1)
     # closure with the particles' mean-flow momentum flux -rho_m u v (bin
     # means, interpolated linearly between bin centres like R_xy_h), which the
     # storage form of stressProfiles/stressBudget leaves out
