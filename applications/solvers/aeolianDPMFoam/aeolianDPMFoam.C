@@ -46,6 +46,13 @@ int main(int argc, char *argv[])
         " cloud of soft spheres: wind-blown sand."
     );
 
+    argList::addOption
+    (
+        "cloudName", "name",
+        "The cloud's name (default: cloud): its settings in"
+        " constant/<name>Properties, its grains in <time>/lagrangian/<name>"
+    );
+
     #include "postProcess.H"
 
     #include "addCheckCaseOptions.H"

@@ -106,7 +106,11 @@ const dimensionedScalar mucValue
 );
 
 Info<< "Constructing the particle cloud\n" << endl;
-aeolianCloud cloud("cloud", Uc, rhocValue, mucValue, g);
+aeolianCloud cloud
+(
+    args.getOrDefault<word>("cloudName", "cloud"),
+    Uc, rhocValue, mucValue, g
+);
 
 // Fluid fraction alpha_f, from the particles (1 without particles)
 volScalarField alphac

@@ -57,6 +57,12 @@ static void patchValues(FieldType& fld)
 int main(int argc, char *argv[])
 {
     argList::addNote("Create and settle the initial sand bed");
+    argList::addOption
+    (
+        "cloudName", "name",
+        "The cloud's name (default: cloud): its settings in"
+        " constant/<name>Properties, its grains in <time>/lagrangian/<name>"
+    );
     #include "setRootCase.H"
     #include "createTime.H"
     #include "createMesh.H"
@@ -89,7 +95,8 @@ int main(int argc, char *argv[])
 
     aeolianCloud cloud
     (
-        "cloud", Uc, rhoc, rhoc*nuc, dimensionedVector(g), false
+        args.getOrDefault<word>("cloudName", "cloud"),
+        Uc, rhoc, rhoc*nuc, dimensionedVector(g), false
     );
 
     const dictionary& bd = cloud.dict().subDict("bedInit");

@@ -312,19 +312,13 @@ bool Foam::functionObjects::stressProfiles::findCloud()
         // execute() (sampleState), not attached to its sub-steps
         cloud_ =
             mesh_.foundObject<aeolianCloud>(cloudName_)
-          ? &const_cast<aeolianCloud&>
-            (
-                mesh_.lookupObject<aeolianCloud>(cloudName_)
-            )
+          ? &mesh_.lookupObjectRef<aeolianCloud>(cloudName_)
           : nullptr;
         return cloud_;
     }
     if (cloud_) return true;
     if (!mesh_.foundObject<aeolianCloud>(cloudName_)) return false;
-    cloud_ = &const_cast<aeolianCloud&>
-    (
-        mesh_.lookupObject<aeolianCloud>(cloudName_)
-    );
+    cloud_ = &mesh_.lookupObjectRef<aeolianCloud>(cloudName_);
     cloud_->addSampler(this);
     return true;
 }
