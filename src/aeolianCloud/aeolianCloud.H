@@ -231,12 +231,6 @@ private:
 
         // Input and run-time checks (robustness)
 
-            //- Refuse keys of the settings dictionary that are not in the
-            //  allowed list (a misspelt entry would be silently ignored)
-            static void checkKeys
-            (
-                const dictionary& dict, const wordList& allowed
-            );
 
             //- All the keys of the settings and its sub-dictionaries
             void checkSettingsKeys() const;
@@ -250,6 +244,11 @@ private:
 
 
 public:
+
+    //- Refuse the entries of dict that are not in allowed, with a "Did you
+    //  mean" hint and the allowed list (a misspelt entry would otherwise be
+    //  ignored and its default used); the project's dictionaries share it
+    static void checkKeys(const dictionary& dict, const wordList& allowed);
 
     //- Runtime type information
     TypeName("aeolianCloud");

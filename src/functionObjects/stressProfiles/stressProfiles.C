@@ -33,54 +33,6 @@ namespace
 
 using namespace Foam;
 
-//- Edit distance (case-insensitive), for a "Did you mean" hint
-label editDistance(const word& a, const word& b)
-{
-    labelList prev(b.size() + 1), cur(b.size() + 1);
-    forAll(prev, j) prev[j] = j;
-    for (label i = 1; i <= label(a.size()); ++i)
-    {
-        cur[0] = i;
-        for (label j = 1; j <= label(b.size()); ++j)
-        {
-            const bool same =
-                std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-            cur[j] = min(min(prev[j], cur[j - 1]) + 1, prev[j - 1] + !same);
-        }
-        prev = cur;
-    }
-    return prev[b.size()];
-}
-
-
-//- Refuse the entries of dict that are not in allowed: a misspelt entry
-//  would otherwise be ignored and its default used
-void checkKeys(const dictionary& dict, const wordList& allowed)
-{
-    for (const word& key : dict.toc())
-    {
-        if (key == "FoamFile" || allowed.found(key)) continue;
-
-        word hint;
-        label best = 3;
-        for (const word& a : allowed)
-        {
-            const label dist = editDistance(key, a);
-            if (dist < best) { best = dist; hint = a; }
-        }
-        const std::string didYouMean =
-            hint.size() ? " Did you mean '" + hint + "'?" : "";
-        FatalIOErrorInFunction(dict)
-            << "Unknown entry '" << key << "' in " << dict.name() << "."
-            << didYouMean.c_str() << nl << "    Allowed entries here: "
-            << flatOutput(allowed)
-            << nl << "    (unknown entries are refused: a misspelt one would"
-            << " otherwise be ignored and its default used)"
-            << exit(FatalIOError);
-    }
-}
-
-
 //- The value of a mandatory entry that must be one number (an integer if
 //  integer): FatalIOError naming the entry otherwise
 scalar numberEntry(const dictionary& dict, const word& key, bool integer)
@@ -860,7 +812,7 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
     // the trigger and time-step ramp controls). Not the writeFile entries
     // (writePrecision, writeToFile, useUserTime): this class does not read
     // them
-    checkKeys
+    aeolianCloud::checkKeys
     (
         dict,
         wordList
