@@ -408,9 +408,9 @@ void Foam::aeolianCloud::checkGrainsApart() const
 {
     const engineType& e = engine_();
     const label n = e.nLocal();
-    if (!n) return;
 
-    // Duplicate ids (all processors): the contact histories are keyed by id
+    // Duplicate ids over all processors (the contact histories are keyed
+    // by id); collective, so also on a processor without grains
     {
         labelList ids(n);
         for (label i = 0; i < n; ++i) ids[i] = label(e.id(int(i)));
@@ -441,6 +441,8 @@ void Foam::aeolianCloud::checkGrainsApart() const
                 << " are keyed by it)." << exit(FatalError);
         }
     }
+
+    if (!n) return;
 
     // Pairs closer than the overlap guard allows (on this processor; the
     // first DEM step checks the pairs across processors): binned by the
