@@ -61,6 +61,14 @@ Description
 
 #include "demVector.H"
 #include "demNormalOscillator.H"
+#include "demMaterial.H"
+#include "demSettings.H"
+#include "demWalls.H"
+#include "demHistoryEntry.H"
+#include "demContactSampler.H"
+#include "demDragLaw.H"
+#include "demGuardHandler.H"
+#include "demGhostExchange.H"
 
 #include <array>
 #include <vector>
@@ -74,169 +82,7 @@ namespace aeolian
 namespace dem
 {
 
-typedef std::int64_t GlobalId;
-
-//- Contact law coefficients (linear spring-dashpot, Coulomb friction)
-struct Material
-{
-    double kn = 1500;        // normal stiffness [N/m]
-    double etan = 0.002;     // normal damping [N s/m]
-    double kt = 1500;        // tangential stiffness [N/m]
-    double etat = 0.002;     // tangential damping [N s/m]
-    double mu = 0.4;         // Coulomb friction coefficient
-    bool clampNormal = false;// no attractive normal force (not the paper's)
-};
-
-//- A particle class: diameter and density
-struct Species
-{
-    double d;
-    double rho;
-    double mass() const { return rho*3.14159265358979323846*d*d*d/6.0; }
-    double inertia() const { return 0.1*mass()*d*d; }
-};
-
-//- Engine settings
-template<int D>
-struct Settings
-{
-    double dt = 2e-6;                   // DEM time step [s]
-    double skin = 0.1e-3;               // neighbour-list skin [m]
-    // Fast grains get a wider skin of their own, sized to last skinSteps
-    // steps at their speed, up to maxSkin x skin (1: off)
-    double maxSkin = 8;
-    int skinSteps = 20;
-    double minStepsPerContact = 5;      // stability guard
-    double dragTolerance = 0.02;        // relative slip change to re-evaluate drag
-    double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
-    double overlapWarn = 0.1;           // max overlap/d that is reported
-    double overlapAbort = 0.4;          // max overlap/d that stops the run
-    bool vectorisePairs = true;         // 2D: two pairs at a time and the
-                                        // grains' update with x, y in one
-                                        // register (SSE2), bitwise the same
-                                        // as the plain loops
-    Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
-    bool periodic[D] = {};              // periodic directions
-    Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)
-    Vec<D> hi = Vec<D>::zero();
-};
-
-//- Planar soft-sphere wall: point and unit normal into the domain
-template<int D>
-struct Wall
-{
-    Vec<D> p, n;
-    std::string name;
-};
-
-//- Specular reflecting plane: point and unit normal into the domain
-template<int D>
-struct Reflector
-{
-    Vec<D> p, n;
-    std::string name;
-};
-
-//- One stored contact history entry, in the canonical orientation
-//  (a < b by global id; b < 0 is wall -(b+1))
-template<int D>
-struct HistoryEntry
-{
-    GlobalId a, b;
-    typename Kinematics<D>::Tangent deltaT;
-    double fnPrev;
-};
-
-//- Per-contact data handed to a sampler
-template<int D>
-struct ContactSample
-{
-    GlobalId a, b;          // global ids; b < 0: wall index -(b+1)
-    Vec<D> xa, xb;          // centres (xb: contact point for a wall)
-    Vec<D> fn, ft;          // normal, tangential force on a [N] (step mean)
-    bool shared = false;    // a partner is another processor's ghost (the
-                            // pair is sampled on both processors)
-};
-
-//- Narrow interface for statistics of contacts
-template<int D>
-class ContactSampler
-{
-public:
-    virtual ~ContactSampler() {}
-    virtual void contact(const ContactSample<D>&) = 0;
-};
-
-//- Drag law seen by the engine: F = beta (u_f - u_p)
-class DragLaw
-{
-public:
-    virtual ~DragLaw() {}
-    //- Drag coefficient beta [kg/s] for a grain of diameter d in gas of
-    //  fraction alpha, at slip speed magUr
-    virtual double beta(double d, double alpha, double magUr) const = 0;
-
-    //- beta and its slope dbeta/d|ur| [kg s/m]: between two evaluations
-    //  the engine follows the law's tangent. The default differentiates
-    //  numerically (central, relative step 1e-5); laws override it with
-    //  the closed form.
-    virtual double betaAndSlope
-    (
-        double d, double alpha, double magUr, double& slope
-    ) const
-    {
-        const double b = beta(d, alpha, magUr);
-        const double h = 1e-5*magUr;
-        slope = h > 0
-          ? (beta(d, alpha, magUr + h) - beta(d, alpha, magUr - h))/(2*h)
-          : 0;
-        return b;
-    }
-};
-
 template<int D> class Engine;
-
-//- Receives the run-time guard reports of the engine (the coupling turns
-//  them into its own warnings and errors). Without a handler, or when
-//  error() returns, the engine throws std::runtime_error with the message;
-//  warnings are then dropped.
-class GuardHandler
-{
-public:
-    virtual ~GuardHandler() {}
-    virtual void warning(const std::string&) {}
-    virtual void error(const std::string&) {}
-    //- Called at the end of every step (checks of the coupling's own)
-    virtual void afterStep() {}
-};
-
-//- Hook for ghosts of particles owned by other processors
-template<int D>
-class GhostExchange
-{
-public:
-    virtual ~GhostExchange() {}
-    //- Append ghosts within 'range' of this processor's boundaries
-    virtual void build(Engine<D>&, double range) = 0;
-    //- Refresh the ghosts' state after a step
-    virtual void forward(Engine<D>&) = 0;
-    //- Global 'or' of a flag (builds exchange ghosts, so every processor
-    //  builds when one needs to)
-    virtual bool reduceOr(bool) = 0;
-    //- Global maximum (the widest skin sets the ghost range everywhere)
-    virtual double reduceMax(double x) { return x; }
-    //- The step's one exchange: the global 'or' of the rebuild flag and,
-    //  when it is false, the ghosts refreshed. An exchange that can carry
-    //  the flag in the refresh messages themselves (one message per
-    //  neighbour and step, no separate reduction) may refresh in either
-    //  case: a build follows a true result and drops the ghosts.
-    virtual bool forwardOr(Engine<D>& e, bool rebuild)
-    {
-        rebuild = reduceOr(rebuild);
-        if (!rebuild) forward(e);
-        return rebuild;
-    }
-};
 
 
 template<int D>

@@ -1,0 +1,704 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Description
+    Engine<D>: the pair and wall contacts of a step: the exact normal
+    oscillator, the tangential spring with Coulomb friction, the
+    two-pairs-at-a-time SSE2 path (bitwise the one-pair path), the
+    samplers' view of each contact.
+
+\*---------------------------------------------------------------------------*/
+
+#include "demEngineImpl.H"
+
+namespace aeolian
+{
+namespace dem
+{
+// * * * * * * * * * * * * * * * * Contacts  * * * * * * * * * * * * * * * * //
+
+namespace
+{
+    //- Tangential spring-dashpot of a contact over its time in contact tIn
+    //  this step: the spring takes the slip, the force is capped by
+    //  Coulomb's mu |f_n| and, when sliding, the spring is scaled back to
+    //  the cap (not reset). Returns the force on the first body.
+    template<class Tangent, class K>
+    inline Tangent tangentialForce
+    (
+        const Material& m, double invKt, Tangent& dT, const Tangent& vt,
+        double tIn, double fnAbs, bool& slide
+    )
+    {
+        dT += vt*tIn;
+        Tangent ft = -m.kt*dT - m.etat*vt;
+        const double cap = m.mu*fnAbs;
+        slide = K::magT(ft) > cap;
+        if (slide)
+        {
+            K::scaleTo(ft, cap);
+            dT = (-invKt)*(ft + m.etat*vt);
+        }
+        return ft;
+    }
+
+    //- The same in 2D (a scalar tangent), without a branch: whether a
+    //  contact slides is data-dependent and unpredictable
+    template<>
+    inline double tangentialForce<double, Kinematics<2>>
+    (
+        const Material& m, double invKt, double& dT, const double& vt,
+        double tIn, double fnAbs, bool& slide
+    )
+    {
+        dT += vt*tIn;
+        const double ft = -m.kt*dT - m.etat*vt;
+        const double cap = m.mu*fnAbs;
+        slide = std::abs(ft) > cap;
+        const double fc = slide ? std::copysign(cap, ft) : ft;
+        const double dTs = (-invKt)*(fc + m.etat*vt);
+        dT = slide ? dTs : dT;
+        return fc;
+    }
+}
+
+#ifdef AEOLIAN_DEM_SSE2
+namespace
+{
+    //- p[i0] - p[j0] and p[i1] - p[j1] (two pairs), as the x and y
+    //  components of both pairs
+    inline void differenceXY
+    (
+        const Vec<2>* __restrict p, int i0, int j0, int i1, int j1,
+        __m128d& X, __m128d& Y
+    )
+    {
+        const __m128d e0 =
+            _mm_sub_pd(_mm_loadu_pd(p[i0].c), _mm_loadu_pd(p[j0].c));
+        const __m128d e1 =
+            _mm_sub_pd(_mm_loadu_pd(p[i1].c), _mm_loadu_pd(p[j1].c));
+        X = _mm_unpacklo_pd(e0, e1);
+        Y = _mm_unpackhi_pd(e0, e1);
+    }
+
+    //- The quick rejection of pair() on two lanes, in the order of
+    //  relativeTravel(): all bits set in a lane apart by more than it can
+    //  close within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and
+    //  ap_a - ap_b; pf: the pairs' forces of the last step)
+    inline __m128d quickRejection
+    (
+        const __m128d DX, const __m128d DY, const __m128d DVX,
+        const __m128d DVY, const __m128d DAX, const __m128d DAY,
+        const __m128d pf, const __m128d invMsum, const __m128d rs,
+        const __m128d dt, const __m128d halfDt
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d dist2 = _mm_add_pd
+        (
+            _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
+        );
+        const __m128d vs = _mm_add_pd
+        (
+            _mm_add_pd(zero, _mm_andnot_pd(sign, DVX)),
+            _mm_andnot_pd(sign, DVY)
+        );
+        const __m128d as = _mm_add_pd
+        (
+            _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_andnot_pd(sign, DAX)),
+                _mm_andnot_pd(sign, DAY)
+            ),
+            _mm_andnot_pd(sign, _mm_mul_pd(pf, invMsum))
+        );
+        const __m128d rr = _mm_add_pd
+        (
+            rs, _mm_mul_pd(_mm_add_pd(vs, _mm_mul_pd(halfDt, as)), dt)
+        );
+        return _mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr));
+    }
+
+    //- Two pairs at a time, 2D, one species: the operations of pair() in
+    //  the same order on both lanes (bitwise the same results). Returns
+    //  the number of pairs done (even). A lane may be apart, in contact
+    //  over the whole step, or in a free flight that does not reach
+    //  contact within the step; a couple with a lane in any other case
+    //  (onset or release within the step) goes through pair().
+    template<bool Friction, bool Sample, class F, class G>
+    inline std::size_t pairsSSE2
+    (
+        const std::size_t np, F& pair, G& sample,
+        const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict pta, const int* __restrict ptb,
+        const Vec<2>* __restrict x, const Vec<2>* __restrict v,
+        const Vec<2>* __restrict ap, const double* __restrict w,
+        double* __restrict pFn,
+        double* __restrict pDt, Vec<2>* __restrict imp,
+        Vec<2>* __restrict mom, double* __restrict timp,
+        double* __restrict tdamp,
+        const NormalOscillator::FastPath& k, const double r0,
+        const double invMsum0, const double invDsum0, const Material& pm,
+        const double invKt, double& maxRatio, long& nContacts,
+        long& nVectorised, unsigned* __restrict work,
+        unsigned char* __restrict workApart
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d half = _mm_set1_pd(0.5);
+        const __m128d one = _mm_set1_pd(1.0);
+        const __m128d rs = _mm_set1_pd(2*r0);
+        const __m128d r0v = _mm_set1_pd(r0);
+        const __m128d dt = _mm_set1_pd(k.dt);
+        const __m128d invDt = _mm_set1_pd(1.0/k.dt);
+        const __m128d halfDt = _mm_set1_pd(0.5*k.dt);
+        const __m128d meff = _mm_set1_pd(k.meff);
+        const __m128d invK = _mm_set1_pd(k.invK);
+        const __m128d M00 = _mm_set1_pd(k.M00), M01 = _mm_set1_pd(k.M01);
+        const __m128d M10 = _mm_set1_pd(k.M10), M11 = _mm_set1_pd(k.M11);
+        const __m128d invMsum = _mm_set1_pd(invMsum0);
+        const __m128d negKt = _mm_set1_pd(-pm.kt);
+        const __m128d etat = _mm_set1_pd(pm.etat);
+        const __m128d mu = _mm_set1_pd(pm.mu);
+        const __m128d negInvKt = _mm_set1_pd(-invKt);
+
+        // Pass 1, without branches: the quick rejection of every couple.
+        // A rejected lane's force and spring are zeroed here; the couples
+        // with a lane not rejected are listed for pass 2 (in order: the
+        // accumulations below keep the order of pair())
+        std::size_t c = 0;
+        std::size_t nw = 0;
+        for (; c + 1 < np; c += 2)
+        {
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+            __m128d DX, DY, DVX, DVY, DAX, DAY;
+            differenceXY(x, b0, a0, b1, a1, DX, DY);
+            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
+            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
+            const __m128d pf = _mm_loadu_pd(pFn + c);
+            const __m128d am =
+                quickRejection
+                (
+                    DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
+                );
+            _mm_storeu_pd(pFn + c, _mm_andnot_pd(am, pf));
+            if (Friction)
+            {
+                _mm_storeu_pd(pDt + c, _mm_andnot_pd(am, _mm_loadu_pd(pDt + c)));
+            }
+            const int apart = _mm_movemask_pd(am);
+            work[nw] = unsigned(c);
+            workApart[nw] = static_cast<unsigned char>(apart);
+            nw += (apart != 3);
+        }
+        const std::size_t cEnd = c;
+
+        // Pass 2: the couples with a lane not rejected
+        for (std::size_t q = 0; q < nw; ++q)
+        {
+            c = work[q];
+            const int apart = workApart[q];
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+
+            __m128d DX, DY, DVX, DVY, DAX, DAY;
+            differenceXY(x, b0, a0, b1, a1, DX, DY);
+            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
+            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
+            const __m128d dist2 = _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
+            );
+            const __m128d aFn = _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum);
+            const __m128d dist = _mm_sqrt_pd(dist2);
+            const __m128d inv = _mm_div_pd(one, dist);
+            const __m128d NX = _mm_mul_pd(inv, DX);
+            const __m128d NY = _mm_mul_pd(inv, DY);
+            const __m128d delta = _mm_sub_pd(rs, dist);
+            const __m128d ddelta = _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_mul_pd(DVX, NX)), _mm_mul_pd(DVY, NY)
+            );
+            const __m128d ao = _mm_add_pd
+            (
+                _mm_add_pd
+                (
+                    _mm_add_pd(zero, _mm_mul_pd(DAX, NX)), _mm_mul_pd(DAY, NY)
+                ),
+                aFn
+            );
+            const __m128d Fe = _mm_mul_pd(meff, ao);
+
+            // NormalOscillator::step, contact over the whole step
+            const __m128d uInf = _mm_mul_pd(Fe, invK);
+            const __m128d u0 = _mm_sub_pd(delta, uInf);
+            const __m128d d1 = _mm_add_pd
+            (
+                _mm_add_pd(_mm_mul_pd(M00, u0), _mm_mul_pd(M01, ddelta)),
+                uInf
+            );
+            const __m128d v1 =
+                _mm_add_pd(_mm_mul_pd(M10, u0), _mm_mul_pd(M11, ddelta));
+            // Each lane is apart (quick rejection), in contact over the
+            // whole step, in free flight that does not reach contact
+            // within the step (step() returns no impulse), or something
+            // else (onset or release within the step: pair())
+            const int whole = _mm_movemask_pd
+            (
+                _mm_and_pd(_mm_cmpgt_pd(delta, zero), _mm_cmpgt_pd(d1, zero))
+            ) & ~apart;
+            int none = apart;
+            if ((whole | apart) != 3)
+            {
+                // (only when a lane is neither: the free flight's division)
+                const __m128d aFree = _mm_div_pd(Fe, meff);
+                const __m128d d1Free = _mm_add_pd
+                (
+                    _mm_add_pd(delta, _mm_mul_pd(ddelta, dt)),
+                    _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, aFree), dt), dt)
+                );
+                none |= _mm_movemask_pd
+                (
+                    _mm_and_pd
+                    (
+                        _mm_cmple_pd(delta, zero), _mm_cmple_pd(d1Free, zero)
+                    )
+                );
+            }
+            if (none == 3)
+            {
+                pFn[c] = 0; pFn[c + 1] = 0;
+                if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
+                continue;
+            }
+            if ((whole | none) != 3)
+            {
+                // a lane with an onset or a release: this couple one by one
+                pair(c); pair(c + 1);
+                continue;
+            }
+            const __m128d J = _mm_sub_pd
+            (
+                _mm_mul_pd(Fe, dt), _mm_mul_pd(meff, _mm_sub_pd(v1, ddelta))
+            );
+            const __m128d P = _mm_sub_pd
+            (
+                _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, Fe), dt), dt),
+                _mm_mul_pd
+                (
+                    meff,
+                    _mm_sub_pd(_mm_sub_pd(d1, delta), _mm_mul_pd(dt, ddelta))
+                )
+            );
+
+            const __m128d fn = _mm_mul_pd(J, invDt);
+            const __m128d ratio = _mm_mul_pd(delta, _mm_set1_pd(invDsum0));
+
+            const __m128d negJ = _mm_xor_pd(J, sign);
+            const __m128d negP = _mm_xor_pd(P, sign);
+            __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
+            __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
+            __m128d T = zero, dT = zero, TD = zero, FtX = zero, FtY = zero;
+            if (Friction)
+            {
+                // lever arms (delta > 0 here); t = z x n = (-ny, nx)
+                const __m128d l = _mm_sub_pd(r0v, _mm_mul_pd(half, delta));
+                const __m128d TX = _mm_xor_pd(NY, sign);
+                const __m128d vt = _mm_add_pd
+                (
+                    _mm_add_pd
+                    (
+                        _mm_add_pd
+                        (
+                            _mm_add_pd(zero, _mm_mul_pd(DVX, TX)),
+                            _mm_mul_pd(DVY, NX)
+                        ),
+                        _mm_mul_pd(_mm_set_pd(w[a1], w[a0]), l)
+                    ),
+                    _mm_mul_pd(_mm_set_pd(w[b1], w[b0]), l)
+                );
+                const __m128d fnAbs = _mm_andnot_pd(sign, fn);
+                dT = _mm_loadu_pd(pDt + c);
+                dT = _mm_add_pd(dT, _mm_mul_pd(vt, dt));
+                const __m128d ft = _mm_sub_pd
+                (
+                    _mm_mul_pd(negKt, dT), _mm_mul_pd(etat, vt)
+                );
+                const __m128d cap = _mm_mul_pd(mu, fnAbs);
+                const __m128d slide =
+                    _mm_cmpgt_pd(_mm_andnot_pd(sign, ft), cap);
+                const __m128d capSigned =
+                    _mm_or_pd(_mm_andnot_pd(sign, cap), _mm_and_pd(sign, ft));
+                const __m128d fc = _mm_or_pd
+                (
+                    _mm_and_pd(slide, capSigned), _mm_andnot_pd(slide, ft)
+                );
+                const __m128d dTs = _mm_mul_pd
+                (
+                    negInvKt, _mm_add_pd(fc, _mm_mul_pd(etat, vt))
+                );
+                dT = _mm_or_pd
+                (
+                    _mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT)
+                );
+
+                FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
+                FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
+                IX = _mm_add_pd(IX, FtX); IY = _mm_add_pd(IY, FtY);
+                MX = _mm_add_pd(MX, _mm_mul_pd(halfDt, FtX));
+                MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
+                T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
+                // the spin's own damping of the sticking lanes (see pair())
+                TD = _mm_andnot_pd
+                (
+                    slide, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat), l), l)
+                );
+            }
+
+            // Pair c, then pair c + 1 (the order of pair())
+            double fnL[2], dTL[2], rL[2], tL[2], ixL[2], iyL[2], mxL[2], myL[2];
+            double tdL[2];
+            _mm_storeu_pd(tdL, TD);
+            _mm_storeu_pd(fnL, fn); _mm_storeu_pd(dTL, dT);
+            _mm_storeu_pd(rL, ratio); _mm_storeu_pd(tL, T);
+            _mm_storeu_pd(ixL, IX); _mm_storeu_pd(iyL, IY);
+            _mm_storeu_pd(mxL, MX); _mm_storeu_pd(myL, MY);
+            double nxL[2], nyL[2], fxL[2], fyL[2];
+            if (Sample)
+            {
+                _mm_storeu_pd(nxL, NX); _mm_storeu_pd(nyL, NY);
+                _mm_storeu_pd(fxL, FtX); _mm_storeu_pd(fyL, FtY);
+            }
+            for (int k = 0; k < 2; ++k)
+            {
+                const std::size_t ck = c + k;
+                if (none & (1 << k))
+                {
+                    pFn[ck] = 0;
+                    if (Friction) pDt[ck] = 0;
+                    continue;
+                }
+                pFn[ck] = fnL[k];
+                if (Friction) pDt[ck] = dTL[k];
+                maxRatio = std::max(maxRatio, rL[k]);
+                ++nContacts;
+                ++nVectorised;
+                const int ta = pta[ck], tb = ptb[ck];
+                if (Friction)
+                {
+                    timp[ta] += tL[k]; timp[tb] += tL[k];
+                    tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
+                }
+                imp[ta].c[0] += ixL[k]; imp[ta].c[1] += iyL[k];
+                mom[ta].c[0] += mxL[k]; mom[ta].c[1] += myL[k];
+                imp[tb].c[0] -= ixL[k]; imp[tb].c[1] -= iyL[k];
+                mom[tb].c[0] -= mxL[k]; mom[tb].c[1] -= myL[k];
+                if (Sample)
+                {
+                    sample(ck, fnL[k], nxL[k], nyL[k], fxL[k], fyL[k]);
+                }
+            }
+        }
+        return cEnd;
+    }
+}
+#endif
+
+
+template<int D>
+template<bool Friction, bool Sample, bool Mono>
+void Engine<D>::computeContacts()
+{
+    typedef Kinematics<D> K;
+    const double dt = set_.dt;
+    const double invDt = 1.0/dt;
+    const int ns = int(species_.size());
+    const Material& pm = pairMat_;
+    const Material& wm = wallMat_;
+    const double invKtPair = 1.0/pm.kt, invKtWall = 1.0/wm.kt;
+
+    double maxRatio = 0;
+    long nContacts = 0;
+
+    // One species (the paper's case): the law's constants stay in
+    // registers instead of being looked up per pair
+    const NormalOscillator osc0 = pairOsc_[0];
+    const double r0 = ns ? 0.5*species_[0].d : 0;
+    const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
+    const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
+
+    // Pairs (local pointers: the accumulations do not force reloads)
+    const int* __restrict pa = pa_.data();
+    const int* __restrict pb = pb_.data();
+    const int* __restrict pta = pta_.data();
+    const int* __restrict ptb = ptb_.data();
+    const int* __restrict spc = spc_.data();
+    const Vec<D>* __restrict x = x_.data();
+    const Vec<D>* __restrict v = v_.data();
+    const Vec<D>* __restrict ap = aPrev_.data();
+    const Spin* __restrict w = w_.data();
+    const double* __restrict r = r_.data();
+    const double* __restrict invM = invM_.data();
+    double* __restrict pFn = pFn_.data();
+    Tangent* __restrict pDt = pDt_.data();
+    Vec<D>* __restrict imp = imp_.data();
+    Vec<D>* __restrict mom = mom_.data();
+    Spin* __restrict timp = timp_.data();
+    double* __restrict tdamp = tdamp_.data();
+    const std::size_t np = pa_.size();
+
+    // One pair, any case (the reference path)
+    auto pair = [&](const std::size_t c) __attribute__((always_inline))
+    {
+        const int a = pa[c], b = pb[c];
+        const Vec<D> dx = x[b] - x[a];
+        const double dist2 = magSqr(dx);
+        const double rs = Mono ? 2*r0 : r[a] + r[b];
+        const Vec<D> dv = v[a] - v[b];
+        const Vec<D> da = ap[a] - ap[b];
+        const double invMab = Mono ? invMsum0 : invM[a] + invM[b];
+
+        // Quick rejection without a square root: apart by more than the
+        // pair can close within the step (a bound of the free flight's
+        // approach below)
+        const double rr = rs + relativeTravel(dv, da, pFn[c]*invMab, dt);
+        if (dist2 > rr*rr)
+        {
+            pFn[c] = 0;
+            if (Friction) pDt[c] = Rot<D>::zero();
+            return;
+        }
+
+        const double dist = std::sqrt(dist2);
+        const Vec<D> n = (1.0/dist)*dx;
+        const double delta = rs - dist;
+        const double ddelta = dot(dv, n);
+        const NormalOscillator& osc =
+            Mono ? osc0 : pairOsc_[spc[a]*ns + spc[b]];
+        const double meff = osc.meff();
+
+        // Other forces on the pair, predicted from the previous step
+        const double ao = dot(da, n) + pFn[c]*invMab;
+
+        const NormalOscillator::Result res =
+            osc.step(delta, ddelta, meff*ao);
+
+        if (res.J == 0 && !res.active)
+        {
+            pFn[c] = 0;
+            if (Friction) pDt[c] = Rot<D>::zero();
+            return;
+        }
+
+        const double fn = res.J*invDt;
+        // Accumulation targets (a sink slot for other processors' ghosts)
+        const int ta = pta[c], tb = ptb[c];
+        maxRatio = std::max
+        (
+            maxRatio,
+            delta*(Mono ? invDsum0 : pairInvDsum_[spc[a]*ns + spc[b]])
+        );
+        ++nContacts;
+
+        // Impulse and position moment on a (b gets the opposite)
+        Vec<D> I = (-res.J)*n, M = (-res.P)*n;
+        Vec<D> ftVec = Vec<D>::zero();
+        if (Friction)
+        {
+            const double la = (Mono ? r0 : r[a]) - 0.5*std::max(delta, 0.0);
+            const double lb = (Mono ? r0 : r[b]) - 0.5*std::max(delta, 0.0);
+            Tangent& dT = pDt[c];
+            K::rotateHistory(dT, n);
+            const Tangent vt = K::slip(dv, n, w[a], la, w[b], lb);
+            const double tIn = res.tIn;
+            bool slide;
+            const Tangent ft = tangentialForce<Tangent, K>
+            (
+                pm, invKtPair, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                slide
+            );
+            const Vec<D> Ft = tIn*K::vector(ft, n);
+            I += Ft;
+            M += (0.5*dt)*Ft;
+            timp[ta] += tIn*K::torque(la, n, ft);
+            timp[tb] += tIn*K::torque(lb, n, ft);
+            // The spin's own damping: a sticking contact's dashpot acts on
+            // the spin with the coefficient etat l^2; summed over a
+            // grain's contacts it makes the spin update implicit in the
+            // grain's own spin (integrateLocals), which the explicit
+            // update is not stable without in a packing
+            if (!slide)
+            {
+                tdamp[ta] += tIn*pm.etat*la*la;
+                tdamp[tb] += tIn*pm.etat*lb*lb;
+            }
+            ftVec = invDt*Ft;
+            if (!res.active) dT = Rot<D>::zero();
+        }
+        imp[ta] += I; mom[ta] += M;
+        imp[tb] -= I; mom[tb] -= M;
+        pFn[c] = res.active ? fn : 0;
+
+        if (Sample)
+        {
+            ContactSample<D> s;
+            s.a = gid_[a]; s.b = gid_[b];
+            s.xa = x[a]; s.xb = x[b];
+            s.fn = -fn*n; s.ft = ftVec;
+            // (a partner is another processor's ghost: no local target)
+            s.shared = target(a) < 0 || target(b) < 0;
+            sampler_->contact(s);
+        }
+    };
+
+    std::size_t c0 = 0;
+#ifdef AEOLIAN_DEM_SSE2
+    // Two pairs at a time (2D, one species, the paper's unclamped law): the
+    // same operations in the same order as pair(), on both lanes of SSE2
+    // registers, so the results (and the samples) are bitwise those of
+    // pair(); a couple of pairs that is not in the common case (both in
+    // contact over the whole step, or both apart) goes through pair().
+    if
+    (
+        D == 2 && Mono && set_.vectorisePairs && !osc0.fastPath().clamp
+    )
+    {
+        // A contact over the whole step, for the sampler: pair c, its
+        // normal force fn (along -n on a), normal n and tangential impulse
+        // Ft over the step (as pair() makes them)
+        auto sampleLane = [&]
+        (
+            const std::size_t c, const double fn, const double nx,
+            const double ny, const double fx, const double fy
+        ) __attribute__((always_inline))
+        {
+            const int a = pa[c], b = pb[c];
+            ContactSample<D> s;
+            s.a = gid_[a]; s.b = gid_[b];
+            s.xa = x[a]; s.xb = x[b];
+            s.fn[0] = -fn*nx; s.fn[1] = -fn*ny;
+            s.ft[0] = invDt*fx; s.ft[1] = invDt*fy;
+            // (a partner is another processor's ghost: no local target)
+            s.shared = target(a) < 0 || target(b) < 0;
+            sampler_->contact(s);
+        };
+        pairWork_.resize(np/2 + 1);
+        pairWorkApart_.resize(np/2 + 1);
+        // (the casts are the identity in 2D, the only case that gets here)
+        c0 = pairsSSE2<Friction, Sample>
+        (
+            np, pair, sampleLane, pa, pb, pta, ptb,
+            reinterpret_cast<const Vec<2>*>(x),
+            reinterpret_cast<const Vec<2>*>(v),
+            reinterpret_cast<const Vec<2>*>(ap),
+            reinterpret_cast<const double*>(w), pFn,
+            reinterpret_cast<double*>(pDt),
+            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
+            reinterpret_cast<double*>(timp), tdamp,
+            osc0.fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
+            maxRatio, nContacts, stats_.nPairsVectorised,
+            pairWork_.data(), pairWorkApart_.data()
+        );
+    }
+#endif
+    for (std::size_t c = c0; c < np; ++c) pair(c);
+
+    // Walls
+    const std::size_t nw = wp_.size();
+    for (std::size_t c = 0; c < nw; ++c)
+    {
+        const int i = wp_[c];
+        const Wall<D>& wl = walls_[ww_[c]];
+        const double h = dot(x_[i] - wl.p, wl.n);
+        const double delta = r_[i] - h;
+        const double ddelta = -dot(v_[i], wl.n);
+        if (delta < -stepTravel(i, dt))
+        {
+            wFn_[c] = 0;
+            if (Friction) wDt_[c] = Rot<D>::zero();
+            continue;
+        }
+        const Vec<D> n = -wl.n;
+        const NormalOscillator& osc = wallOsc_[spc_[i]];
+        const double ao = dot(aPrev_[i], n) + wFn_[c]*invM_[i];
+        const NormalOscillator::Result res =
+            osc.step(delta, ddelta, osc.meff()*ao);
+        if (res.J == 0 && !res.active)
+        {
+            wFn_[c] = 0;
+            if (Friction) wDt_[c] = Rot<D>::zero();
+            continue;
+        }
+        const double fn = res.J*invDt;
+        maxRatio = std::max(maxRatio, 0.5*delta/r_[i]);
+        ++nContacts;
+
+        Vec<D> I = (-res.J)*n, M = (-res.P)*n;
+        Vec<D> ftVec = Vec<D>::zero();
+        if (Friction)
+        {
+            const double l = r_[i] - std::max(delta, 0.0);
+            Tangent& dT = wDt_[c];
+            K::rotateHistory(dT, n);
+            const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
+            const double tIn = res.tIn;
+            bool slide;
+            const Tangent ft = tangentialForce<Tangent, K>
+            (
+                wm, invKtWall, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                slide
+            );
+            const Vec<D> Ft = tIn*K::vector(ft, n);
+            I += Ft;
+            M += (0.5*dt)*Ft;
+            timp_[i] += tIn*K::torque(l, n, ft);
+            if (!slide) tdamp_[i] += tIn*wm.etat*l*l;
+            ftVec = invDt*Ft;
+            if (!res.active) dT = Rot<D>::zero();
+        }
+        imp_[i] += I;
+        mom_[i] += M;
+        wFn_[c] = res.active ? fn : 0;
+
+        if (Sample)
+        {
+            ContactSample<D> s;
+            s.a = gid_[i]; s.b = -GlobalId(ww_[c]) - 1;
+            s.xa = x_[i]; s.xb = x_[i] + h*n;
+            s.fn = -fn*n; s.ft = ftVec;
+            sampler_->contact(s);
+        }
+    }
+
+    stats_.maxOverlapRatio = maxRatio;
+    stats_.nContacts = nContacts;
+}
+
+// The contact passes step() selects (friction, sampling, one species)
+#define aeolianDemInstantiateContacts(D)                                     \
+    template void Engine<D>::computeContacts<true, true, true>();            \
+    template void Engine<D>::computeContacts<true, true, false>();           \
+    template void Engine<D>::computeContacts<true, false, true>();           \
+    template void Engine<D>::computeContacts<true, false, false>();          \
+    template void Engine<D>::computeContacts<false, true, true>();           \
+    template void Engine<D>::computeContacts<false, true, false>();          \
+    template void Engine<D>::computeContacts<false, false, true>();          \
+    template void Engine<D>::computeContacts<false, false, false>();
+aeolianDemInstantiateContacts(2)
+aeolianDemInstantiateContacts(3)
+#undef aeolianDemInstantiateContacts
+
+// * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //
+
+// (each file instantiates the members it defines)
+template class Engine<2>;
+template class Engine<3>;
+
+} // End namespace dem
+} // End namespace aeolian
+
+// ************************************************************************* //

@@ -1,0 +1,440 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Description
+    Engine<D>: the step (build, contacts, guards, update), the grains'
+    update with the exact drag relaxation, the drag cache, the specular
+    reflection.
+
+\*---------------------------------------------------------------------------*/
+
+#include "demEngineImpl.H"
+
+namespace aeolian
+{
+namespace dem
+{
+// * * * * * * * * * * * * * * * * Evolution * * * * * * * * * * * * * * * * //
+
+#ifdef AEOLIAN_DEM_SSE2
+namespace
+{
+    //- The update of the locals in 2D (integrateLocals' second pass) with
+    //  the x and y components of each vector in one SSE2 register: the
+    //  operations of the plain loop in its order, so bitwise the same
+    //  results. notFinite and moved as there (the finiteness sums in
+    //  another order: only their being zero counts)
+    template<bool Drag>
+    inline void updateSSE2
+    (
+        const int n, const double dt, const double invDt, const double gx,
+        const double gy, const double* __restrict invM,
+        const int* __restrict spc,
+        Vec<2>* __restrict x, Vec<2>* __restrict v, double* __restrict w,
+        Vec<2>* __restrict aPrev, Vec<2>* __restrict imp,
+        Vec<2>* __restrict mom, double* __restrict timp,
+        double* __restrict tdamp, const Vec<2>* __restrict x0,
+        const double* __restrict skin0, const Vec<2>* __restrict uf,
+        const double* __restrict coef, Vec<2>* __restrict dragImpulse,
+        const double* sm, const double* si, double& notFinite,
+        double& moved
+    )
+    {
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d dtv = _mm_set1_pd(dt);
+        const __m128d invDtv = _mm_set1_pd(invDt);
+        const __m128d gv = _mm_set_pd(gy, gx);
+        const __m128d dtg = _mm_mul_pd(gv, dtv);
+        const __m128d hg = _mm_mul_pd(gv, _mm_set1_pd(0.5*dt*dt));
+        __m128d nf = zero;
+        double nfw = 0, mv = moved;
+        for (int i = 0; i < n; ++i)
+        {
+            const int sp = spc[i];
+            const __m128d im = _mm_set1_pd(invM[i]);
+            const __m128d v0 = _mm_loadu_pd(v[i].c);
+            // v1 = v0 + dt g + im imp, x1 = x + dt v0 + dt^2/2 g + im mom
+            __m128d v1 = _mm_add_pd
+            (
+                _mm_add_pd(v0, dtg), _mm_mul_pd(_mm_loadu_pd(imp[i].c), im)
+            );
+            __m128d x1 = _mm_add_pd
+            (
+                _mm_add_pd
+                (
+                    _mm_add_pd(_mm_loadu_pd(x[i].c), _mm_mul_pd(v0, dtv)),
+                    hg
+                ),
+                _mm_mul_pd(_mm_loadu_pd(mom[i].c), im)
+            );
+            _mm_storeu_pd(imp[i].c, zero);
+            _mm_storeu_pd(mom[i].c, zero);
+            if (Drag)
+            {
+                const __m128d ur = _mm_sub_pd(_mm_loadu_pd(uf[i].c), v0);
+                const __m128d A = _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv);
+                const __m128d f = _mm_set1_pd(coef[3*i]);
+                const __m128d g1 = _mm_set1_pd(coef[3*i + 1]);
+                const __m128d g2 = _mm_set1_pd(coef[3*i + 2]);
+                const __m128d dvd =
+                    _mm_sub_pd(_mm_mul_pd(ur, f), _mm_mul_pd(A, g1));
+                v1 = _mm_add_pd(v1, dvd);
+                x1 = _mm_add_pd
+                (
+                    x1, _mm_add_pd(_mm_mul_pd(ur, g1), _mm_mul_pd(A, g2))
+                );
+                _mm_storeu_pd
+                (
+                    dragImpulse[i].c,
+                    _mm_add_pd
+                    (
+                        _mm_loadu_pd(dragImpulse[i].c),
+                        _mm_mul_pd(dvd, _mm_set1_pd(sm[sp]))
+                    )
+                );
+            }
+            w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+            timp[i] = 0;
+            tdamp[i] = 0;
+            _mm_storeu_pd(aPrev[i].c, _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv));
+            _mm_storeu_pd(v[i].c, v1);
+            _mm_storeu_pd(x[i].c, x1);
+
+            nf = _mm_add_pd
+            (
+                nf, _mm_add_pd(_mm_sub_pd(x1, x1), _mm_sub_pd(v1, v1))
+            );
+            nfw += std::abs(w[i] - w[i]);
+            const __m128d d = _mm_sub_pd(x1, _mm_loadu_pd(x0[i].c));
+            const __m128d d2 = _mm_mul_pd(d, d);
+            const double s0 = skin0[i];
+            mv = std::max(mv, ((0 + lane0(d2)) + lane1(d2)) - 0.25*s0*s0);
+        }
+        notFinite += nfw + lane0(nf) + lane1(nf);
+        moved = mv;
+    }
+}
+#endif
+
+namespace
+{
+    //- Whether the drag cache of a grain, last evaluated at slip speed u0
+    //  (< 0: not since the last gas state), holds at squared slip ur2:
+    //  within the relative band tol around u0, or with both below the slip
+    //  floor (squared: the test need not wait for a square root)
+    inline bool dragCacheHolds
+    (
+        const double u0, const double ur2, const double tol,
+        const double floor
+    )
+    {
+        const double lo = std::max(u0*(1 - tol), 0.0);
+        const double hi = u0*(1 + tol);
+        return u0 >= 0
+            && (
+                   (ur2 >= lo*lo && ur2 <= hi*hi)
+                || (ur2 <= floor*floor && u0 <= floor)
+               );
+    }
+}
+
+
+template<int D>
+template<bool Drag>
+bool Engine<D>::integrateLocals(const double* sm, const double* si)
+{
+    const double dt = set_.dt;
+    const Vec<D> g = set_.g;
+    const double invDt = 1.0/dt;
+    const int n = nLocal_;
+
+    // (local pointers: stores through one array do not force reloads of
+    // the others)
+    const double* __restrict invM = invM_.data();
+    const int* __restrict spc = spc_.data();
+    Vec<D>* __restrict x = x_.data();
+    Vec<D>* __restrict v = v_.data();
+    Spin* __restrict w = w_.data();
+    Vec<D>* __restrict aPrev = aPrev_.data();
+    Vec<D>* __restrict imp = imp_.data();
+    Vec<D>* __restrict mom = mom_.data();
+    Spin* __restrict timp = timp_.data();
+    double* __restrict tdamp = tdamp_.data();
+    const Vec<D>* __restrict x0 = x0_.data();
+    const double* __restrict skin0 = skin0_.data();
+    const double* __restrict r = r_.data();
+    const Vec<D>* __restrict uf = uf_.data();
+    const double* __restrict alpha = alpha_.data();
+    double* __restrict dragUr = dragUr_.data();
+    double* __restrict dragBeta = dragBeta_.data();
+    double* __restrict dragSlope = dragSlope_.data();
+    Vec<D>* __restrict dragImpulse = dragImpulse_.data();
+    const double dragTol = set_.dragTolerance;
+    const double slipFloor = set_.dragSlipFloor;
+
+    // Drag, first pass: the coefficients of each grain's exact drag step
+    // (a short loop of independent iterations; the update below is long,
+    // and a grain's drag chain through the square root would otherwise
+    // wait within it)
+    if (Drag)
+    {
+        dragCoef_.resize(n);
+        DragCoef* __restrict coef = dragCoef_.data();
+        for (int i = 0; i < n; ++i)
+        {
+            // Exact step of dv/dt = A + lambda (uf - v), with A the mean
+            // acceleration of all other forces over the step and lambda =
+            // beta/m from the slip at the start of the step: stable and
+            // exact in the limit of grains relaxing far faster than dt
+            const Vec<D> ur = uf[i] - v[i];
+            // The drag law is re-evaluated only when the slip speed has
+            // moved by more than dragTolerance (relative) from its last
+            // evaluation; in between beta follows the law's tangent there,
+            // an error of second order in the slip change (max 1e-5
+            // relative at 0.02 over Re 1e-4..1e4 and alpha 0.3..1, against
+            // 2e-2 for a frozen beta). Below dragSlipFloor (Stokes regime,
+            // set by the coupling) beta is constant.
+            // (the test on the squared slip: the branch does not wait for
+            // the square root)
+            const double ur2 = magSqr(ur);
+            const double mur = std::sqrt(ur2);
+            if (!dragCacheHolds(dragUr[i], ur2, dragTol, slipFloor))
+            {
+                dragBeta[i] =
+                    drag_->betaAndSlope(2*r[i], alpha[i], mur, dragSlope[i]);
+                dragUr[i] = mur;
+            }
+            const double beta =
+                dragBeta[i] + dragSlope[i]*(mur - dragUr[i]);
+            const double lx = beta*invM[i]*dt;
+            double f, g1, g2;
+            if (lx < 1e-3)
+            {
+                // (series; multiplications, no division in the chain)
+                const double third = 1.0/3.0, sixth = 1.0/6.0;
+                g1 = 0.5*lx*(1 - lx*third);
+                f = lx*(1 - g1);
+                g2 = -sixth*lx*(1 - 0.25*lx);
+            }
+            else
+            {
+                f = 1 - std::exp(-lx);
+                g1 = 1 - f/lx;
+                g2 = g1/lx - 0.5;
+            }
+            coef[i] = DragCoef{f, dt*g1, dt*dt*g2};
+        }
+    }
+    const DragCoef* __restrict coef = dragCoef_.data();
+
+    // One pass over the locals: the update, the accumulators zeroed for
+    // the next step, the finiteness check and the skin test of the next
+    // step's neighbour list (no separate sweeps)
+    double notFinite = 0;
+    double moved = -1;
+#ifdef AEOLIAN_DEM_SSE2
+    if (D == 2 && set_.vectorisePairs)
+    {
+        // (the casts are the identity in 2D, the only case that gets here)
+        updateSSE2<Drag>
+        (
+            n, dt, invDt, g[0], g[1], invM, spc,
+            reinterpret_cast<Vec<2>*>(x), reinterpret_cast<Vec<2>*>(v),
+            reinterpret_cast<double*>(w), reinterpret_cast<Vec<2>*>(aPrev),
+            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
+            reinterpret_cast<double*>(timp), tdamp,
+            reinterpret_cast<const Vec<2>*>(x0), skin0,
+            reinterpret_cast<const Vec<2>*>(uf),
+            reinterpret_cast<const double*>(coef),
+            reinterpret_cast<Vec<2>*>(dragImpulse), sm, si, notFinite, moved
+        );
+        moved_ = moved > 0;
+        accumulatorsZero_ = true;
+        return notFinite == 0;
+    }
+#endif
+    for (int i = 0; i < n; ++i)
+    {
+        const double im = invM[i];
+        const int sp = spc[i];
+        const Vec<D> v0 = v[i];
+        Vec<D> v1 = v0 + dt*g + im*imp[i];
+        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*mom[i];
+        imp[i] = Vec<D>::zero();
+        mom[i] = Vec<D>::zero();
+
+        if (Drag)
+        {
+            // (the drag step with the coefficients of the first pass)
+            const Vec<D> ur = uf[i] - v0;
+            const Vec<D> A = invDt*(v1 - v0);
+            const DragCoef& k = coef[i];
+            const Vec<D> dvd = k.f*ur - k.dtg1*A;
+            v1 += dvd;
+            x1 += k.dtg1*ur + k.dt2g2*A;
+            dragImpulse[i] += sm[sp]*dvd;
+        }
+
+        // (implicit in the grain's own spin for its sticking dashpots)
+        w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+        timp[i] = Rot<D>::zero();
+        tdamp[i] = 0;
+        aPrev[i] = invDt*(v1 - v0);
+        v[i] = v1;
+        x[i] = x1;
+
+        // (u - u is 0 for a finite u and NaN for an infinite or NaN one:
+        // a sum without compares, branches or overflow)
+        Vec<D> xv = x1 - x1;
+        xv += v1 - v1;
+        notFinite += Kinematics<D>::magT(w[i] - w[i]);
+        for (int k = 0; k < D; ++k) notFinite += xv[k];
+        const double s0 = skin0[i];
+        moved = std::max(moved, magSqr(x1 - x0[i]) - 0.25*s0*s0);
+    }
+    moved_ = moved > 0;
+    accumulatorsZero_ = true;
+    return notFinite == 0;
+}
+
+
+template<int D>
+double Engine<D>::dragBeta(int i, double magUr) const
+{
+    if (!drag_) return 0;
+    // (the test of the steps, on the squared slip as they make it)
+    const double u0 = dragUr_[i];
+    if
+    (
+        dragCacheHolds
+        (
+            u0, magUr*magUr, set_.dragTolerance, set_.dragSlipFloor
+        )
+    )
+    {
+        return dragBeta_[i] + dragSlope_[i]*(magUr - u0);
+    }
+    return drag_->beta(2*r_[i], alpha_[i], magUr);
+}
+
+
+template<int D>
+bool Engine<D>::integrate()
+{
+    // Mass and inverse moment of inertia (I = m d^2/10) per species: no
+    // division per particle
+    const int ns = int(species_.size());
+    double spMass[8], spInvI[8];
+    std::vector<double> spMassV, spInvIV;
+    double* sm = spMass;
+    double* si = spInvI;
+    if (ns > 8)
+    {
+        spMassV.resize(ns); spInvIV.resize(ns);
+        sm = spMassV.data(); si = spInvIV.data();
+    }
+    for (int s = 0; s < ns; ++s)
+    {
+        const double m = species_[s].mass(), d = species_[s].d;
+        sm[s] = m;
+        si[s] = 1.0/(0.1*m*d*d);
+    }
+
+    const bool finite =
+        drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
+
+    // Specular reflection at the reflecting planes (no grain within reach
+    // of one: no scan)
+    if (reflectorsClear_ && !moved_) return finite;
+    for (const Reflector<D>& rf : reflectors_)
+    {
+        for (int i = 0; i < nLocal_; ++i)
+        {
+            const double h = dot(x_[i] - rf.p, rf.n);
+            if (h < 0)
+            {
+                x_[i] -= (2*h)*rf.n;
+                const double vn = dot(v_[i], rf.n);
+                if (vn < 0) v_[i] -= (2*vn)*rf.n;
+                const double an = dot(aPrev_[i], rf.n);
+                aPrev_[i] -= (2*an)*rf.n;
+                ++stats_.nReflections;
+                moved_ = moved_
+                 || magSqr(x_[i] - x0_[i]) > 0.25*skin0_[i]*skin0_[i];
+            }
+        }
+    }
+
+    return finite;
+}
+
+
+template<int D>
+void Engine<D>::step(bool sample)
+{
+    if (!lawsValid_) buildLaws();
+
+    // One exchange with the neighbours: the rebuild decision and, without
+    // a build, the remote ghosts' refresh
+    bool rebuild = needBuild_ || moved_;
+    if (exchange_) rebuild = exchange_->forwardOr(*this, rebuild);
+    if (rebuild) build();
+    else refreshPeriodicGhosts();
+
+    // One extra slot: the sink of forces on other processors' ghosts
+    // (integrate() leaves the locals' slots zero)
+    if (!accumulatorsZero_ || int(imp_.size()) != nLocal_ + 1)
+    {
+        imp_.assign(nLocal_ + 1, Vec<D>::zero());
+        mom_.assign(nLocal_ + 1, Vec<D>::zero());
+        timp_.assign(nLocal_ + 1, Rot<D>::zero());
+        tdamp_.assign(nLocal_ + 1, 0.0);
+    }
+    else
+    {
+        imp_[nLocal_] = Vec<D>::zero();
+        mom_[nLocal_] = Vec<D>::zero();
+        timp_[nLocal_] = Rot<D>::zero();
+        tdamp_[nLocal_] = 0;
+    }
+    accumulatorsZero_ = false;
+
+    const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
+    const bool s = sample && sampler_;
+    const bool mono = species_.size() == 1;
+    if (friction)
+    {
+        if (s) mono ? computeContacts<true, true, true>()
+                    : computeContacts<true, true, false>();
+        else mono ? computeContacts<true, false, true>()
+                  : computeContacts<true, false, false>();
+    }
+    else
+    {
+        if (s) mono ? computeContacts<false, true, true>()
+                    : computeContacts<false, true, false>();
+        else mono ? computeContacts<false, false, true>()
+                  : computeContacts<false, false, false>();
+    }
+
+    checkOverlap();
+
+    if (!integrate()) checkFinite();
+    ++stats_.nSteps;
+
+    if (guard_) guard_->afterStep();
+}
+
+// * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //
+
+// (each file instantiates the members it defines)
+template class Engine<2>;
+template class Engine<3>;
+
+} // End namespace dem
+} // End namespace aeolian
+
+// ************************************************************************* //

@@ -1,0 +1,50 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Description
+    The engine's particle classes and contact-law coefficients, and the
+    global id of a particle.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianDEM_demMaterial_H
+#define aeolianDEM_demMaterial_H
+
+#include <cstdint>
+
+namespace aeolian
+{
+namespace dem
+{
+
+typedef std::int64_t GlobalId;
+
+//- Contact law coefficients (linear spring-dashpot, Coulomb friction)
+struct Material
+{
+    double kn = 1500;        // normal stiffness [N/m]
+    double etan = 0.002;     // normal damping [N s/m]
+    double kt = 1500;        // tangential stiffness [N/m]
+    double etat = 0.002;     // tangential damping [N s/m]
+    double mu = 0.4;         // Coulomb friction coefficient
+    bool clampNormal = false;// no attractive normal force (not the paper's)
+};
+
+//- A particle class: diameter and density
+struct Species
+{
+    double d;
+    double rho;
+    double mass() const { return rho*3.14159265358979323846*d*d*d/6.0; }
+    double inertia() const { return 0.1*mass()*d*d; }
+};
+
+} // End namespace dem
+} // End namespace aeolian
+
+#endif
+
+// ************************************************************************* //
