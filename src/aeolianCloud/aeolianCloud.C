@@ -1171,7 +1171,7 @@ void Foam::aeolianCloud::evolve()
         else
         {
             // One sampler per step is attached directly; several share it
-            for (aeolianSampler* smp : now) smp->beginSample(e);
+            for (aeolianSampler* smp : now) smp->beginSample(aeolianGrains(e));
             multiSampler_.targets = now;
             e.setSampler(&multiSampler_);
             guarded(mesh_.time(), "step", [&]{ e.step(true); });
@@ -1215,7 +1215,7 @@ void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
     engineType& e = engine_();
     seeGas();
 
-    sampler.beginSample(e);
+    sampler.beginSample(aeolianGrains(e));
     e.setSampler(&sampler);
     guarded(mesh_.time(), "step", [&]{ e.step(true); });
     e.setSampler(nullptr);

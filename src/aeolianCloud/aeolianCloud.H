@@ -41,38 +41,12 @@ SourceFiles
 #include "aeolianDragModel.H"
 #include "demEngine.H"
 #include "aeolianGhostExchange.H"
+#include "aeolianSampler.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
 namespace Foam
 {
-
-/*---------------------------------------------------------------------------*\
-                        Class aeolianSampler Declaration
-\*---------------------------------------------------------------------------*/
-
-//- The narrow sampling interface of the cloud: a sampler registered with
-//  aeolianCloud::addSampler sees, every interval() DEM steps, the particle
-//  state at the start of a step (beginSample) and then every active
-//  contact of that step (contact, with the step-mean forces), then
-//  endSample. Nothing is recorded when no sampler is registered.
-class aeolianSampler
-:
-    public aeolian::dem::ContactSampler<2>
-{
-public:
-    virtual ~aeolianSampler() = default;
-
-    //- Sampling interval in DEM steps; <= 0: not sampling now
-    virtual label interval() const = 0;
-
-    //- Whether this sampler wants a sample at this (gas) time
-    virtual bool active(const scalar time) const = 0;
-
-    virtual void beginSample(const aeolian::dem::Engine<2>&) = 0;
-    virtual void endSample() = 0;
-};
-
 
 /*---------------------------------------------------------------------------*\
                         Class aeolianCloud Declaration
@@ -316,6 +290,9 @@ public:
 
         //- The engine (for samplers, tests)
         const engineType& engine() const { return engine_(); }
+
+        //- The grains of this processor, as samplers see them
+        aeolianGrains grains() const { return aeolianGrains(engine_()); }
         engineType& engine() { return engine_(); }
 
         //- Number of particles (global)

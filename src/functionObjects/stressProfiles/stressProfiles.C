@@ -1001,14 +1001,14 @@ bool Foam::functionObjects::stressProfiles::execute()
             else if (e[k] < hi) P[k] += pc*(hi - e[k])/(hi - lo);
         }
     }
-    const aeolianCloud::engineType& eng = cloud_->engine();
+    const aeolianGrains grains(cloud_->grains());
     std::vector<double> Pb(ne + 1, 0.0);
-    for (int i = 0; i < eng.nLocal(); ++i)
+    for (int i = 0; i < grains.size(); ++i)
     {
-        const double y = eng.x(i)[1];
+        const double y = grains.y(i);
         // number of edges strictly below y
         const int k = int(std::lower_bound(e.begin(), e.end(), y) - e.begin());
-        Pb[k] += eng.mass(i)*eng.v(i)[0];
+        Pb[k] += grains.mass(i)*grains.u(i);
     }
     // particle at y counts for edges k < index
     double run = 0;
@@ -1036,14 +1036,14 @@ bool Foam::functionObjects::stressProfiles::execute()
 
 void Foam::functionObjects::stressProfiles::beginSample
 (
-    const aeolian::dem::Engine<2>& eng
+    const aeolianGrains& grains
 )
 {
     setBatchOf(time().value());
     bins_->countSample();
-    for (int i = 0; i < eng.nLocal(); ++i)
+    for (int i = 0; i < grains.size(); ++i)
     {
-        bins_->particle(eng.x(i)[1], eng.mass(i), eng.v(i)[0], eng.v(i)[1]);
+        bins_->particle(grains.y(i), grains.mass(i), grains.u(i), grains.v(i));
     }
 }
 

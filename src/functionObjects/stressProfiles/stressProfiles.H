@@ -217,7 +217,7 @@ public:
         {
             return t >= timeStart_ && t <= timeEnd_;
         }
-        virtual void beginSample(const aeolian::dem::Engine<2>&);
+        virtual void beginSample(const aeolianGrains&);
         virtual void contact(const aeolian::dem::ContactSample<2>&);
         virtual void endSample() {}
 };
