@@ -28,7 +28,9 @@ Description
             // nut = kappa uStar (y-y_s+z0); below: U = 0.
             initialWind
             {
-                uStar   3.5;     // [m/s]
+                // u* [m/s]; default: the square root of the kinematic
+                // shear stress of U's fixedShearStress patch (the top)
+                uStar   3.5;
                 z0      1.1e-5;  // [m], default d/30
             }
         }
@@ -37,6 +39,7 @@ Description
 
 #include "fvCFD.H"
 #include "aeolianCloud.H"
+#include "aeolianWind.H"
 #include "Random.H"
 
 //- Boundary values from the adjacent cells (uncoupled patches)
@@ -139,10 +142,53 @@ int main(int argc, char *argv[])
     // The initial wind's entries, checked before anything is written
     const dictionary* wdPtr = bd.findDict("initialWind");
     scalar uStar = 0, z0 = d/30, kappa = 0.41, Cmu = 0.09;
+    auto readField = [&](const word& name)
+    {
+        return IOobject
+        (
+            IOobject::groupName(name, phase), runTime.timeName(), mesh,
+            IOobject::MUST_READ, IOobject::NO_WRITE
+        );
+    };
+    autoPtr<volVectorField> UPtr;
     if (wdPtr)
     {
         const dictionary& wd = *wdPtr;
-        uStar = wd.get<scalar>("uStar");
+        // The wind's one parameter: the top's shear stress u*^2 (0/U),
+        // unless uStar is given (then the two must agree)
+        UPtr.reset(new volVectorField(readField("U"), mesh));
+        const scalar tauTop = aeolianTopShear(UPtr());
+        if (wd.found("uStar"))
+        {
+            uStar = wd.get<scalar>("uStar");
+            if
+            (
+                tauTop >= 0 && std::isfinite(uStar)
+             && mag(sqr(uStar) - tauTop) > 1e-9*max(sqr(uStar), tauTop)
+            )
+            {
+                FatalIOErrorInFunction(wd)
+                    << "Entry 'uStar' " << uStar << " m/s of " << wd.name()
+                    << " disagrees with the shear stress " << tauTop
+                    << " m2/s2 (u* = " << std::sqrt(tauTop) << " m/s) that "
+                    << UPtr().objectPath() << " prescribes at its"
+                    << " fixedShearStress patch: the initial wind would not"
+                    << " be the one the run drives. Remove uStar (it then"
+                    << " follows the patch) or make the two agree."
+                    << exit(FatalIOError);
+            }
+        }
+        else if (tauTop >= 0)
+        {
+            uStar = std::sqrt(tauTop);
+        }
+        else
+        {
+            FatalIOErrorInFunction(wd)
+                << "initialWind of " << wd.name() << " needs 'uStar' [m/s]:"
+                << " no patch of " << UPtr().objectPath() << " is"
+                << " fixedShearStress to take it from." << exit(FatalIOError);
+        }
         z0 = wd.getOrDefault<scalar>("z0", d/30);
         kappa = wd.getOrDefault<scalar>("kappa", 0.41);
         Cmu = wd.getOrDefault<scalar>("Cmu", 0.09);
@@ -196,15 +242,7 @@ int main(int argc, char *argv[])
 
     if (wdPtr)
     {
-        auto readField = [&](const word& name)
-        {
-            return IOobject
-            (
-                IOobject::groupName(name, phase), runTime.timeName(), mesh,
-                IOobject::MUST_READ, IOobject::NO_WRITE
-            );
-        };
-        volVectorField U(readField("U"), mesh);
+        volVectorField& U = UPtr();
         volScalarField k(readField("k"), mesh);
         volScalarField epsilon(readField("epsilon"), mesh);
         volScalarField nut(readField("nut"), mesh);

@@ -10,6 +10,7 @@
 #include "OFstream.H"
 #include "OSspecific.H"
 #include "IOdictionary.H"
+#include "aeolianWind.H"
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -636,9 +637,34 @@ void Foam::functionObjects::stressProfiles::restoreState()
 }
 
 
+void Foam::functionObjects::stressProfiles::topStressFromWind()
+{
+    if (topStressChecked_ || !foundObject<volVectorField>(UName_)) return;
+    topStressChecked_ = true;
+    const scalar tau = aeolianTopShear(lookupObject<volVectorField>(UName_));
+    if (tau < 0) return;
+    if (!topStressGiven_)
+    {
+        topStress_ = rho_*tau;
+    }
+    else if (mag(topStress_ - rho_*tau) > 1e-6*mag(rho_*tau))
+    {
+        WarningInFunction
+            << type() << ' ' << name() << ": topStress " << topStress_
+            << " Pa differs from rho |tau| = " << rho_*tau << " Pa of the"
+            << " fixedShearStress patch of " << UName_ << " (the stress the"
+            << " run drives); the profiles are written against "
+            << topStress_ << " Pa. Remove topStress to follow the patch."
+            << endl;
+    }
+}
+
+
 void Foam::functionObjects::stressProfiles::writeProfiles()
 {
     typedef aeolian::StressProfileBins SPB;
+
+    topStressFromWind();
 
     // Totals over processors (the local sums are left as they are)
     SPB tot(*bins_);
@@ -843,7 +869,9 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
     }
     sampleInterval_ = labelEntry(dict, "sampleInterval", 10, 1, labelMax);
     nBatches_ = labelEntry(dict, "nBatches", 10, 1, 1000000);
+    topStressGiven_ = dict.found("topStress");
     topStress_ = finiteEntry(dict, "topStress", 0);
+    topStressChecked_ = false;
 
     const bool rhoGiven = dict.found("rho"), nuGiven = dict.found("nu");
     if (rhoGiven) rho_ = positiveEntry(dict, "rho");

@@ -129,6 +129,15 @@ class stressProfiles
         label nBatches_;
         scalar topStress_;
 
+        //- topStress given in the dictionary (else rho |tau| of U's
+        //  fixedShearStress patch, aeolianTopShear)
+        bool topStressGiven_ = false;
+        bool topStressChecked_ = false;
+
+        //- topStress_ from U's fixedShearStress patch unless given (then a
+        //  warning if the two disagree)
+        void topStressFromWind();
+
         autoPtr<aeolian::StressProfileBins> bins_;
 
         aeolianCloud* cloud_;
