@@ -163,7 +163,8 @@ NormalOscillator::step(double d0, double v0, double Fe) const
             // Numerically stable root of a/2 t^2 + v0 t + d0 = 0
             const double disc = std::sqrt(std::max(v0*v0 - 2*a*d0, 0.0));
             const double q = -0.5*(v0 + (v0 >= 0 ? disc : -disc));
-            double t1 = q/(0.5*a), t2 = d0/q;
+            // (q = 0: d0 = v0 = 0, grains touching at rest: both roots 0)
+            double t1 = q/(0.5*a), t2 = q != 0 ? d0/q : 0;
             if (t1 > t2) { const double s = t1; t1 = t2; t2 = s; }
             t = (t1 >= 0) ? t1 : t2;
         }
@@ -172,7 +173,9 @@ NormalOscillator::step(double d0, double v0, double Fe) const
         ta = t;
         da = 0;
         va = v0 + a*t;
-        if (va <= 0) return r;
+        // (va = 0 with a > 0: touching at rest and pressed together: the
+        // contact starts now)
+        if (va < 0 || (va == 0 && !(a > 0))) return r;
     }
 
     const double uInf = Fe*invK_;

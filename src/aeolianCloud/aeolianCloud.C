@@ -202,6 +202,7 @@ Foam::aeolianCloud::aeolianCloud
         checkStartState();
     }
     buildEngine();
+    if (divided_) setUpDivided();
     loadParcels();
     checkGrainsApart();
 }
@@ -231,6 +232,19 @@ void Foam::aeolianCloud::readSettings()
             << "Entry 'sortInterval' in " << d.name() << " (gas steps between"
             << " spatial sorts of the grains; 0: never) must not be negative;"
             << " it is " << sortInterval_ << "." << exit(FatalIOError);
+    }
+    {
+        const word vf = d.getOrDefault<word>("voidFraction", "centre");
+        if (vf != "centre" && vf != "divided")
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'voidFraction' in " << d.name() << " is '" << vf
+                << "': the models are 'centre' (each grain's volume in the"
+                << " cell of its centre, the paper's eq 4; the default) and"
+                << " 'divided' (spread over the cells its sphere overlaps)."
+                << exit(FatalIOError);
+        }
+        divided_ = vf == "divided";
     }
     alphaMin_ = d.getOrDefault<scalar>("alphaMin", 0.2);
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
@@ -1023,15 +1037,178 @@ void Foam::aeolianCloud::sortGrains()
 }
 
 
+namespace
+{
+    //- Fraction of a sphere's volume (radius R) on the lower side of a
+    //  plane at s from its centre (spherical cap: h^2 (3R - h)/(4R^3))
+    inline Foam::scalar capFraction(const Foam::scalar s, const Foam::scalar R)
+    {
+        if (s <= -R) return 0;
+        if (s >= R) return 1;
+        const Foam::scalar h = s + R;
+        return h*h*(3*R - h)/(4*R*R*R);
+    }
+}
+
+
+void Foam::aeolianCloud::setUpDivided()
+{
+    // Cells that are boxes aligned with x and y, at least one grain wide:
+    // a grain then overlaps at most two cells in each direction, and its
+    // share of a cell is the product of its shares of the cell's x and y
+    // ranges (exact where it overlaps one face, the product where it
+    // overlaps a corner; the shares sum to one)
+    const dictionary& pd = dict_.subDict("particle");
+    const scalar d = pd.get<scalar>("d");
+    cellBox_.setSize(mesh_.nCells());
+    const pointField& pts = mesh_.points();
+    label bad = -1;
+    scalar minW = GREAT;
+    forAll(cellBox_, c)
+    {
+        boundBox b(pts, mesh_.cellPoints()[c], false);
+        cellBox_[c] = b;
+        const vector s = b.span();
+        minW = min(minW, min(s.x(), s.y()));
+        if (bad < 0 && mag(s.x()*s.y()*s.z() - mesh_.V()[c]) > 1e-6*mesh_.V()[c])
+        {
+            bad = c;
+        }
+    }
+    if (returnReduce(bad >= 0, orOp<bool>()))
+    {
+        FatalIOErrorInFunction(dict_)
+            << "Entry 'voidFraction divided' of " << dict_.name() << " needs"
+            << " cells that are boxes aligned with x and y (as blockMesh"
+            << " makes them, graded or not)" << (bad >= 0 ? std::string("; cell ") +
+            Foam::name(bad) + " is not" : std::string()).c_str() << ". Use"
+            << " 'voidFraction centre;' on this mesh." << exit(FatalIOError);
+    }
+    reduce(minW, minOp<scalar>());
+    if (minW < d*(1 - 1e-9))
+    {
+        FatalIOErrorInFunction(dict_)
+            << "Entry 'voidFraction divided' of " << dict_.name() << " needs"
+            << " cells at least one grain diameter (" << d << " m) wide in x"
+            << " and y; the narrowest is " << minW << " m. Use coarser cells"
+            << " or 'voidFraction centre;'." << exit(FatalIOError);
+    }
+    if (Pstream::parRun())
+    {
+        Info<< "Cloud: voidFraction divided in parallel: the share of a grain"
+            << " in the cells of another processor stays in its own cells"
+            << nl << endl;
+    }
+}
+
+
+void Foam::aeolianCloud::divideGrain
+(
+    const label i, DynamicList<label>& cells, DynamicList<scalar>& w
+) const
+{
+    const engineType& e = engine_();
+    const label c = cellOf_[i];
+    const scalar R = e.radius(int(i));
+    const point x(meshPoint(i));
+    cells.clear();
+    w.clear();
+    const boundBox& b = cellBox_[c];
+    if
+    (
+        x.x() - R >= b.min().x() && x.x() + R <= b.max().x()
+     && x.y() - R >= b.min().y() && x.y() + R <= b.max().y()
+    )
+    {
+        cells.append(c);
+        w.append(1);
+        return;
+    }
+
+    // The cells of the corners and edge midpoints of the grain's square
+    // (the periodic x wrapped), searched around the centre's cell first
+    auto cellOfPoint = [&](const point& p)
+    {
+        if (mesh_.pointInCell(p, c, polyMesh::FACE_PLANES)) return c;
+        for (const label nb : mesh_.cellCells()[c])
+        {
+            if (mesh_.pointInCell(p, nb, polyMesh::FACE_PLANES)) return nb;
+            for (const label nb2 : mesh_.cellCells()[nb])
+            {
+                if (mesh_.pointInCell(p, nb2, polyMesh::FACE_PLANES))
+                {
+                    return nb2;
+                }
+            }
+        }
+        return mesh_.findCell(p);
+    };
+    cells.append(c);
+    for (int ix = -1; ix <= 1; ++ix)
+    {
+        for (int iy = -1; iy <= 1; ++iy)
+        {
+            if (!ix && !iy) continue;
+            const point p
+            (
+                wrapX(x.x() + ix*R*(1 - 1e-9)), x.y() + iy*R*(1 - 1e-9), zMid_
+            );
+            // (outside the mesh, e.g. below the bottom wall: no cell)
+            if (!mesh_.bounds().contains(p)) continue;
+            const label k = cellOfPoint(p);
+            if (k >= 0 && !cells.found(k)) cells.append(k);
+        }
+    }
+
+    // Shares: x and y ranges of each box, relative to the grain's nearest
+    // periodic image; normalised (parts outside the mesh, at a wall or on
+    // another processor, stay in these cells)
+    scalar sum = 0;
+    for (const label k : cells)
+    {
+        const boundBox& bk = cellBox_[k];
+        scalar dx0 = bk.min().x() - x.x(), dx1 = bk.max().x() - x.x();
+        if (Lx_ > 0)
+        {
+            const scalar mid = 0.5*(dx0 + dx1);
+            const scalar shift = Lx_*std::round(mid/Lx_);
+            dx0 -= shift;
+            dx1 -= shift;
+        }
+        const scalar fx = capFraction(dx1, R) - capFraction(dx0, R);
+        const scalar fy =
+            capFraction(bk.max().y() - x.y(), R)
+          - capFraction(bk.min().y() - x.y(), R);
+        w.append(fx*fy);
+        sum += fx*fy;
+    }
+    forAll(w, j) w[j] /= sum;
+}
+
+
 void Foam::aeolianCloud::computeAlpha()
 {
     const engineType& e = engine_();
     scalarField theta(mesh_.nCells(), 0);
     const scalar pi = constant::mathematical::pi;
-    for (label i = 0; i < e.nLocal(); ++i)
+    if (divided_)
     {
-        const scalar d = 2*e.radius(i);
-        theta[cellOf_[i]] += pi*d*d*d/6;
+        DynamicList<label> cells;
+        DynamicList<scalar> w;
+        for (label i = 0; i < e.nLocal(); ++i)
+        {
+            const scalar d = 2*e.radius(i);
+            divideGrain(i, cells, w);
+            forAll(cells, j) theta[cells[j]] += w[j]*pi*d*d*d/6;
+        }
+    }
+    else
+    {
+        for (label i = 0; i < e.nLocal(); ++i)
+        {
+            const scalar d = 2*e.radius(i);
+            theta[cellOf_[i]] += pi*d*d*d/6;
+        }
     }
     theta /= mesh_.V().field();
 
@@ -1544,7 +1721,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
             "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
-            "reflectors", "drag", "bedInit", "startEmpty"
+            "reflectors", "drag", "bedInit", "startEmpty", "voidFraction"
         })
     );
 

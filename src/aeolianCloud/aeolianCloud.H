@@ -84,6 +84,14 @@ private:
         //- Floor of the fluid fraction
         scalar alphaMin_;
 
+        //- Void fraction model: each grain's volume in the cell of its
+        //  centre (false, the paper's eq 4) or divided among the cells its
+        //  sphere overlaps (true)
+        bool divided_ = false;
+
+        //- Bounding boxes of the cells (divided void fraction)
+        List<boundBox> cellBox_;
+
         //- Mesh extent in the empty direction: slab thickness, mid-plane
         scalar thickness_, zMid_;
 
@@ -198,6 +206,16 @@ private:
         //  in spatial order
         void sortGrains();
         void computeAlpha();
+
+        //- The volume of grain i over the cells its sphere overlaps:
+        //  (cell, fraction) pairs, the fractions summing to 1
+        void divideGrain
+        (
+            label i, DynamicList<label>& cells, DynamicList<scalar>& w
+        ) const;
+
+        //- Cell boxes and the checks of the divided model
+        void setUpDivided();
         //- locate, computeAlpha, and the gas each particle sees
         void seeGas();
         void storeParcels();
