@@ -65,6 +65,36 @@ namespace
     }
 }
 
+namespace
+{
+    //- Rolling friction of a contact over its time in it: the angular
+    //  impulse on the first body, a constant torque muR R_eff |f_n| against
+    //  the relative rolling spin wr (its part about the contact's tangent
+    //  axes; in 2D the spin itself), capped by what stops wr with the
+    //  pair's effective moment of inertia Ieff (the torque never reverses
+    //  the rolling within a step). J: the normal impulse of the step
+    inline double rollingImpulse
+    (
+        const double wr, const Vec<2>&, const double capJ, const double Ieff
+    )
+    {
+        const double m = std::min(capJ, std::abs(wr)*Ieff);
+        return wr > 0 ? -m : (wr < 0 ? m : 0.0);
+    }
+
+    inline Vec<3> rollingImpulse
+    (
+        const Vec<3>& w, const Vec<3>& n, const double capJ, const double Ieff
+    )
+    {
+        const Vec<3> wt = w - dot(w, n)*n;
+        const double mw = std::sqrt(magSqr(wt));
+        if (!(mw > 0)) return Vec<3>::zero();
+        const double m = std::min(capJ, mw*Ieff);
+        return (-m/mw)*wt;
+    }
+}
+
 #ifdef AEOLIAN_DEM_SSE2
 namespace
 {
@@ -536,6 +566,19 @@ void Engine<D>::computeContacts()
                 tdamp[ta] += tIn*pm.etat*la*la;
                 tdamp[tb] += tIn*pm.etat*lb*lb;
             }
+            if (pm.muR > 0)
+            {
+                // (I = m d^2/10 = 0.4 m r^2)
+                const double ra = Mono ? r0 : r[a], rb = Mono ? r0 : r[b];
+                const double Ia = 0.4*ra*ra/invM[a], Ib = 0.4*rb*rb/invM[b];
+                const Spin Jr = rollingImpulse
+                (
+                    w[a] - w[b], n, pm.muR*(ra*rb/(ra + rb))*std::abs(res.J),
+                    Ia*Ib/(Ia + Ib)
+                );
+                timp[ta] += Jr;
+                timp[tb] -= Jr;
+            }
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
@@ -565,6 +608,7 @@ void Engine<D>::computeContacts()
     if
     (
         D == 2 && Mono && set_.vectorisePairs && !osc0.fastPath().clamp
+     && !(pairMat_.muR > 0)
     )
     {
         // A contact over the whole step, for the sampler: pair c, its
@@ -657,6 +701,14 @@ void Engine<D>::computeContacts()
             M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
             if (!slide) tdamp_[i] += tIn*wm.etat*l*l;
+            if (wm.muR > 0)
+            {
+                timp_[i] += rollingImpulse
+                (
+                    w_[i], n, wm.muR*r_[i]*std::abs(res.J),
+                    0.4*r_[i]*r_[i]/invM_[i]
+                );
+            }
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }

@@ -31,6 +31,9 @@ struct Material
     double etat = 0.002;     // tangential damping [N s/m]
     double mu = 0.4;         // Coulomb friction coefficient
     bool clampNormal = false;// no attractive normal force (not the paper's)
+    double muR = 0;          // rolling friction: a constant torque
+                             // muR R_eff |f_n| against the relative
+                             // rolling, never reversing it (0: off)
 };
 
 //- A particle class: diameter and density

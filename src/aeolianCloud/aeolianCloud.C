@@ -99,6 +99,17 @@ namespace
         m.etat = dict.found("etat") ? nonNegative(dict, "etat") : m.etan;
         m.mu = nonNegative(dict, "mu");
         m.clampNormal = dict.getOrDefault<Foam::Switch>("clampNormal", false);
+        m.muR = dict.found("rollingFriction") ? nonNegative(dict, "rollingFriction") : 0;
+        if (m.muR > 1 || (m.muR > 0 && !(m.mu > 0)))
+        {
+            using namespace Foam;
+            FatalIOErrorInFunction(dict)
+                << "Entry 'rollingFriction' in " << dict.name() << " is "
+                << m.muR << ": the rolling friction coefficient (a torque"
+                << " muR R_eff |f_n| against the rolling) must lie in [0, 1]"
+                << " (sand: 0.01-0.1), and needs 'mu' > 0 (a rolling grain"
+                << " must grip)." << exit(FatalIOError);
+        }
         return m;
     }
 }
@@ -1727,7 +1738,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
 
     const wordList material
     ({
-        "kn", "etan", "kt", "etat", "mu", "clampNormal"
+        "kn", "etan", "kt", "etat", "mu", "clampNormal", "rollingFriction"
     });
     auto sub = [&](const word& name, const wordList& allowed)
     {

@@ -347,6 +347,58 @@ int main(int argc, char* argv[])
         CHECK(vmax < 1e-9, "still moving %g", vmax);
     });
 
+    run("rollingFrictionOnPlane", [&]()
+    {
+        // A grain rolling without slip on the wall under gravity: with a
+        // rolling torque M = muR r m g against the spin, (m + I/r^2) a =
+        // -M/r, so a = -muR g/(1 + 2/5) = -(5/7) muR g; it stops and stays
+        // at rest (the torque never reverses the spin). Without rolling
+        // friction it keeps its speed
+        double dtRoll = 2e-6;
+        auto roll = [&](double muR, double T, double& v, double& w,
+                        double& vMid, double tMid)
+        {
+            Settings<2> s; s.dt = dtRoll; s.skin = 0.1e-3; s.g = v2(0, -9.81);
+            Material m = law(); m.muR = muR;
+            Engine<2> e(s, m, m);
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            const double r = 0.5*d0, v0 = 0.1;
+            e.add(1, sp, v2(0, r - m0*9.81/k0), v2(v0, 0), -v0/r);
+            const long n = long(T/s.dt + 0.5), nMid = long(tMid/s.dt + 0.5);
+            vMid = v0;
+            for (long k = 0; k < n; ++k)
+            {
+                e.step();
+                if (k + 1 == nMid) vMid = e.v(0)[0];
+            }
+            v = e.v(0)[0]; w = e.w(0);
+        };
+        const double muR = 0.1, a = 5.0/7.0*muR*9.81;
+        double v1, w1, vA, vB, dummy;
+        roll(muR, 0.02, vA, dummy, dummy, 0.02);
+        roll(muR, 0.08, vB, dummy, dummy, 0.08);
+        const double aNum = (vA - vB)/0.06;
+        dtRoll = 2e-7;
+        double vA2, vB2;
+        roll(muR, 0.02, vA2, dummy, dummy, 0.02);
+        roll(muR, 0.08, vB2, dummy, dummy, 0.08);
+        const double aNum2 = (vA2 - vB2)/0.06;
+        dtRoll = 2e-6;
+        std::printf("  rolling deceleration %.6g (dt 2e-6 s), %.6g (2e-7 s) vs (5/7) muR g = %.6g m/s2\n", aNum, aNum2, a);
+        // (the spin update implicit in the sticking contact's own dashpot
+        // scales the grain's torques by 1/(1 + dt etat l^2/I): a first-order
+        // error, 5 % at the paper's step)
+        const double e1 = std::abs(aNum/a - 1), e2 = std::abs(aNum2/a - 1);
+        CHECK(e2 < 0.01, "deceleration at dt 2e-7 s %.6g vs (5/7) muR g %.6g", aNum2, a);
+        CHECK(e2 < 0.15*e1 && e1 < 0.1, "not first order: errors %.3g, %.3g", e1, e2);
+        roll(muR, 0.3, v1, w1, dummy, 0.3);
+        CHECK(std::abs(v1) < 1e-4 && std::abs(w1) < 1e-4/(0.5*d0), "at rest after stopping: v %g, w %g", v1, w1);
+        double v0v, w0v;
+        roll(0, 0.08, v0v, w0v, dummy, 0.08);
+        CHECK(std::abs(v0v/0.1 - 1) < 1e-3, "without rolling friction: v %g after 0.08 s", v0v);
+    });
+
     run("periodicContactSameAsInside", [&]()
     {
         // The same oblique frictional collision inside the box and across
