@@ -559,10 +559,17 @@ void Foam::aeolianCloud::buildEngine()
     const scalar dRef = positive(partDict, "d");
     positive(partDict, "rho");
     s.skin = dRef*positive(d, "skin", 0.3);
-    if (dRef > thickness_*(1 + 1e-6))
+    // (the largest grain class sets the ranges)
+    scalar dMax = dRef;
+    for (const Pair<scalar>& c : grainClasses(partDict))
+    {
+        dMax = max(dMax, c.first());
+    }
+    if (dMax > thickness_*(1 + 1e-6))
     {
         FatalIOErrorInFunction(partDict)
-            << "Entry 'd' in " << partDict.name() << " is " << dRef << " m,"
+            << "Entry 'd' in " << partDict.name() << " (or its largest"
+            << " size class) is " << dMax << " m,"
             << " more than the mesh thickness " << thickness_ << " m: in 2D"
             << " each grain must fit in the slab (its volume over the cell"
             << " volume gives alpha_f). Make the mesh at least one diameter"
@@ -623,12 +630,12 @@ void Foam::aeolianCloud::buildEngine()
         // twice the interaction range (the base skin; fast grains' wider
         // skins are capped by the engine)
         const scalar L = bb.span()[k];
-        if (periodic[k] && L < 2*(dRef + s.skin))
+        if (periodic[k] && L < 2*(dMax + s.skin))
         {
             FatalIOErrorInFunction(d)
                 << "The periodic length in " << (k ? "y" : "x") << " is " << L
                 << " m, less than twice the interaction range d + skin = "
-                << dRef + s.skin << " m (entries 'skin' of " << d.name()
+                << dMax + s.skin << " m (entries 'skin' of " << d.name()
                 << " and 'd' of its 'particle'): a grain would meet its own"
                 << " image. Widen the mesh or reduce 'skin'."
                 << exit(FatalIOError);
@@ -639,7 +646,7 @@ void Foam::aeolianCloud::buildEngine()
     Ly_ = periodic[1] ? bb.span().y() : 0;
     x0_ = bb.min().x();
     y0_ = bb.min().y();
-    rangeEstimate_ = 3*dRef + s.skin;
+    rangeEstimate_ = 3*dMax + s.skin;
 
     const dem::Material pair = readMaterial(d.subDict("contact"));
     const dem::Material wall =
@@ -806,7 +813,14 @@ void Foam::aeolianCloud::loadParcels()
     };
     {
         const dictionary& pd = dict_.subDict("particle");
-        speciesOf(pd.get<scalar>("d"), pd.get<scalar>("rho"));
+        const scalar rho = pd.get<scalar>("rho");
+        const List<Pair<scalar>> cls(grainClasses(pd));
+        classD_.clear();
+        for (const Pair<scalar>& c : cls)
+        {
+            speciesOf(c.first(), rho);
+            if (cls.size() > 1) classD_.append(c.first());
+        }
     }
 
     std::vector<dem::HistoryEntry<2>> hist;
@@ -1069,8 +1083,11 @@ void Foam::aeolianCloud::setUpDivided()
     // share of a cell is the product of its shares of the cell's x and y
     // ranges (exact where it overlaps one face, the product where it
     // overlaps a corner; the shares sum to one)
-    const dictionary& pd = dict_.subDict("particle");
-    const scalar d = pd.get<scalar>("d");
+    scalar d = 0;
+    for (const Pair<scalar>& c : grainClasses(dict_.subDict("particle")))
+    {
+        d = max(d, c.first());
+    }
     cellBox_.setSize(mesh_.nCells());
     const pointField& pts = mesh_.points();
     label bad = -1;
@@ -1590,6 +1607,18 @@ void Foam::aeolianCloud::writeLogLine()
         if (e.x(i)[1] > surface + dRef) airborne += e.mass(i);
     }
     // Global values
+    // Per size class (several classes only)
+    scalarList Qk(classD_.size(), Zero);
+    if (Qk.size())
+    {
+        for (label i = 0; i < nLocal; ++i)
+        {
+            const label k = e.speciesOf(int(i));
+            if (k < Qk.size()) Qk[k] += e.mass(i)*e.v(i)[0];
+        }
+        Pstream::listCombineGather(Qk, plusEqOp<scalar>());
+        Pstream::listCombineScatter(Qk);
+    }
     const label n = returnReduce(nLocal, sumOp<label>());
     reduce(Q, sumOp<scalar>());
     reduce(airborne, sumOp<scalar>());
@@ -1614,7 +1643,13 @@ void Foam::aeolianCloud::writeLogLine()
         logFile_()
             << "# time[s] nParticles nLost airborneMass[kg/m2]"
             << " bedSurface[m] Q[kg/m/s] maxOverlapByD maxSpeed[m/s]"
-            << " alphaMin nCellsAtAlphaFloor" << nl;
+            << " alphaMin nCellsAtAlphaFloor";
+        for (const scalar dk : classD_)
+        {
+            // (the size class's mass flux, d in micrometres)
+            logFile_() << " Q_" << label(std::round(1e6*dk)) << "um[kg/m/s]";
+        }
+        logFile_() << nl;
     }
     const scalar aMin = gMin(alphac_.primitiveField());
     if (logFile_.valid())
@@ -1623,7 +1658,9 @@ void Foam::aeolianCloud::writeLogLine()
             << t.value() << ' ' << n << ' ' << nLost_ << ' '
             << airborne/area << ' ' << surface << ' ' << Q/area << ' '
             << maxOverlap << ' ' << vmax << ' ' << aMin
-            << ' ' << nFloor << nl;
+            << ' ' << nFloor;
+        for (const scalar q : Qk) logFile_() << ' ' << q/area;
+        logFile_() << nl;
     }
 
     Info<< "Cloud: n " << n << "  lost " << nLost_
@@ -1717,6 +1754,104 @@ void Foam::aeolianCloud::checkKeys
 }
 
 
+Foam::List<Foam::Pair<Foam::scalar>> Foam::aeolianCloud::grainClasses
+(
+    const dictionary& pd
+)
+{
+    List<Pair<scalar>> cls;
+    if (pd.found("sizes") && pd.found("logNormal"))
+    {
+        FatalIOErrorInFunction(pd)
+            << "Give either 'sizes' or 'logNormal' in " << pd.name()
+            << ", not both." << exit(FatalIOError);
+    }
+    if (pd.found("sizes"))
+    {
+        cls = pd.get<List<Pair<scalar>>>("sizes");
+        if (cls.empty())
+        {
+            FatalIOErrorInFunction(pd)
+                << "Entry 'sizes' in " << pd.name() << " is empty: give"
+                << " (diameter massFraction) pairs, e.g. ((0.25e-3 0.3)"
+                << " (0.33e-3 0.7))." << exit(FatalIOError);
+        }
+    }
+    else if (pd.found("logNormal"))
+    {
+        const dictionary& ld = pd.subDict("logNormal");
+        checkKeys(ld, wordList({"median", "sigmaG", "min", "max", "nClasses"}));
+        const scalar med = ld.get<scalar>("median");
+        const scalar sg = ld.get<scalar>("sigmaG");
+        const scalar lo = ld.get<scalar>("min"), hi = ld.get<scalar>("max");
+        const label n = ld.get<label>("nClasses");
+        if
+        (
+            !(med > 0) || !(sg > 1) || !(lo > 0) || !(hi > lo) || n < 1
+         || !std::isfinite(hi) || !std::isfinite(sg)
+        )
+        {
+            FatalIOErrorInFunction(ld)
+                << "logNormal of " << pd.name() << " needs median > 0 [m],"
+                << " sigmaG > 1 (geometric standard deviation), 0 < min <"
+                << " max [m] (the clipped range) and nClasses >= 1; they are "
+                << med << ", " << sg << ", " << lo << ", " << hi << ", " << n
+                << "." << exit(FatalIOError);
+        }
+        // Classes at the centres of n equal intervals of ln d over
+        // [min, max], each with the mass of the log-normal over its
+        // interval (normalised over the clipped range)
+        cls.setSize(n);
+        const scalar a = std::log(lo), b = std::log(hi), s = std::log(sg);
+        auto cdf = [&](const scalar x)
+        {
+            return 0.5*std::erfc(-(x - std::log(med))/(s*std::sqrt(2.0)));
+        };
+        scalar sum = 0;
+        for (label k = 0; k < n; ++k)
+        {
+            const scalar x0 = a + (b - a)*k/n, x1 = a + (b - a)*(k + 1)/n;
+            cls[k] = Pair<scalar>(std::exp(0.5*(x0 + x1)), cdf(x1) - cdf(x0));
+            sum += cls[k].second();
+        }
+        if (!(sum > 0))
+        {
+            FatalIOErrorInFunction(ld)
+                << "logNormal of " << pd.name() << ": the range [" << lo
+                << ", " << hi << "] holds no mass of the distribution"
+                << " (median " << med << ")." << exit(FatalIOError);
+        }
+        for (Pair<scalar>& c : cls) c.second() /= sum;
+        return cls;
+    }
+    else
+    {
+        cls.setSize(1, Pair<scalar>(pd.get<scalar>("d"), 1));
+        return cls;
+    }
+
+    scalar sum = 0;
+    for (const Pair<scalar>& c : cls)
+    {
+        if (!(c.first() > 0) || !std::isfinite(c.first()) || !(c.second() > 0))
+        {
+            FatalIOErrorInFunction(pd)
+                << "Entry 'sizes' in " << pd.name() << " has the class ("
+                << c.first() << " " << c.second() << "): each diameter [m]"
+                << " and mass fraction must be positive." << exit(FatalIOError);
+        }
+        sum += c.second();
+    }
+    if (mag(sum - 1) > 1e-6)
+    {
+        FatalIOErrorInFunction(pd)
+            << "The mass fractions of 'sizes' in " << pd.name() << " sum to "
+            << sum << ", not 1." << exit(FatalIOError);
+    }
+    return cls;
+}
+
+
 void Foam::aeolianCloud::checkSettingsKeys() const
 {
     const dictionary& d = dict_;
@@ -1745,7 +1880,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         const dictionary* sd = d.findDict(name);
         if (sd) checkKeys(*sd, allowed);
     };
-    sub("particle", wordList({"d", "rho"}));
+    sub("particle", wordList({"d", "rho", "sizes", "logNormal"}));
     sub("contact", material);
     sub("wallContact", material);
     sub("drag", wordList({"type"}));

@@ -175,6 +175,11 @@ private:
         //  startEmpty): no grains read is then no error
         bool startEmpty_ = false;
 
+        //- Diameters of the size classes of 'particle' when there are
+        //  several (the first species of the engine, in this order); their
+        //  mass fluxes are logged
+        scalarList classD_;
+
         //- Log
         autoPtr<OFstream> logFile_;
         scalar cpuDEM_, cpuCoupling_;
@@ -241,6 +246,14 @@ public:
     //  mean" hint and the allowed list (a misspelt entry would otherwise be
     //  ignored and its default used); the project's dictionaries share it
     static void checkKeys(const dictionary& dict, const wordList& allowed);
+
+    //- The grain classes of the 'particle' dictionary: (diameter, mass
+    //  fraction) pairs, the fractions summing to 1. One class d unless
+    //  'sizes ((d1 f1) (d2 f2) ...)' or 'logNormal { median; sigmaG; min;
+    //  max; nClasses; }' (mass fractions of a log-normal mass distribution
+    //  on nClasses log-spaced sizes) is given; checked, FatalIOError
+    //  naming the entry otherwise
+    static List<Pair<scalar>> grainClasses(const dictionary& particleDict);
 
     //- Runtime type information
     TypeName("aeolianCloud");

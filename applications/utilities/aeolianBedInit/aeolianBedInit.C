@@ -205,9 +205,52 @@ int main(int argc, char *argv[])
         check("Cmu", Cmu, Cmu > 0, "positive (k-epsilon, default 0.09)");
     }
 
+    // The size classes: counts from the mass fractions (number fraction
+    // f_k/d_k^3), in a random order; the lattice spaced by the largest
+    const List<Pair<scalar>> cls(aeolianCloud::grainClasses(pd));
+    scalar dMax = 0;
+    for (const Pair<scalar>& c : cls) dMax = max(dMax, c.first());
+    labelList classOf(max(N, label(0)), Zero);
+    if (cls.size() > 1)
+    {
+        scalarField nf(cls.size());
+        forAll(cls, k) nf[k] = cls[k].second()/pow3(cls[k].first());
+        nf /= sum(nf);
+        label given = 0;
+        labelList count(cls.size());
+        forAll(cls, k)
+        {
+            count[k] = label(std::floor(nf[k]*N));
+            given += count[k];
+        }
+        // (the rest to the largest remainders)
+        while (given < N)
+        {
+            label best = 0;
+            scalar rem = -1;
+            forAll(cls, k)
+            {
+                const scalar r = nf[k]*N - count[k];
+                if (r > rem) { rem = r; best = k; }
+            }
+            ++count[best];
+            ++given;
+        }
+        label i = 0;
+        forAll(cls, k)
+        {
+            for (label j = 0; j < count[k]; ++j) classOf[i++] = k;
+        }
+        for (label j = N - 1; j > 0; --j)
+        {
+            const label r = rnd.position<label>(0, j);
+            Swap(classOf[j], classOf[r]);
+        }
+    }
+
     const boundBox& bb = mesh.bounds();
     const scalar Lx = bb.span().x();
-    const label perRow = max(label(1), label(Lx/(spacing*d)));
+    const label perRow = max(label(1), label(Lx/(spacing*dMax)));
     const scalar dx = Lx/perRow;
     const scalar zMid = 0.5*(bb.min().z() + bb.max().z());
 
@@ -216,8 +259,8 @@ int main(int argc, char *argv[])
         const label row = i/perRow, col = i % perRow;
         const point x
         (
-            bb.min().x() + (col + 0.5)*dx + jitter*d*(2*rnd.sample01<scalar>() - 1),
-            bb.min().y() + firstRow + 0.5*d + row*spacing*d,
+            bb.min().x() + (col + 0.5)*dx + jitter*dMax*(2*rnd.sample01<scalar>() - 1),
+            bb.min().y() + firstRow + 0.5*dMax + row*spacing*dMax,
             zMid
         );
         const label celli = mesh.findCell(x);
@@ -228,7 +271,10 @@ int main(int argc, char *argv[])
                 << " lies outside the mesh: fewer grains or a taller mesh."
                 << exit(FatalIOError);
         }
-        cloud.addParticle(new aeolianParcel(mesh, x, celli, d, rho, i + 1));
+        cloud.addParticle
+        (
+            new aeolianParcel(mesh, x, celli, cls[classOf[i]].first(), rho, i + 1)
+        );
     }
     Info<< "Created " << N << " grains in " << (N + perRow - 1)/perRow
         << " rows of " << perRow << nl << endl;
