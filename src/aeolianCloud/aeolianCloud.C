@@ -666,6 +666,36 @@ void Foam::aeolianCloud::buildEngine()
 
     if (Pstream::parRun())
     {
+        // Ghosts come from the neighbouring processors only: a processor's
+        // region must be at least the widest interaction range wide (the
+        // largest grain plus the widest fast-grain skin) wherever it does
+        // not span the domain, or a grain's partners two regions away
+        // would be missed
+        {
+            const boundBox mine(mesh_.points(), false);
+            const scalar range = dMax + s.maxSkin*s.skin;
+            bool thin = false;
+            for (direction k = 0; k < 2; ++k)
+            {
+                const scalar span = mine.span()[k];
+                if (span < range && span < bb.span()[k]*(1 - 1e-9)) thin = true;
+            }
+            scalar thinnest = min(mine.span().x(), mine.span().y());
+            reduce(thinnest, minOp<scalar>());
+            if (returnReduce(thin, orOp<bool>()))
+            {
+                FatalIOErrorInFunction(d)
+                    << "The decomposition gives a processor a region "
+                    << thinnest << " m across, narrower than the widest"
+                    << " interaction range " << range << " m (the largest"
+                    << " grain plus maxSkin x skin of " << d.name() << "):"
+                    << " ghosts come from neighbouring processors only. Use"
+                    << " fewer processors or slabs in another direction"
+                    << " (system/decomposeParDict), or lower maxSkin."
+                    << exit(FatalIOError);
+            }
+        }
+
         // This processor's region; neighbours found once from all regions
         exchange_.reset
         (
