@@ -560,8 +560,9 @@ void Foam::aeolianCloud::buildEngine()
     positive(partDict, "rho");
     s.skin = dRef*positive(d, "skin", 0.3);
     // (the largest grain class sets the ranges)
+    classes_ = grainClasses(partDict);
     scalar dMax = dRef;
-    for (const Pair<scalar>& c : grainClasses(partDict))
+    for (const Pair<scalar>& c : classes_)
     {
         dMax = max(dMax, c.first());
     }
@@ -671,8 +672,8 @@ void Foam::aeolianCloud::buildEngine()
         // largest grain plus the widest fast-grain skin) wherever it does
         // not span the domain, or a grain's partners two regions away
         // would be missed
+        const boundBox mine(mesh_.points(), false);
         {
-            const boundBox mine(mesh_.points(), false);
             const scalar range = dMax + s.maxSkin*s.skin;
             bool thin = false;
             for (direction k = 0; k < 2; ++k)
@@ -699,10 +700,7 @@ void Foam::aeolianCloud::buildEngine()
         // This processor's region; neighbours found once from all regions
         exchange_.reset
         (
-            new aeolianGhostExchange
-            (
-                boundBox(mesh_.points(), false), Lx_, Ly_, rangeEstimate_
-            )
+            new aeolianGhostExchange(mine, Lx_, Ly_, rangeEstimate_)
         );
         engine_->setExchange(exchange_.get());
     }
@@ -766,9 +764,9 @@ void Foam::aeolianCloud::buildEngine()
     };
 
     // No patch twice, none both wall and reflector
+    const wordList walls(d.get<wordList>("walls"));
+    const wordList refl(d.getOrDefault<wordList>("reflectors", wordList()));
     {
-        const wordList walls(d.get<wordList>("walls"));
-        const wordList refl(d.getOrDefault<wordList>("reflectors", wordList()));
         wordHashSet seen;
         forAll(walls, i)
         {
@@ -802,13 +800,13 @@ void Foam::aeolianCloud::buildEngine()
             }
         }
     }
-    for (const word& name : d.get<wordList>("walls"))
+    for (const word& name : walls)
     {
         V2 p, n;
         planar(name, p, n, "walls");
         engine_->addWall(p, n, name);
     }
-    for (const word& name : d.getOrDefault<wordList>("reflectors", wordList()))
+    for (const word& name : refl)
     {
         V2 p, n;
         planar(name, p, n, "reflectors");
@@ -844,12 +842,9 @@ void Foam::aeolianCloud::loadParcels()
     {
         const dictionary& pd = dict_.subDict("particle");
         const scalar rho = pd.get<scalar>("rho");
-        const List<Pair<scalar>> cls(grainClasses(pd));
-        classD_.clear();
-        for (const Pair<scalar>& c : cls)
+        for (const Pair<scalar>& c : classes_)
         {
             speciesOf(c.first(), rho);
-            if (cls.size() > 1) classD_.append(c.first());
         }
     }
 
@@ -1114,7 +1109,7 @@ void Foam::aeolianCloud::setUpDivided()
     // ranges (exact where it overlaps one face, the product where it
     // overlaps a corner; the shares sum to one)
     scalar d = 0;
-    for (const Pair<scalar>& c : grainClasses(dict_.subDict("particle")))
+    for (const Pair<scalar>& c : classes_)
     {
         d = max(d, c.first());
     }
@@ -1630,22 +1625,20 @@ void Foam::aeolianCloud::writeLogLine()
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
     const scalar surface = bedSurface();
     scalar Q = 0, vmax = 0, airborne = 0;
+    // (and per size class, with several: species k < classes is class k)
+    scalarList Qk(classes_.size() > 1 ? classes_.size() : 0, Zero);
     for (label i = 0; i < nLocal; ++i)
     {
-        Q += e.mass(i)*e.v(i)[0];
+        const scalar qi = e.mass(i)*e.v(i)[0];
+        Q += qi;
         vmax = max(vmax, dem::mag(e.v(i)));
         if (e.x(i)[1] > surface + dRef) airborne += e.mass(i);
+        const label k = e.speciesOf(int(i));
+        if (k < Qk.size()) Qk[k] += qi;
     }
     // Global values
-    // Per size class (several classes only)
-    scalarList Qk(classD_.size(), Zero);
     if (Qk.size())
     {
-        for (label i = 0; i < nLocal; ++i)
-        {
-            const label k = e.speciesOf(int(i));
-            if (k < Qk.size()) Qk[k] += e.mass(i)*e.v(i)[0];
-        }
         Pstream::listCombineGather(Qk, plusEqOp<scalar>());
         Pstream::listCombineScatter(Qk);
     }
@@ -1674,10 +1667,12 @@ void Foam::aeolianCloud::writeLogLine()
             << "# time[s] nParticles nLost airborneMass[kg/m2]"
             << " bedSurface[m] Q[kg/m/s] maxOverlapByD maxSpeed[m/s]"
             << " alphaMin nCellsAtAlphaFloor";
-        for (const scalar dk : classD_)
+        forAll(Qk, k)
         {
             // (the size class's mass flux, d in micrometres)
-            logFile_() << " Q_" << label(std::round(1e6*dk)) << "um[kg/m/s]";
+            logFile_()
+                << " Q_" << label(std::round(1e6*classes_[k].first()))
+                << "um[kg/m/s]";
         }
         logFile_() << nl;
     }
@@ -1806,6 +1801,24 @@ Foam::List<Foam::Pair<Foam::scalar>> Foam::aeolianCloud::grainClasses
                 << " (diameter massFraction) pairs, e.g. ((0.25e-3 0.3)"
                 << " (0.33e-3 0.7))." << exit(FatalIOError);
         }
+        scalar sum = 0;
+        for (const Pair<scalar>& c : cls)
+        {
+            if (!(c.first() > 0) || !std::isfinite(c.first()) || !(c.second() > 0))
+            {
+                FatalIOErrorInFunction(pd)
+                    << "Entry 'sizes' in " << pd.name() << " has the class ("
+                    << c.first() << " " << c.second() << "): each diameter [m]"
+                    << " and mass fraction must be positive." << exit(FatalIOError);
+            }
+            sum += c.second();
+        }
+        if (mag(sum - 1) > 1e-6)
+        {
+            FatalIOErrorInFunction(pd)
+                << "The mass fractions of 'sizes' in " << pd.name() << " sum to "
+                << sum << ", not 1." << exit(FatalIOError);
+        }
     }
     else if (pd.found("logNormal"))
     {
@@ -1852,31 +1865,10 @@ Foam::List<Foam::Pair<Foam::scalar>> Foam::aeolianCloud::grainClasses
                 << " (median " << med << ")." << exit(FatalIOError);
         }
         for (Pair<scalar>& c : cls) c.second() /= sum;
-        return cls;
     }
     else
     {
         cls.setSize(1, Pair<scalar>(pd.get<scalar>("d"), 1));
-        return cls;
-    }
-
-    scalar sum = 0;
-    for (const Pair<scalar>& c : cls)
-    {
-        if (!(c.first() > 0) || !std::isfinite(c.first()) || !(c.second() > 0))
-        {
-            FatalIOErrorInFunction(pd)
-                << "Entry 'sizes' in " << pd.name() << " has the class ("
-                << c.first() << " " << c.second() << "): each diameter [m]"
-                << " and mass fraction must be positive." << exit(FatalIOError);
-        }
-        sum += c.second();
-    }
-    if (mag(sum - 1) > 1e-6)
-    {
-        FatalIOErrorInFunction(pd)
-            << "The mass fractions of 'sizes' in " << pd.name() << " sum to "
-            << sum << ", not 1." << exit(FatalIOError);
     }
     return cls;
 }

@@ -175,10 +175,10 @@ private:
         //  startEmpty): no grains read is then no error
         bool startEmpty_ = false;
 
-        //- Diameters of the size classes of 'particle' when there are
-        //  several (the first species of the engine, in this order); their
-        //  mass fluxes are logged
-        scalarList classD_;
+        //- The size classes of 'particle' (grainClasses, read once by
+        //  buildEngine): the first species of the engine, in this order;
+        //  with several, their mass fluxes are logged
+        List<Pair<scalar>> classes_;
 
         //- Log
         autoPtr<OFstream> logFile_;
@@ -321,6 +321,9 @@ public:
 
         //- The engine (for samplers, tests)
         const engineType& engine() const { return engine_(); }
+
+        //- The size classes of 'particle' (diameter, mass fraction)
+        const List<Pair<scalar>>& classes() const { return classes_; }
 
         //- The grains of this processor, as samplers see them
         aeolianGrains grains() const { return aeolianGrains(engine_()); }

@@ -207,7 +207,7 @@ int main(int argc, char *argv[])
 
     // The size classes: counts from the mass fractions (number fraction
     // f_k/d_k^3), in a random order; the lattice spaced by the largest
-    const List<Pair<scalar>> cls(aeolianCloud::grainClasses(pd));
+    const List<Pair<scalar>>& cls = cloud.classes();
     scalar dMax = 0;
     for (const Pair<scalar>& c : cls) dMax = max(dMax, c.first());
     labelList classOf(max(N, label(0)), Zero);
