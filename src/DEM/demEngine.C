@@ -94,6 +94,7 @@ void Engine<D>::addReflector
     const double m = mag(n);
     if (!(m > 0)) throw std::invalid_argument("reflector normal is zero");
     reflectors_.push_back(Reflector<D>{p, (1.0/m)*n, nm});
+    reflectorImpulse_.push_back(Vec<D>::zero());
     reflectorsClear_ = false;
 }
 

@@ -112,6 +112,7 @@ private:
     std::vector<Species> species_;
     std::vector<Wall<D>> walls_;
     std::vector<Reflector<D>> reflectors_;
+    std::vector<Vec<D>> reflectorImpulse_;  // momentum given to the grains
 
     // Contact laws per species pair / species-wall
     std::vector<NormalOscillator> pairOsc_, wallOsc_;
@@ -408,6 +409,15 @@ public:
         const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
         double radius(int i) const { return r_[i]; }
         double mass(int i) const { return 1.0/invM_[i]; }
+
+        //- Reflecting planes, and the momentum each has given to this
+        //  processor's grains so far [N s]
+        int nReflectors() const { return int(reflectors_.size()); }
+        const Reflector<D>& reflector(int r) const { return reflectors_[r]; }
+        const Vec<D>& reflectorImpulse(int r) const
+        {
+            return reflectorImpulse_[r];
+        }
 
         void setState(int i, const Vec<D>& x, const Vec<D>& v, const Spin& w)
         {

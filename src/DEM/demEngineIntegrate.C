@@ -349,8 +349,9 @@ bool Engine<D>::integrate()
     // Specular reflection at the reflecting planes (no grain within reach
     // of one: no scan)
     if (reflectorsClear_ && !moved_) return finite;
-    for (const Reflector<D>& rf : reflectors_)
+    for (std::size_t r = 0; r < reflectors_.size(); ++r)
     {
+        const Reflector<D>& rf = reflectors_[r];
         for (int i = 0; i < nLocal_; ++i)
         {
             const double h = dot(x_[i] - rf.p, rf.n);
@@ -358,7 +359,11 @@ bool Engine<D>::integrate()
             {
                 x_[i] -= (2*h)*rf.n;
                 const double vn = dot(v_[i], rf.n);
-                if (vn < 0) v_[i] -= (2*vn)*rf.n;
+                if (vn < 0)
+                {
+                    v_[i] -= (2*vn)*rf.n;
+                    reflectorImpulse_[r] -= (2*vn/invM_[i])*rf.n;
+                }
                 const double an = dot(aPrev_[i], rf.n);
                 aPrev_[i] -= (2*an)*rf.n;
                 ++stats_.nReflections;

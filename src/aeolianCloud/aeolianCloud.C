@@ -1345,6 +1345,7 @@ void Foam::aeolianCloud::seeGas()
     // Cells, fluid fraction, and the gas each particle sees during the
     // sub-steps (the gas of its cell at the start of the gas step)
     engineType& e = engine_();
+    stepDragValid_ = false;
     locate();
     sortGrains();
     computeAlpha();
@@ -1387,6 +1388,17 @@ void Foam::aeolianCloud::evolve()
         }
     }
 
+    DynamicList<aeolianSampler*> stepping;
+    for (aeolianSampler* smp : active)
+    {
+        if (smp->everyStep())
+        {
+            stepping.append(smp);
+            smp->beginGasStep(aeolianGrains(e));
+        }
+    }
+    const scalar dtDEM = e.settings().dt;
+
     for (label s = 0; s < nSub; ++s, ++demStep_)
     {
         DynamicList<aeolianSampler*> now;
@@ -1407,6 +1419,10 @@ void Foam::aeolianCloud::evolve()
             guarded(mesh_.time(), "step", [&]{ e.step(true); });
             e.setSampler(nullptr);
             for (aeolianSampler* smp : now) smp->endSample();
+        }
+        for (aeolianSampler* smp : stepping)
+        {
+            smp->afterStep(aeolianGrains(e), dtDEM);
         }
     }
     cpuDEM_ += clock.timeIncrement();
@@ -1524,6 +1540,30 @@ void Foam::aeolianCloud::correctCoupling()
     reduce(gasSum, sumOp<vector>());
     const scalar scale = mag(toParticles) + mag(gasSum);
     exchangeMismatch_ = scale > 0 ? mag(toParticles + gasSum)/scale : 0;
+    stepDragValid_ = true;
+}
+
+
+bool Foam::aeolianCloud::gasStepDrag
+(
+    const label i, label& cell, vector& force
+) const
+{
+    const engineType& e = engine_();
+    if
+    (
+        !stepDragValid_ || betaEff_.size() != e.nLocal()
+     || cellOf_.size() < e.nLocal() || i < 0 || i >= e.nLocal()
+    )
+    {
+        return false;
+    }
+    const scalar dtGas = mesh_.time().deltaTValue();
+    cell = cellOf_[i];
+    const V2& I = e.dragImpulse(int(i));
+    const vector du = Uc_[cell] - UcSeen_[cell];
+    force = vector(I[0], I[1], 0)/dtGas + betaEff_[i]*du;
+    return true;
 }
 
 

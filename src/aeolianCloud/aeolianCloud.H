@@ -114,6 +114,9 @@ private:
         //- Effective implicit drag coefficient per engine particle [kg/s]
         scalarField betaEff_;
 
+        //- correctCoupling has run since the last evolve (gasStepDrag)
+        bool stepDragValid_ = false;
+
         //- Fields
         volScalarField alphac_;
         volVectorField::Internal UTrans_;   // momentum to particles [kg m/s]
@@ -327,6 +330,16 @@ public:
 
         //- The grains of this processor, as samplers see them
         aeolianGrains grains() const { return aeolianGrains(engine_()); }
+
+        //- After correctCoupling, until the next evolve: the cell of grain
+        //  i (as grains() orders them) and the gas's force on it over the
+        //  gas step (the sub-steps' drag and the implicit correction: its
+        //  sum over a cell's grains is minus the cell's gas source);
+        //  false if there is none (no coupled step yet, -postProcess)
+        bool gasStepDrag(const label i, label& cell, vector& force) const;
+
+        //- Gravity [m/s^2]
+        const vector& g() const { return g_; }
         engineType& engine() { return engine_(); }
 
         //- Number of particles (global)

@@ -13,8 +13,12 @@ Description
     at the start of a step (beginSample, through aeolianGrains: position,
     velocity, mass and diameter of each grain of this processor) and then
     every active contact of that step (contact, with the step-mean forces;
-    aeolian::dem::ContactSample), then endSample. Nothing is recorded when
-    no sampler is registered or none is active.
+    aeolian::dem::ContactSample), then endSample. A sampler that asks for
+    every step (everyStep) also sees the grains at the start of each gas
+    step (beginGasStep) and after each of its DEM steps (afterStep): the
+    grains keep their order and number between the two (crossings of
+    planes, for example, follow from them without ids). Nothing is
+    recorded when no sampler is registered or none is active.
 
 \*---------------------------------------------------------------------------*/
 
@@ -24,6 +28,7 @@ Description
 #include "scalar.H"
 #include "label.H"
 #include "demEngine.H"
+#include <cmath>
 
 namespace Foam
 {
@@ -55,6 +60,20 @@ public:
     //- Mass [kg] and diameter [m]
     double mass(int i) const { return e_.mass(i); }
     double d(int i) const { return 2*e_.radius(i); }
+
+    //- Reflecting planes: their number, the height of one whose plane is
+    //  horizontal (nan if it is not), and the momentum [N s] it has given
+    //  to this processor's grains so far (component 0 x, 1 y)
+    int nReflectors() const { return e_.nReflectors(); }
+    double reflectorHeight(int r) const
+    {
+        const auto& rf = e_.reflector(r);
+        return std::abs(rf.n[0]) < 1e-12 ? rf.p[1] : std::nan("");
+    }
+    double reflectorImpulse(int r, int dir) const
+    {
+        return e_.reflectorImpulse(r)[dir];
+    }
 };
 
 
@@ -81,6 +100,15 @@ public:
 
     //- After the step's contacts
     virtual void endSample() = 0;
+
+    //- Whether this sampler wants beginGasStep and afterStep
+    virtual bool everyStep() const { return false; }
+
+    //- The grains at the start of a gas step's DEM steps
+    virtual void beginGasStep(const aeolianGrains&) {}
+
+    //- The grains after one DEM step of length dt
+    virtual void afterStep(const aeolianGrains&, const scalar dt) {}
 };
 
 } // End namespace Foam

@@ -455,8 +455,203 @@ int main()
         }
         CHECK(worst <= 1e-4*W[0], "max |sigma_yy - weight| %g Pa of %g Pa (vmax %g)",
             worst, W[0], vmax);
+        // the bins' own weight above (from the sampled masses) is the same
+        s.setGravity(9.81);
+        const Res rw = results(s);
+        double worstW = 0;
+        for (int k = 0; k < s.nEdges(); ++k)
+        {
+            worstW = std::max(worstW, std::abs(rw.edge(SPB::rWabove, k).value - W[k]));
+        }
+        CHECK(worstW <= 1e-3*W[0], "W_above off the weight above by %g Pa", worstW);
         std::printf("  periodic bed: weight/area at h=0 %.6g Pa, max deviation %.3g Pa, "
             "vmax %.3g m/s\n", W[0], worst, vmax);
+    });
+
+    run("crossingsCarryTheirMomentum", [&]()
+    {
+        // Edges 0, 1, 2, 3 (area 2); one grain (m 3) watched for 4 s: up
+        // from y 0.5 to 2.5 with (u, v) = (5, 2) (crosses edges 1 and 2),
+        // down to 1.5 with (7, -1) (crosses 2), to -0.5 with (4, -3)
+        // (crosses 1 and 0)
+        SPB s(SPB::uniformEdges(0, 3, 3), 2.0, 1);
+        CHECK(s.side(-1) == 0 && s.side(0) == 1 && s.side(0.5) == 1
+           && s.side(2.99) == 3 && s.side(3) == 4 && s.side(7) == 4,
+            "side()");
+        const double m = 3;
+        int k = s.side(0.5);
+        auto moveTo = [&](double y, double u, double v)
+        {
+            const int k1 = s.side(y);
+            s.crossing(k, k1, m, u, v);
+            k = k1;
+        };
+        moveTo(2.5, 5, 2);
+        moveTo(1.5, 7, -1);
+        moveTo(-0.5, 4, -3);
+        s.countCrossingTime(4);
+        const Res r = results(s);
+        // K_xy: m u down minus m u up; K_yy: m v up minus m v down; / (A T)
+        const double Kx[4] = {m*4, m*4 - m*5, m*7 - m*5, 0};
+        const double Ky[4] = {m*3, m*2 + m*3, m*2 + m*1, 0};
+        for (int e = 0; e < 4; ++e)
+        {
+            CHECK(near(r.edge(SPB::rKxy, e).value, Kx[e]/8),
+                "K_xy(%d) = %g, expected %g", e, r.edge(SPB::rKxy, e).value,
+                Kx[e]/8);
+            CHECK(near(r.edge(SPB::rKyy, e).value, Ky[e]/8),
+                "K_yy(%d) = %g, expected %g", e, r.edge(SPB::rKyy, e).value,
+                Ky[e]/8);
+        }
+        // Nothing watched: no flux (not zero)
+        SPB none(SPB::uniformEdges(0, 3, 3), 2.0, 1);
+        const Res r0 = results(none);
+        CHECK(!std::isfinite(r0.edge(SPB::rKxy, 1).value)
+           && !std::isfinite(r0.edge(SPB::rPlane, 1).value),
+            "no crossing time: K_xy %g, plane %g", r0.edge(SPB::rKxy, 1).value,
+            r0.edge(SPB::rPlane, 1).value);
+    });
+
+    run("dragAcrossPlanesInsideCells", [&]()
+    {
+        // Edges 0 .. 4 (area 1); a cell [0.5, 2.5] with two grains, at
+        // 0.75 (f = (4, 1)) and 2.25 (f = (2, 3)); the cell's gas gets
+        // -(6, 4) spread over it by volume
+        SPB s(SPB::uniformEdges(0, 4, 4), 1.0, 1);
+        s.setGravity(9.81);
+        s.countGas(0);
+        s.drag(0.75, 0.5, 2.5, 4, 1);
+        s.drag(2.25, 0.5, 2.5, 2, 3);
+        const Res r = results(s);
+        // plane h: region above gains sum f [y >= h] - phi(h) sum f,
+        // phi(1) = 0.75, phi(2) = 0.25; planes 0, 3, 4 outside the cell
+        const double D[5] = {0, 2 - 0.75*6, 2 - 0.25*6, 0, 0};
+        const double Fy[5] = {4, 3, 3, 0, 0};
+        for (int e = 0; e < 5; ++e)
+        {
+            CHECK(near(r.edge(SPB::rDx, e).value, D[e]), "D_x(%d) = %g,"
+                " expected %g", e, r.edge(SPB::rDx, e).value, D[e]);
+            CHECK(near(r.edge(SPB::rFyAbove, e).value, Fy[e]),
+                "Fy_above(%d) = %g, expected %g", e,
+                r.edge(SPB::rFyAbove, e).value, Fy[e]);
+        }
+        // A grain outside its cell (moved during the gas step): the whole
+        // force crosses the planes between
+        SPB o(SPB::uniformEdges(0, 4, 4), 1.0, 1);
+        o.countGas(0);
+        o.drag(3.5, 0.5, 1.5, 1, 0);
+        const Res ro = results(o);
+        const double Do[5] = {0, 1 - 0.5, 1, 1, 0};
+        for (int e = 0; e < 5; ++e)
+        {
+            CHECK(near(ro.edge(SPB::rDx, e).value, Do[e]), "outside: D_x(%d)"
+                " = %g, expected %g", e, ro.edge(SPB::rDx, e).value, Do[e]);
+        }
+    });
+
+    run("planeBudgetExactInAnAgitatedBed", [&]()
+    {
+        // 48 grains thrown about in a periodic box on a wall (no gas): at
+        // every plane, through the rows too, the particle momentum above h
+        // changes by the collision stress, the grains' crossings and the
+        // weight alone; checked at 97 planes (0.0625 d apart), every step
+        // sampled:  sigma_xy + K_xy + dPx/dt = 0,
+        //           sigma_yy + K_yy - W_above = dPy/dt
+        const double Lx = 12*d0, g = 9.81;
+        Settings<2> st; st.dt = 2e-6; st.skin = 0.1e-3; st.g = v2(0, -g);
+        st.periodic[0] = true; st.lo = v2(0, 0); st.hi = v2(Lx, 0);
+        Engine<2> e(st, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        int id = 1;
+        unsigned long z = 99;
+        auto rnd = [&z]()
+        {
+            z = z*6364136223846793005UL + 1442695040888963407UL;
+            return double(z >> 11)/9007199254740992.0 - 0.5;
+        };
+        for (int row = 0; row < 4; ++row)
+            for (int c = 0; c < 12; ++c)
+            {
+                const double x = (c + 0.5 + 0.25*(row % 2) + 0.06*rnd())*d0;
+                e.add(id++, sp, v2(x, (0.6 + 1.15*row)*d0),
+                    v2(0.3*rnd(), 0.3*rnd()), 0);
+            }
+        for (int n = 0; n < 2000; ++n) e.step();
+
+        const std::vector<double> edges = SPB::uniformEdges(0, 6*d0, 96);
+        SPB s(edges, Lx*d0, 1);
+        s.setGravity(g);
+        auto above = [&](std::vector<double>& Px, std::vector<double>& Py)
+        {
+            Px.assign(edges.size(), 0); Py.assign(edges.size(), 0);
+            for (int i = 0; i < e.nLocal(); ++i)
+                for (std::size_t k = 0; k < edges.size(); ++k)
+                    if (e.x(i)[1] >= edges[k])
+                    {
+                        Px[k] += e.mass(i)*e.v(i)[0];
+                        Py[k] += e.mass(i)*e.v(i)[1];
+                    }
+        };
+        std::vector<double> Px0, Py0, Px1, Py1;
+        above(Px0, Py0);
+        Forward fw; fw.bins = &s;
+        std::vector<int> side(e.nLocal());
+        for (int i = 0; i < e.nLocal(); ++i) side[i] = s.side(e.x(i)[1]);
+        const int nSteps = 20000;
+        long nCross = 0;
+        double vmax = 0;
+        for (int n = 0; n < nSteps; ++n)
+        {
+            s.countSample();
+            for (int i = 0; i < e.nLocal(); ++i)
+                s.particle(e.x(i)[1], e.mass(i), e.v(i)[0], e.v(i)[1]);
+            e.setSampler(&fw);
+            e.step(true);
+            e.setSampler(nullptr);
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const int k1 = s.side(e.x(i)[1]);
+                if (k1 != side[i])
+                {
+                    nCross += std::abs(k1 - side[i]);
+                    s.crossing(side[i], k1, e.mass(i), e.v(i)[0], e.v(i)[1]);
+                    side[i] = k1;
+                }
+                vmax = std::max(vmax, mag(e.v(i)));
+            }
+            s.countCrossingTime(st.dt);
+        }
+        above(Px1, Py1);
+        const Res r = results(s);
+        const double T = nSteps*st.dt, A = Lx*d0;
+        const double W0 = r.edge(SPB::rWabove, 0).value;
+        double worstX = 0, worstY = 0, worstSyy = 0, Kyy = 0;
+        for (std::size_t k = 0; k < edges.size(); ++k)
+        {
+            const double dPx = (Px1[k] - Px0[k])/(T*A);
+            const double dPy = (Py1[k] - Py0[k])/(T*A);
+            const double x = r.edge(SPB::rSxy, k).value
+              + r.edge(SPB::rKxy, k).value + dPx;
+            const double y = r.edge(SPB::rSyy, k).value
+              + r.edge(SPB::rKyy, k).value - r.edge(SPB::rWabove, k).value
+              - dPy;
+            worstX = std::max(worstX, std::abs(x));
+            worstY = std::max(worstY, std::abs(y));
+            worstSyy = std::max(worstSyy, std::abs(r.edge(SPB::rSyy, k).value
+              - r.edge(SPB::rWabove, k).value));
+            Kyy = std::max(Kyy, r.edge(SPB::rKyy, k).value);
+        }
+        CHECK(nCross > 1000, "only %ld crossings: the bed is not agitated", nCross);
+        CHECK(worstX <= 1e-9*W0, "x budget off by %g Pa (weight %g Pa)", worstX, W0);
+        CHECK(worstY <= 1e-9*W0, "y budget off by %g Pa (weight %g Pa)", worstY, W0);
+        // ... and without the crossings it is not: sigma_yy alone misses
+        CHECK(worstSyy > 1e-3*W0, "sigma_yy = W_above without K_yy (%g Pa):"
+            " the test has no power", worstSyy);
+        std::printf("  agitated bed: %ld crossings, vmax %.3g m/s, weight/area"
+            " %.5g Pa; budget off by %.2g (x), %.2g (y) Pa; sigma_yy alone off"
+            " by up to %.3g Pa, K_yy up to %.3g Pa\n", nCross, vmax, W0, worstX,
+            worstY, worstSyy, Kyy);
     });
 
     return aeolianTest::summary();

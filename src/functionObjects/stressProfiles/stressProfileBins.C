@@ -30,7 +30,9 @@ StressProfileBins::StressProfileBins
     nG_(nBatches_, 0.0),
     wG_(nBatches_, 0.0),
     tFirst_(nBatches_, 0.0),
-    tLast_(nBatches_, 0.0)
+    tLast_(nBatches_, 0.0),
+    tK_(nBatches_, 0.0),
+    base_(nBatches_, 0.0)
 {
     if (edges_.size() < 2)
     {
@@ -160,7 +162,11 @@ void StressProfileBins::setBatch(int k)
 void StressProfileBins::particle(double y, double m, double u, double v)
 {
     const int i = bin(y);
-    if (i < 0) return;
+    if (i < 0)
+    {
+        if (y >= edges_.back()) E(batch_, eMtop, nEdges() - 1) += m;
+        return;
+    }
     B(batch_, bN, i) += 1;
     B(batch_, bM, i) += m;
     B(batch_, bU, i) += u;
@@ -217,9 +223,41 @@ void StressProfileBins::wallContact
 }
 
 
+void StressProfileBins::drag
+(
+    double y, double lo, double hi, double fx, double fy, double w
+)
+{
+    // Plane h: the grain (above h when y >= h, as side() and the bins
+    // count it) gets f from the gas of its cell, which gets -f spread by
+    // volume, the fraction phi(h) of it above h; the region above h gains
+    // f (H(y - h) - phi(h)) from the region below: zero for h at or below
+    // both y and the cell's lower face, and for h above both y and the
+    // cell's upper face
+    const double a = std::min(y, lo), b = std::max(y, hi);
+    const int k0 = int
+    (
+        std::upper_bound(edges_.begin(), edges_.end(), a) - edges_.begin()
+    );
+    for (int k = k0; k < nEdges() && edges_[k] <= b; ++k)
+    {
+        const double h = edges_[k];
+        const double phi =
+            h <= lo ? 1 : (h >= hi ? 0 : (hi - h)/(hi - lo));
+        const double H = y >= h ? 1 : 0;
+        E(batch_, eDx, k) += w*fx*(H - phi);
+    }
+    // Vertical drag on the grains above h: every edge at or below y
+    for (int k = 0; k < nEdges() && edges_[k] <= y; ++k)
+    {
+        E(batch_, eFyAbove, k) += w*fy;
+    }
+}
+
+
 void StressProfileBins::countGas(double t, double w)
 {
-    if (nG_[batch_] == 0) tFirst_[batch_] = t;
+    if (nG_[batch_] == 0 && !(base_[batch_] > 0)) tFirst_[batch_] = t;
     tLast_[batch_] = t;
     nG_[batch_] += 1;
     wG_[batch_] += w;
@@ -231,10 +269,33 @@ void StressProfileBins::momentumAbove
     const std::vector<double>& P, bool first
 )
 {
-    for (int e = 0; e < nEdges(); ++e)
+    const int ne = nEdges();
+    for (int e = 0; e < ne; ++e)
     {
-        if (first) E(batch_, ePfirst, e) = P[e];
+        if (first && !(base_[batch_] > 0))
+        {
+            E(batch_, ePfirst, e) = P[e];
+            E(batch_, ePyFirst, e) = P[ne + e];
+        }
         E(batch_, ePlast, e) = P[e];
+        E(batch_, ePyLast, e) = P[ne + e];
+    }
+}
+
+
+void StressProfileBins::gasBaseline
+(
+    double t0, const std::vector<double>& P0
+)
+{
+    if (nG_[batch_] > 0 || base_[batch_] > 0) return;
+    base_[batch_] = 1;
+    tFirst_[batch_] = t0;
+    const int ne = nEdges();
+    for (int e = 0; e < ne; ++e)
+    {
+        E(batch_, ePfirst, e) = P0[e];
+        E(batch_, ePyFirst, e) = P0[ne + e];
     }
 }
 
@@ -262,12 +323,13 @@ void StressProfileBins::evaluate
 
     StressProfileBins& me = const_cast<StressProfileBins&>(*this);
 
-    double S = 0, G = 0, dt = 0;
+    double S = 0, G = 0, dt = 0, T = 0;
     for (int k = k0; k <= k1; ++k)
     {
         S += nS_[k];
         G += wG_[k];
-        if (nG_[k] > 1) dt += tLast_[k] - tFirst_[k];
+        T += tK_[k];
+        if (hasStorage(k)) dt += tLast_[k] - tFirst_[k];
     }
 
     auto sumB = [&](int s, int i)
@@ -371,15 +433,56 @@ void StressProfileBins::evaluate
         }
         if (dt > 0)
         {
-            double dP = 0;
+            double dP = 0, dPy = 0;
             for (int k = k0; k <= k1; ++k)
             {
-                if (nG_[k] > 1)
+                if (hasStorage(k))
                 {
                     dP += me.E(k, ePlast, e) - me.E(k, ePfirst, e);
+                    dPy += me.E(k, ePyLast, e) - me.E(k, ePyFirst, e);
                 }
             }
             setE(rStorage, e, dP/(dt*area_));
+            setE(rStorageY, e, dPy/(dt*area_));
+        }
+        if (T > 0)
+        {
+            setE(rKxy, e, sumE(eKx, e)/(T*area_));
+            setE(rKyy, e, sumE(eKy, e)/(T*area_));
+            setE(rFyReflect, e, sumE(eRy, e)/(T*area_));
+        }
+        if (S > 0)
+        {
+            // grains above h: those of the bins from e up, and above the top
+            double M = sumE(eMtop, ne - 1);
+            for (int i = e; i < nb; ++i) M += sumB(bM, i);
+            setE(rWabove, e, g_*M/(S*area_));
+        }
+        if (G > 0)
+        {
+            setE(rDx, e, sumE(eDx, e)/(G*area_));
+            setE(rFyAbove, e, sumE(eFyAbove, e)/(G*area_));
+            setE
+            (
+                rGasPlane, e,
+                er[std::size_t(rTau)*ne + e] - er[std::size_t(rDx)*ne + e]
+            );
+        }
+        if (S > 0 && G > 0 && T > 0 && dt > 0)
+        {
+            auto at = [&](int r) { return er[std::size_t(r)*ne + e]; };
+            setE
+            (
+                rPlane, e,
+                at(rTau) - at(rDx) + at(rAdv) + at(rSxy) + at(rKxy)
+              + at(rStorage)
+            );
+            setE
+            (
+                rPlaneY, e,
+                at(rSyy) + at(rKyy) + at(rFyAbove) + at(rFyReflect)
+              - at(rStorageY)
+            );
         }
     }
 }
@@ -460,7 +563,12 @@ void StressProfileBins::results
         {
             const std::size_t j = std::size_t(r)*ne + e;
             double n;
-            if (r == rTau || r == rAdv || r == rStorage) n = G;
+            if
+            (
+                r == rTau || r == rAdv || r == rStorage || r == rDx
+             || r == rStorageY
+             || r == rFyAbove || r == rGasPlane
+            ) n = G;
             else if (r == rSxy || r == rSyy || r == rNstraddle)
             {
                 n = 0;
@@ -483,6 +591,7 @@ const char* StressProfileBins::binResultName(int r)
         "count", "rho_m", "u", "v", "uu'", "vv'", "uv'", "R_xy", "q_x",
         "nPairs", "nWall", "f_drag_x", "U_gas", "alpha_f", "R_mean"
     };
+    static_assert(sizeof(n)/sizeof(n[0]) == nBinResults, "bin names");
     return n[r];
 }
 
@@ -494,6 +603,7 @@ const char* StressProfileBins::binResultUnit(int r)
         "1", "kg/m3", "m/s", "m/s", "m2/s2", "m2/s2", "m2/s2", "Pa",
         "kg/m2/s", "1", "1", "N/m3", "m/s", "1", "Pa"
     };
+    static_assert(sizeof(u)/sizeof(u[0]) == nBinResults, "bin units");
     return u[r];
 }
 
@@ -503,8 +613,11 @@ const char* StressProfileBins::edgeResultName(int r)
     static const char* n[] =
     {
         "sigma_xy", "sigma_yy", "nStraddle", "tau_gas", "R_gas", "R_xy_h",
-        "total", "dPdt", "R_mean_h"
+        "total", "dPdt", "R_mean_h", "K_xy", "K_yy", "W_above", "D_x",
+        "Fy_above", "tau_gas_plane", "plane", "dPydt", "Fy_reflect",
+        "planeY"
     };
+    static_assert(sizeof(n)/sizeof(n[0]) == nEdgeResults, "edge names");
     return n[r];
 }
 
@@ -513,8 +626,10 @@ const char* StressProfileBins::edgeResultUnit(int r)
 {
     static const char* u[] =
     {
-        "Pa", "Pa", "1", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa"
+        "Pa", "Pa", "1", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa",
+        "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa"
     };
+    static_assert(sizeof(u)/sizeof(u[0]) == nEdgeResults, "edge units");
     return u[r];
 }
 

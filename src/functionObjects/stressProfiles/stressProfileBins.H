@@ -39,6 +39,28 @@ Description
                   a static bed gives the weight above h per unit area
       R_xy_h, R_mean_h: R_xy, R_mean interpolated linearly between bin
                   centres (the end bins' values at the outer edges)
+      K_xy      = sum over crossings of the plane by grain centres of
+                  m u (downward) - m u (upward), per A and time: the
+                  x-momentum the grains carry down through the plane (the
+                  method of planes; the caller reports every crossing,
+                  checking every DEM step, and the time it watched)
+      K_yy      = the same for m v, upward minus downward (the grains'
+                  y-momentum flux up through the plane, compression-
+                  positive as sigma_yy)
+      W_above   = g (mass of the grains above h) / A (DEM samples; g from
+                  setGravity)
+      D_x, Fy_above (gas steps, from the caller): the drag between the
+                  gas below h and the grains above it, and the vertical
+                  drag on the grains above h, per A
+    The plane budget of the x-momentum above h, exact in any state:
+      plane = (tau_gas - D_x) + R_gas + sigma_xy + K_xy + dPdt = top stress
+    (tau_gas - D_x is what the gas carries across the plane, D_x the part
+    of the cell's drag between the plane and the cell's faces); of the
+    y-momentum of the grains above h, in any state:
+      planeY = sigma_yy + K_yy + Fy_above + Fy_reflect - dPydt = W_above
+    (dPydt: the rate of change of the grains' y-momentum above h;
+    Fy_reflect: the push of reflecting planes, such as a specular top, on
+    the grains above h, per A and time, from the caller)
     Gas quantities are added by the caller once per gas step (G steps).
 
     Standard errors: the window is cut into nBatches batches (by time, the
@@ -86,6 +108,16 @@ public:
         eAdv,       // gas steps: -rho alpha U_x U_y on the plane [N]
         ePfirst,    // x-momentum above h at the first gas sample [kg m/s]
         ePlast,     // x-momentum above h at the last gas sample
+        eKx,        // crossings: m u down - m u up [kg m/s]
+        eKy,        // crossings: m v up - m v down [kg m/s]
+        eDx,        // gas steps: drag of the gas below h on the grains
+                    // above it, minus that of the gas above on those below
+        eFyAbove,   // gas steps: vertical drag on the grains above h [N]
+        eMtop,      // (last edge only) mass of the grains above the top
+        eRy,        // reflecting planes: y-momentum given to the grains
+                    // above h (horizontal planes above h) [N s]
+        ePyFirst,   // y-momentum of the grains above h, first gas sample
+        ePyLast,    // ... and last
         nEdgeSums
     };
 
@@ -103,6 +135,12 @@ public:
     {
         rSxy, rSyy, rNstraddle, rTau, rAdv, rRxyEdge, rTotal, rStorage,
         rRmeanEdge, // R_mean at the plane (last, as rRmean)
+        rKxy, rKyy, rWabove, rDx, rFyAbove,
+        rGasPlane,  // tau_gas - D_x: the gas's part of the plane budget
+        rPlane,     // the plane budget's sum (see above)
+        rStorageY,  // rate of the grains' y-momentum above h per area
+        rFyReflect, // force of the reflecting planes on the grains above h
+        rPlaneY,    // sigma_yy + K_yy + Fy_above + Fy_reflect - dPydt
         nEdgeResults
     };
 
@@ -132,6 +170,21 @@ private:
     // are weighted sums: a sample's weight is its gas step over the
     // reference step, 1 for a fixed step), time of first/last gas sample
     std::vector<double> nS_, nG_, wG_, tFirst_, tLast_;
+    // per batch: DEM time over which crossings were counted
+    std::vector<double> tK_;
+    // per batch: 1 if its storage starts at a baseline (gasBaseline), the
+    // state before its first gas sample's step
+    std::vector<double> base_;
+
+    //- Whether batch k has a storage term (its momentum above at two
+    //  times that bracket its gas samples' steps)
+    bool hasStorage(int k) const
+    {
+        return base_[k] > 0 ? nG_[k] > 0 : nG_[k] > 1;
+    }
+
+    // |g| for W_above
+    double g_ = 0;
 
     double& B(int k, int s, int i)
     {
@@ -206,6 +259,61 @@ public:
         //  the particle (by the wall: the lower body)
         void wallContact(double ya, double yc, double Fx, double Fy);
 
+        //- Side of height y: the number of edges at or below y (a grain
+        //  crosses edge k when its side changes across k + 1)
+        int side(double y) const
+        {
+            if (!(y >= edges_.front())) return 0;
+            if (!(y < edges_.back())) return nEdges();
+            return bin(y) + 1;
+        }
+
+        //- A grain's centre moved from side s0 to side s1 (velocity u, v
+        //  after the move): its momentum crosses the edges between
+        void crossing(int s0, int s1, double m, double u, double v)
+        {
+            if (s1 > s0)
+            {
+                for (int k = s0; k < s1; ++k)
+                {
+                    E(batch_, eKx, k) -= m*u;
+                    E(batch_, eKy, k) += m*v;
+                }
+            }
+            else
+            {
+                for (int k = s1; k < s0; ++k)
+                {
+                    E(batch_, eKx, k) += m*u;
+                    E(batch_, eKy, k) -= m*v;
+                }
+            }
+        }
+
+        //- A horizontal reflecting plane at height y gave the grains the
+        //  y-momentum Jy: the grains above every edge at or below y
+        void reflection(double y, double Jy)
+        {
+            for (int k = 0; k < nEdges() && edges_[k] <= y; ++k)
+            {
+                E(batch_, eRy, k) += Jy;
+            }
+        }
+
+        //- DEM time over which every crossing was reported
+        void countCrossingTime(double dt) { tK_[batch_] += dt; }
+
+        //- Drag of a gas step (weight w): fx, fy on a grain at height y,
+        //  its gas reaction spread over its cell [cellLo, cellHi]
+        void drag
+        (
+            double y, double cellLo, double cellHi, double fx, double fy,
+            double w = 1
+        );
+
+        //- |g| for W_above
+        void setGravity(double g) { g_ = g; }
+
         //- One gas sample at time t begins, of weight w: the gas sums of
         //  this sample are added times w, and the gas results are the
         //  weighted means (w = the sample's gas step / a reference step:
@@ -217,8 +325,17 @@ public:
         double& edgeSum(EdgeSum s, int i) { return E(batch_, s, i); }
 
         //- Set the momentum-above profile at a gas sample (first of the
-        //  batch or the latest)
+        //  batch or the latest; a batch with a baseline keeps it as its
+        //  first): P[0, nEdges) the x-momentum (gas and grains) above
+        //  each edge, P[nEdges, 2 nEdges) the grains' y-momentum
         void momentumAbove(const std::vector<double>& P, bool first);
+
+        //- Before the first gas sample of the current batch: the
+        //  momentum above at the start of that sample's step (time t0),
+        //  so that the storage spans exactly the steps whose fluxes the
+        //  batch averages (without it, it spans the steps after the
+        //  first sample)
+        void gasBaseline(double t0, const std::vector<double>& P0);
         bool batchHasGas() const { return nG_[batch_] > 0; }
 
     // Results
@@ -245,6 +362,8 @@ public:
         std::vector<double>& gasWeights() { return wG_; }
         std::vector<double>& firstTimes() { return tFirst_; }
         std::vector<double>& lastTimes() { return tLast_; }
+        std::vector<double>& crossingTimes() { return tK_; }
+        std::vector<double>& baselines() { return base_; }
 
         //- Zero the additive sums (keeps the counters)
         void zeroSums();

@@ -507,6 +507,73 @@ void Foam::functionObjects::stressProfiles::buildGeometry()
         }
     }
     cbCell_ = cc; cbBin_ = cb; cbFrac_ = cf;
+
+    if (cloud_) bins_->setGravity(mag(cloud_->g()));
+}
+
+
+void Foam::functionObjects::stressProfiles::gasMomentumAbove
+(
+    const volVectorField& U,
+    const volScalarField& alpha,
+    std::vector<double>& P
+) const
+{
+    // The gas's x-momentum above each edge (cells split by height)
+    const scalarField& V = mesh_.V();
+    const std::vector<double>& e = bins_->edges();
+    const int ne = bins_->nEdges();
+    forAll(V, c)
+    {
+        const scalar pc = rho_*alpha[c]*U[c].x()*V[c];
+        const scalar lo = cellYmin_[c], hi = cellYmax_[c];
+        for (int k = 0; k < ne; ++k)
+        {
+            if (e[k] <= lo) P[k] += pc;
+            else if (e[k] < hi) P[k] += pc*(hi - e[k])/(hi - lo);
+        }
+    }
+}
+
+
+void Foam::functionObjects::stressProfiles::grainMomentumAbove
+(
+    const aeolianGrains& grains,
+    std::vector<double>& P
+) const
+{
+    // The grains' x- (P[k]) and y-momentum (P[ne + k]) above each edge k
+    // (a grain at y is above the edges at or below y, as side() counts)
+    const int ne = bins_->nEdges();
+    std::vector<double> Pb(ne + 1, 0.0), Pv(ne + 1, 0.0);
+    for (int i = 0; i < grains.size(); ++i)
+    {
+        const int k = bins_->side(grains.y(i));
+        Pb[k] += grains.mass(i)*grains.u(i);
+        Pv[k] += grains.mass(i)*grains.v(i);
+    }
+    double run = 0, runV = 0;
+    for (int k = ne; k >= 1; --k)
+    {
+        run += Pb[k];
+        runV += Pv[k];
+        P[k-1] += run;
+        P[ne + k-1] += runV;
+    }
+}
+
+
+void Foam::functionObjects::stressProfiles::momentumAbove
+(
+    std::vector<double>& P
+) const
+{
+    P.assign(2*bins_->nEdges(), 0.0);
+    gasMomentumAbove
+    (
+        lookupObject<volVectorField>(UName_), cloud_->alphac(), P
+    );
+    grainMomentumAbove(cloud_->grains(), P);
 }
 
 
@@ -567,6 +634,21 @@ void Foam::functionObjects::stressProfiles::storeState()
     setProperty("gasDeltaT", gasDeltaT_);
     setProperty("tFirst", L(bins_->firstTimes()));
     setProperty("tLast", L(bins_->lastTimes()));
+    setProperty("tCrossings", L(bins_->crossingTimes()));
+    setProperty("baselines", L(bins_->baselines()));
+    // the momentum above at this time, the next step's baseline (summed
+    // over processors to the master, as the sums)
+    if (havePrev_)
+    {
+        scalarList P(Pprev_.begin(), Pprev_.end());
+        if (Pstream::parRun())
+        {
+            Pstream::listCombineGather(P, plusEqOp<scalar>());
+            if (!Pstream::master()) P = Zero;
+        }
+        setProperty("Pprev", P);
+        setProperty("tPrev", tPrev_);
+    }
 }
 
 
@@ -631,6 +713,31 @@ void Foam::functionObjects::stressProfiles::restoreState()
     if (getProperty("gasDeltaT", dtRef) && dtRef > 0) gasDeltaT_ = dtRef;
     std::copy(t0.begin(), t0.end(), bins_->firstTimes().begin());
     std::copy(t1.begin(), t1.end(), bins_->lastTimes().begin());
+    scalarList tk, bl, P;
+    if (getProperty("tCrossings", tk) && tk.size() == s.size())
+    {
+        std::copy(tk.begin(), tk.end(), bins_->crossingTimes().begin());
+    }
+    if (getProperty("baselines", bl) && bl.size() == s.size())
+    {
+        std::copy(bl.begin(), bl.end(), bins_->baselines().begin());
+    }
+    scalar tp;
+    if
+    (
+        getProperty("Pprev", P) && P.size() == 2*label(edges.size())
+     && getProperty("tPrev", tp)
+    )
+    {
+        // (the master holds the total, the others none: their sum is it)
+        Pprev_.assign(P.begin(), P.end());
+        if (Pstream::parRun() && !Pstream::master())
+        {
+            std::fill(Pprev_.begin(), Pprev_.end(), 0.0);
+        }
+        tPrev_ = tp;
+        havePrev_ = true;
+    }
     Info<< name() << ": continuing the stored averages ("
         << sum(s) << " particle samples, " << sum(g) << " gas samples)"
         << endl;
@@ -728,7 +835,15 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
         << " bin centres;"
         << " total = tau_gas + R_xy_h + sigma_xy (the paper's steady budget);"
         << " dPdt: rate of x-momentum above h per area" << nl
-        << "# any state: total + R_gas + R_mean_h + dPdt = the top stress" << nl;
+        << "# any state: total + R_gas + R_mean_h + dPdt = the top stress" << nl
+        << "# the plane budget: K_xy, K_yy = the grains' x- and y-momentum"
+        << " carried across the plane by their centres (every crossing, per"
+        << " area and time); D_x = the drag across the plane inside its"
+        << " cell; plane = tau_gas - D_x + R_gas + sigma_xy + K_xy + dPdt"
+        << " (= the top stress in any state); planeY = sigma_yy + K_yy"
+        << " + Fy_above + Fy_reflect - dPydt (the grains' vertical momentum"
+        << " above h; Fy_reflect the reflecting planes' push) = W_above"
+        << " (their weight above h per area)" << nl;
 
     // Block 0: bins
     os  << "# block 0: bins" << nl
@@ -807,7 +922,9 @@ Foam::functionObjects::stressProfiles::stressProfiles
     geometryDone_(false),
     gasDeltaT_(-1),
     gasStepVaried_(false),
-    postLast_(-GREAT)
+    postLast_(-GREAT),
+    havePrev_(false),
+    tPrev_(0)
 {
     read(dict);
     // -postProcess starts its own averages over the saved times
@@ -939,7 +1056,54 @@ bool Foam::functionObjects::stressProfiles::execute()
                 << " gas samples are weighted by their step" << endl;
         }
     }
+    // The storage of a batch spans exactly the steps of its gas samples:
+    // it starts from the momentum above at the end of the previous gas
+    // step; at the window's first step, from that at the start of this
+    // step (the solver's old-time gas fields, the grains as this step's
+    // DEM steps began). Without those (and after a restart without the
+    // state) this step gives only the baseline.
+    if (!functionObject::postProcess && !havePrev_)
+    {
+        const word alphaName
+        (
+            IOobject::groupName("alpha", IOobject::group(UName_))
+        );
+        const volVectorField& U0 = lookupObject<volVectorField>(UName_);
+        if
+        (
+            startGrainsTime_ == time().timeIndex()
+         && U0.nOldTimes() > 0 && foundObject<volScalarField>(alphaName)
+         && lookupObject<volScalarField>(alphaName).nOldTimes() > 0
+        )
+        {
+            Pprev_ = startGrains_;
+            gasMomentumAbove
+            (
+                U0.oldTime(),
+                lookupObject<volScalarField>(alphaName).oldTime(),
+                Pprev_
+            );
+            tPrev_ = t - time().deltaTValue();
+            havePrev_ = true;
+        }
+        else
+        {
+            momentumAbove(Pprev_);
+            tPrev_ = t;
+            havePrev_ = true;
+            if (t + time().deltaTValue() > timeEnd_)
+            {
+                writeProfiles();
+                storeState();
+            }
+            return true;
+        }
+    }
     const bool first = !bins_->batchHasGas();
+    if (first && !functionObject::postProcess)
+    {
+        bins_->gasBaseline(tPrev_, Pprev_);
+    }
     bins_->countGas(t, w);
 
     const volVectorField& U = lookupObject<volVectorField>(UName_);
@@ -963,30 +1127,44 @@ bool Foam::functionObjects::stressProfiles::execute()
             "nuEff", mesh_, dimensionedScalar("nu", dimViscosity, nu_)
         );
     }
-    const surfaceScalarField nuf(fvc::interpolate(tnuEff()));
+    // The solver's viscous flux (divDevRhoReff of the phase's turbulence
+    // model): the laplacian's coefficient alpha nu_eff interpolated to the
+    // faces, and the explicit part alpha nu_eff dev2(T(grad U))
+    const volScalarField alphaNuEff(alpha*tnuEff());
+    const surfaceScalarField alphaNuf(fvc::interpolate(alphaNuEff));
+    const surfaceTensorField explicitf
+    (
+        fvc::interpolate(alphaNuEff*dev2(T(fvc::grad(U))))
+    );
     const surfaceScalarField alphaf(fvc::interpolate(alpha));
     const surfaceVectorField Uf(fvc::interpolate(U));
     const surfaceVectorField snGradU(fvc::snGrad(U));
     const surfaceScalarField& magSf = mesh_.magSf();
 
-    // Gas shear and resolved flux per face height
+    // Gas shear and resolved flux per face height (x-momentum flux down
+    // through a horizontal face: rho [alpha nu_eff dU_x/dy + (explicit)_yx])
     scalarList tauL(levels_.size(), Zero), advL(levels_.size(), Zero);
     forAll(ifFace_, j)
     {
         const label f = ifFace_[j];
-        const scalar a = alphaf[f]*magSf[f];
-        tauL[ifLevel_[j]] += rho_*a*nuf[f]*ifSign_[j]*snGradU[f].x();
-        advL[ifLevel_[j]] -= rho_*a*Uf[f].x()*Uf[f].y();
+        tauL[ifLevel_[j]] +=
+            rho_*magSf[f]
+           *(alphaNuf[f]*ifSign_[j]*snGradU[f].x() + explicitf[f].yx());
+        advL[ifLevel_[j]] -= rho_*alphaf[f]*magSf[f]*Uf[f].x()*Uf[f].y();
     }
     forAll(bfFace_, j)
     {
         const label p = bfPatch_[j], f = bfFace_[j];
-        const scalar a = alphaf.boundaryField()[p][f]*magSf.boundaryField()[p][f];
+        const scalar S = magSf.boundaryField()[p][f];
         tauL[bfLevel_[j]] +=
-            rho_*a*nuf.boundaryField()[p][f]*bfSign_[j]
-           *snGradU.boundaryField()[p][f].x();
+            rho_*S
+           *(
+                alphaNuf.boundaryField()[p][f]*bfSign_[j]
+               *snGradU.boundaryField()[p][f].x()
+              + explicitf.boundaryField()[p][f].yx()
+            );
         const vector& u = Uf.boundaryField()[p][f];
-        advL[bfLevel_[j]] -= rho_*a*u.x()*u.y();
+        advL[bfLevel_[j]] -= rho_*alphaf.boundaryField()[p][f]*S*u.x()*u.y();
     }
     for (int k = 0; k < bins_->nEdges(); ++k)
     {
@@ -1015,37 +1193,25 @@ bool Foam::functionObjects::stressProfiles::execute()
         bins_->binSum(aeolian::StressProfileBins::bAlpha, b) += wV*alpha[c];
     }
 
-    // x-momentum above each edge: gas (cells split by height) + particles
-    const std::vector<double>& e = bins_->edges();
-    const int ne = bins_->nEdges();
-    std::vector<double> P(ne, 0.0);
-    forAll(V, c)
+    // The drag of this gas step across the planes: each grain's force
+    // from its cell's gas, the reaction spread over the cell
+    if (!functionObject::postProcess)
     {
-        const scalar pc = rho_*alpha[c]*U[c].x()*V[c];
-        const scalar lo = cellYmin_[c], hi = cellYmax_[c];
-        for (int k = 0; k < ne; ++k)
+        const aeolianGrains grains(cloud_->grains());
+        label c;
+        vector f;
+        for (int i = 0; i < grains.size(); ++i)
         {
-            if (e[k] <= lo) P[k] += pc;
-            else if (e[k] < hi) P[k] += pc*(hi - e[k])/(hi - lo);
+            if (!cloud_->gasStepDrag(i, c, f)) break;
+            bins_->drag(grains.y(i), cellYmin_[c], cellYmax_[c], f.x(), f.y(), w);
         }
     }
-    const aeolianGrains grains(cloud_->grains());
-    std::vector<double> Pb(ne + 1, 0.0);
-    for (int i = 0; i < grains.size(); ++i)
-    {
-        const double y = grains.y(i);
-        // number of edges strictly below y
-        const int k = int(std::lower_bound(e.begin(), e.end(), y) - e.begin());
-        Pb[k] += grains.mass(i)*grains.u(i);
-    }
-    // particle at y counts for edges k < index
-    double run = 0;
-    for (int k = ne; k >= 1; --k)
-    {
-        run += Pb[k];
-        P[k-1] += run;
-    }
+
+    std::vector<double> P;
+    momentumAbove(P);
     bins_->momentumAbove(P, first);
+    Pprev_ = P;
+    tPrev_ = t;
 
     // (-postProcess: this time's cloud is deleted before the next time)
     if (functionObject::postProcess) cloud_ = nullptr;
@@ -1073,6 +1239,81 @@ void Foam::functionObjects::stressProfiles::beginSample
     {
         bins_->particle(grains.y(i), grains.mass(i), grains.u(i), grains.v(i));
     }
+}
+
+
+void Foam::functionObjects::stressProfiles::beginGasStep
+(
+    const aeolianGrains& grains
+)
+{
+    side_.resize(grains.size());
+    for (int i = 0; i < grains.size(); ++i)
+    {
+        side_[i] = bins_->side(grains.y(i));
+    }
+    if (!havePrev_)
+    {
+        // (the storage's first baseline: the grains at the start of the
+        // window's first step)
+        startGrains_.assign(2*bins_->nEdges(), 0.0);
+        grainMomentumAbove(grains, startGrains_);
+        startGrainsTime_ = time().timeIndex();
+    }
+    reflected_.resize(grains.nReflectors());
+    for (int r = 0; r < grains.nReflectors(); ++r)
+    {
+        reflected_[r] = grains.reflectorImpulse(r, 1);
+    }
+}
+
+
+void Foam::functionObjects::stressProfiles::afterStep
+(
+    const aeolianGrains& grains,
+    const scalar dt
+)
+{
+    if (int(side_.size()) != grains.size())
+    {
+        // (a grain removed by a guard, counted and reported by the cloud:
+        // the order changed, the crossings of this step are not known)
+        beginGasStep(grains);
+        return;
+    }
+    setBatchOf(time().value());
+    const std::vector<double>& e = bins_->edges();
+    const int ne = bins_->nEdges();
+    for (int i = 0; i < grains.size(); ++i)
+    {
+        const double y = grains.y(i);
+        const int k = side_[i];
+        // (still between the same two edges: the usual case)
+        if ((k == 0 || y >= e[k-1]) && (k == ne || y < e[k])) continue;
+        const int k1 = bins_->side(y);
+        bins_->crossing(k, k1, grains.mass(i), grains.u(i), grains.v(i));
+        side_[i] = k1;
+    }
+    for (int r = 0; r < grains.nReflectors(); ++r)
+    {
+        const double J = grains.reflectorImpulse(r, 1);
+        if (J == reflected_[r]) continue;
+        const double h = grains.reflectorHeight(r);
+        if (std::isfinite(h))
+        {
+            bins_->reflection(h, J - reflected_[r]);
+        }
+        else if (!reflectWarned_)
+        {
+            reflectWarned_ = true;
+            WarningInFunction
+                << name() << ": a reflecting plane that is not horizontal"
+                << " turned grains back; its push is in neither plane budget"
+                << " (plane, planeY)" << endl;
+        }
+        reflected_[r] = J;
+    }
+    bins_->countCrossingTime(dt);
 }
 
 

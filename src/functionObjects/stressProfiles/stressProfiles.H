@@ -59,9 +59,13 @@ Description
     weight above h). A wall is the lower body of its contacts.
 
     Gas shear: on every mesh face with a y normal (internal faces and the
-    wall and top patches) tau_f = rho alpha_f,f (nu + nu_t,f) snGrad(U_x),
-    summed per face height; the profile is interpolated linearly in height
-    to the bin edges (clamped at the ends). R_gas = -rho alpha_f U_x U_y on
+    wall and top patches) the x-momentum flux of the solver's own viscous
+    term, tau_f = rho [(alpha nu_eff)_f snGrad(U_x) + (alpha nu_eff
+    dev2(T(grad U)))_f,yx], with the face interpolation the momentum
+    equation uses, summed per face height; the profile is interpolated
+    linearly in height to the bin edges (clamped at the ends): between two
+    face levels, inside one row of cells, where the gas of a cell counts
+    by volume on either side of a plane. R_gas = -rho alpha_f U_x U_y on
     the same faces (the resolved gas momentum flux). dPdt: rate of change of
     the x-momentum (gas and particles) above h per area, from the first and
     last gas sample of each batch: in any state, not only the steady one,
@@ -71,6 +75,19 @@ Description
     In a steady state v = 0, R_mean_h and dPdt vanish and the paper's
     budget total = topStress remains. (Not included: the x pressure
     gradient alpha_f dp/dx, zero on average in a periodic channel.)
+
+    The plane budget (method of planes, stressProfileBins.H): every DEM
+    step of the window, the grains whose centres cross a bin edge give
+    their momentum to K_xy (x) and K_yy (y); each gas step, the drag of
+    every grain with its cell's reaction gives D_x (the drag between the
+    gas below a plane and the grains above it, or the other way) and
+    Fy_above. The column plane = (tau_gas - D_x) + R_gas + sigma_xy + K_xy
+    + dPdt equals the top stress at every plane in any state, also through
+    the rows of a bed; planeY = sigma_yy + K_yy + Fy_above + Fy_reflect
+    - dPydt = W_above (the weight of the grains above h per area, dPydt
+    the rate of their vertical momentum above h, Fy_reflect the push of
+    horizontal reflecting planes such as a specular top) checks the
+    collision stress through the rows. (-postProcess sees saved times only: no crossings, no plane.)
 
     Drag per bin: force density on the particles, from the cloud's exchange
     (explicit part UTrans/dt plus the implicit correction), cells split
@@ -177,6 +194,25 @@ class stressProfiles
         //- -postProcess: the last saved time processed (its value)
         scalar postLast_;
 
+        //- Side of each grain (StressProfileBins::side) during a gas step
+        std::vector<int> side_;
+
+        //- Momentum given by each reflecting plane so far (y), at the
+        //  last step; a plane that is not horizontal warned about once
+        std::vector<double> reflected_;
+        bool reflectWarned_ = false;
+
+        //- The momentum above each edge at the latest gas sample (this
+        //  processor's part) and its time: the next batch's baseline
+        bool havePrev_;
+        std::vector<double> Pprev_;
+        scalar tPrev_;
+
+        //- The grains' momentum above each edge at the start of the gas
+        //  step of time index startGrainsTime_ (the window's first)
+        std::vector<double> startGrains_;
+        label startGrainsTime_ = -1;
+
 
     // Private member functions
 
@@ -189,6 +225,20 @@ class stressProfiles
         void checkSavedCloud() const;
         void buildGeometry();
         void setBatchOf(const scalar t);
+        //- The x-momentum (gas and grains) above each edge, this
+        //  processor's part, then the grains' y-momentum (2 nEdges)
+        void momentumAbove(std::vector<double>& P) const;
+        //- The gas's part of it (added to P[0, nEdges))
+        void gasMomentumAbove
+        (
+            const volVectorField& U, const volScalarField& alpha,
+            std::vector<double>& P
+        ) const;
+        //- The grains' part (added to P)
+        void grainMomentumAbove
+        (
+            const aeolianGrains&, std::vector<double>& P
+        ) const;
         void writeProfiles();
         void storeState();
         void restoreState();
@@ -229,6 +279,12 @@ public:
         virtual void beginSample(const aeolianGrains&);
         virtual void contact(const aeolian::dem::ContactSample<2>&);
         virtual void endSample() {}
+        virtual bool everyStep() const
+        {
+            return !functionObject::postProcess;
+        }
+        virtual void beginGasStep(const aeolianGrains&);
+        virtual void afterStep(const aeolianGrains&, const scalar dt);
 };
 
 
