@@ -246,16 +246,47 @@ void Foam::aeolianCloud::readSettings()
     }
     {
         const word vf = d.getOrDefault<word>("voidFraction", "centre");
-        if (vf != "centre" && vf != "divided")
+        if (vf != "centre" && vf != "divided" && vf != "spread")
         {
             FatalIOErrorInFunction(d)
                 << "Entry 'voidFraction' in " << d.name() << " is '" << vf
                 << "': the models are 'centre' (each grain's volume in the"
-                << " cell of its centre, the paper's eq 4; the default) and"
-                << " 'divided' (spread over the cells its sphere overlaps)."
-                << exit(FatalIOError);
+                << " cell of its centre, the paper's eq 4; the default),"
+                << " 'divided' (spread over the cells its sphere overlaps)"
+                << " and 'spread' (as divided in x, evenly over a height"
+                << " spreadCoeffs/height in y)." << exit(FatalIOError);
         }
-        divided_ = vf == "divided";
+        divided_ = vf == "divided" || vf == "spread";
+        spreadHeight_ = 0;
+        if (vf == "spread")
+        {
+            scalar dMax = 0;
+            for (const Pair<scalar>& c : grainClasses(d.subDict("particle")))
+            {
+                dMax = max(dMax, c.first());
+            }
+            const dictionary& sc = d.optionalSubDict("spreadCoeffs");
+            if (&sc != &d) checkKeys(sc, wordList({"height"}));
+            spreadHeight_ = sc.getOrDefault<scalar>("height", 3*dMax);
+            if (!(spreadHeight_ >= dMax) || !std::isfinite(spreadHeight_))
+            {
+                FatalIOErrorInFunction(sc)
+                    << "Entry 'height' of spreadCoeffs in " << d.name()
+                    << " (the height over which a grain's volume is spread,"
+                    << " default 3 diameters) is " << spreadHeight_ << " m:"
+                    << " it must be at least the largest grain diameter ("
+                    << dMax << " m); for less, 'voidFraction divided;'"
+                    << " spreads each grain over its own sphere."
+                    << exit(FatalIOError);
+            }
+        }
+        else if (d.found("spreadCoeffs"))
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'spreadCoeffs' in " << d.name() << " belongs to"
+                << " 'voidFraction spread;' (the model is '" << vf << "')."
+                << " Remove it or select spread." << exit(FatalIOError);
+        }
     }
     alphaMin_ = d.getOrDefault<scalar>("alphaMin", 0.2);
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
@@ -1117,12 +1148,14 @@ void Foam::aeolianCloud::setUpDivided()
     const pointField& pts = mesh_.points();
     label bad = -1;
     scalar minW = GREAT;
+    minCellHeight_ = GREAT;
     forAll(cellBox_, c)
     {
         boundBox b(pts, mesh_.cellPoints()[c], false);
         cellBox_[c] = b;
         const vector s = b.span();
         minW = min(minW, min(s.x(), s.y()));
+        minCellHeight_ = min(minCellHeight_, s.y());
         if (bad < 0 && mag(s.x()*s.y()*s.z() - mesh_.V()[c]) > 1e-6*mesh_.V()[c])
         {
             bad = c;
@@ -1131,7 +1164,8 @@ void Foam::aeolianCloud::setUpDivided()
     if (returnReduce(bad >= 0, orOp<bool>()))
     {
         FatalIOErrorInFunction(dict_)
-            << "Entry 'voidFraction divided' of " << dict_.name() << " needs"
+            << "Entry 'voidFraction " << (spreadHeight_ > 0 ? "spread" : "divided")
+            << "' of " << dict_.name() << " needs"
             << " cells that are boxes aligned with x and y (as blockMesh"
             << " makes them, graded or not)" << (bad >= 0 ? std::string("; cell ") +
             Foam::name(bad) + " is not" : std::string()).c_str() << ". Use"
@@ -1141,14 +1175,16 @@ void Foam::aeolianCloud::setUpDivided()
     if (minW < d*(1 - 1e-9))
     {
         FatalIOErrorInFunction(dict_)
-            << "Entry 'voidFraction divided' of " << dict_.name() << " needs"
+            << "Entry 'voidFraction " << (spreadHeight_ > 0 ? "spread" : "divided")
+            << "' of " << dict_.name() << " needs"
             << " cells at least one grain diameter (" << d << " m) wide in x"
             << " and y; the narrowest is " << minW << " m. Use coarser cells"
             << " or 'voidFraction centre;'." << exit(FatalIOError);
     }
     if (Pstream::parRun())
     {
-        Info<< "Cloud: voidFraction divided in parallel: the share of a grain"
+        Info<< "Cloud: voidFraction " << (spreadHeight_ > 0 ? "spread" : "divided")
+            << " in parallel: the share of a grain"
             << " in the cells of another processor stays in its own cells"
             << nl << endl;
     }
@@ -1163,6 +1199,8 @@ void Foam::aeolianCloud::divideGrain
     const engineType& e = engine_();
     const label c = cellOf_[i];
     const scalar R = e.radius(int(i));
+    // (spread: half the segment's height in y)
+    const scalar Hy = spreadHeight_ > 0 ? 0.5*spreadHeight_ : R;
     const point x(meshPoint(i));
     cells.clear();
     w.clear();
@@ -1170,7 +1208,7 @@ void Foam::aeolianCloud::divideGrain
     if
     (
         x.x() - R >= b.min().x() && x.x() + R <= b.max().x()
-     && x.y() - R >= b.min().y() && x.y() + R <= b.max().y()
+     && x.y() - Hy >= b.min().y() && x.y() + Hy <= b.max().y()
     )
     {
         cells.append(c);
@@ -1197,14 +1235,18 @@ void Foam::aeolianCloud::divideGrain
         return mesh_.findCell(p);
     };
     cells.append(c);
+    // (points in y no farther apart than the least cell height: every
+    // row of cells the segment or the sphere reaches)
+    const label ny = max(1, label(std::ceil(Hy/(0.5*minCellHeight_))));
     for (int ix = -1; ix <= 1; ++ix)
     {
-        for (int iy = -1; iy <= 1; ++iy)
+        for (label iy = -ny; iy <= ny; ++iy)
         {
             if (!ix && !iy) continue;
             const point p
             (
-                wrapX(x.x() + ix*R*(1 - 1e-9)), x.y() + iy*R*(1 - 1e-9), zMid_
+                wrapX(x.x() + ix*R*(1 - 1e-9)),
+                x.y() + scalar(iy)/ny*Hy*(1 - 1e-9), zMid_
             );
             // (outside the mesh, e.g. below the bottom wall: no cell)
             if (!mesh_.bounds().contains(p)) continue;
@@ -1230,7 +1272,13 @@ void Foam::aeolianCloud::divideGrain
         }
         const scalar fx = capFraction(dx1, R) - capFraction(dx0, R);
         const scalar fy =
-            capFraction(bk.max().y() - x.y(), R)
+            spreadHeight_ > 0
+          ? max
+            (
+                min(bk.max().y(), x.y() + Hy) - max(bk.min().y(), x.y() - Hy),
+                scalar(0)
+            )/(2*Hy)
+          : capFraction(bk.max().y() - x.y(), R)
           - capFraction(bk.min().y() - x.y(), R);
         w.append(fx*fy);
         sum += fx*fy;
@@ -1929,7 +1977,8 @@ void Foam::aeolianCloud::checkSettingsKeys() const
             "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
-            "reflectors", "drag", "bedInit", "startEmpty", "voidFraction"
+            "reflectors", "drag", "bedInit", "startEmpty", "voidFraction",
+            "spreadCoeffs"
         })
     );
 

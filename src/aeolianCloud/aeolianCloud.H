@@ -89,8 +89,15 @@ private:
         //  sphere overlaps (true)
         bool divided_ = false;
 
-        //- Bounding boxes of the cells (divided void fraction)
+        //- Void fraction 'spread': as divided in x, and in y each grain's
+        //  volume spread evenly over a segment of height spreadHeight_
+        //  centred on it (> 0: this model)
+        scalar spreadHeight_ = 0;
+
+        //- Bounding boxes of the cells (divided and spread void fraction),
+        //  the least cell height
         List<boundBox> cellBox_;
+        scalar minCellHeight_ = 0;
 
         //- Mesh extent in the empty direction: slab thickness, mid-plane
         scalar thickness_, zMid_;
