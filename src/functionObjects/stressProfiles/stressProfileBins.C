@@ -247,11 +247,10 @@ void StressProfileBins::drag
         const double H = y >= h ? 1 : 0;
         E(batch_, eDx, k) += w*fx*(H - phi);
     }
-    // Vertical drag on the grains above h: every edge at or below y
-    for (int k = 0; k < nEdges() && edges_[k] <= y; ++k)
-    {
-        E(batch_, eFyAbove, k) += w*fy;
-    }
+    // Vertical drag on the grains above h, for every edge at or below y:
+    // kept at the highest of them (evaluate sums from the top down)
+    const int sd = side(y);
+    if (sd > 0) E(batch_, eFyAbove, sd - 1) += w*fy;
 }
 
 
@@ -461,7 +460,9 @@ void StressProfileBins::evaluate
         if (G > 0)
         {
             setE(rDx, e, sumE(eDx, e)/(G*area_));
-            setE(rFyAbove, e, sumE(eFyAbove, e)/(G*area_));
+            double Fy = 0;
+            for (int k = e; k < ne; ++k) Fy += sumE(eFyAbove, k);
+            setE(rFyAbove, e, Fy/(G*area_));
             setE
             (
                 rGasPlane, e,

@@ -112,7 +112,9 @@ public:
         eKy,        // crossings: m v up - m v down [kg m/s]
         eDx,        // gas steps: drag of the gas below h on the grains
                     // above it, minus that of the gas above on those below
-        eFyAbove,   // gas steps: vertical drag on the grains above h [N]
+        eFyAbove,   // gas steps: vertical drag on the grains whose
+                    // highest edge at or below them is this one [N]
+                    // (Fy_above: the sum from this edge up)
         eMtop,      // (last edge only) mass of the grains above the top
         eRy,        // reflecting planes: y-momentum given to the grains
                     // above h (horizontal planes above h) [N s]

@@ -87,7 +87,10 @@ Description
     - dPydt = W_above (the weight of the grains above h per area, dPydt
     the rate of their vertical momentum above h, Fy_reflect the push of
     horizontal reflecting planes such as a specular top) checks the
-    collision stress through the rows. (-postProcess sees saved times only: no crossings, no plane.)
+    collision stress through the rows. It costs about 3 % of the time
+    loop of the tutorial while the window is open (the crossings' pass over
+    the grains every DEM step). -postProcess sees saved times only: no
+    crossings, no plane budget.
 
     Drag per bin: force density on the particles, from the cloud's exchange
     (explicit part UTrans/dt plus the implicit correction), cells split
