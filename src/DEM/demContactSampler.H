@@ -30,6 +30,7 @@ struct ContactSample
     Vec<D> fn, ft;          // normal, tangential force on a [N] (step mean)
     bool shared = false;    // a partner is another processor's ghost (the
                             // pair is sampled on both processors)
+    bool fixedA = false, fixedB = false;    // a, b of a fixed class
 };
 
 //- Narrow interface for statistics of contacts

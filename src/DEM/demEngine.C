@@ -59,7 +59,7 @@ Engine<D>::Engine
 // * * * * * * * * * * * * * * * * Set-up  * * * * * * * * * * * * * * * * //
 
 template<int D>
-int Engine<D>::addSpecies(double d, double rho)
+int Engine<D>::addSpecies(double d, double rho, bool fixed)
 {
     if (!(d > 0) || !(rho > 0))
     {
@@ -68,7 +68,8 @@ int Engine<D>::addSpecies(double d, double rho)
             "particle diameter and density must be positive"
         );
     }
-    species_.push_back(Species{d, rho});
+    species_.push_back(Species{d, rho, fixed});
+    if (fixed) hasFixed_ = true;
     lawsValid_ = false;
     rMax_ = std::max(rMax_, 0.5*d);
     return int(species_.size()) - 1;
@@ -113,9 +114,14 @@ void Engine<D>::buildLaws()
         {
             const double mj = species_[j].mass();
             pairInvDsum_[i*ns + j] = 2.0/(species_[i].d + species_[j].d);
+            // (a fixed class: the pair's effective mass is the other's; two
+            // fixed classes never meet, the list leaves their pairs out)
+            const bool fi = species_[i].fixed, fj = species_[j].fixed;
+            const double meff =
+                fi ? (fj ? 0.5*mi : mj) : (fj ? mi : mi*mj/(mi + mj));
             pairOsc_[i*ns + j] = NormalOscillator
             (
-                pairMat_.kn, pairMat_.etan, mi*mj/(mi + mj), set_.dt,
+                pairMat_.kn, pairMat_.etan, meff, set_.dt,
                 pairMat_.clampNormal
             );
         }
@@ -219,11 +225,22 @@ void Engine<D>::checkTimeStep() const
         {
             const Species& sj = species_[j];
             const double rj = 0.5*sj.d;
+            if (si.fixed && sj.fixed) continue;
+            if (si.fixed || sj.fixed)
+            {
+                // (a moving grain against a fixed one: as against a body
+                // of infinite mass)
+                const Species& s = si.fixed ? sj : si;
+                const double rs = 0.5*s.d;
+                check(pairMat_, s.mass(), rs*rs/s.inertia(),
+                    "particle-fixed particle", warnedPair);
+                continue;
+            }
             const double meff = si.mass()*sj.mass()/(si.mass() + sj.mass());
             check(pairMat_, meff, ri*ri/si.inertia() + rj*rj/sj.inertia(),
                 "particle-particle", warnedPair);
         }
-        if (!walls_.empty())
+        if (!walls_.empty() && !si.fixed)
         {
             check
             (

@@ -110,6 +110,13 @@ private:
     Settings<D> set_;
     Material pairMat_, wallMat_;
     std::vector<Species> species_;
+    bool hasFixed_ = false;
+
+    //- Inverse mass of a class (0: fixed)
+    double invMassOf(int s) const
+    {
+        return species_[s].fixed ? 0 : 1.0/species_[s].mass();
+    }
     std::vector<Wall<D>> walls_;
     std::vector<Reflector<D>> reflectors_;
     std::vector<Vec<D>> reflectorImpulse_;  // momentum given to the grains
@@ -282,7 +289,7 @@ public:
 
     // Set-up
 
-        int addSpecies(double d, double rho);
+        int addSpecies(double d, double rho, bool fixed = false);
         void addWall(const Vec<D>& p, const Vec<D>& n, const std::string&);
         void addReflector(const Vec<D>& p, const Vec<D>& n, const std::string&);
         void setExchange(GhostExchange<D>* e) { exchange_ = e; needBuild_ = true; }
@@ -408,7 +415,25 @@ public:
         const Spin& w(int i) const { return w_[i]; }
         const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
         double radius(int i) const { return r_[i]; }
-        double mass(int i) const { return 1.0/invM_[i]; }
+        double mass(int i) const { return species_[spc_[i]].mass(); }
+
+        //- A fixed grain's step: at rest, its accumulators cleared
+        void fixedGrain(int i)
+        {
+            imp_[i] = Vec<D>::zero();
+            mom_[i] = Vec<D>::zero();
+            v_[i] = Vec<D>::zero();
+            aPrev_[i] = Vec<D>::zero();
+            w_[i] = Rot<D>::zero();
+            timp_[i] = Rot<D>::zero();
+            tdamp_[i] = 0;
+        }
+
+        //- Whether particle i is of a fixed class
+        bool isFixed(int i) const { return invM_[i] == 0; }
+
+        //- Whether some class is fixed
+        bool hasFixed() const { return hasFixed_; }
 
         //- Reflecting planes, and the momentum each has given to this
         //  processor's grains so far [N s]

@@ -571,10 +571,13 @@ void Engine<D>::computeContacts()
                 // (I = m d^2/10 = 0.4 m r^2)
                 const double ra = Mono ? r0 : r[a], rb = Mono ? r0 : r[b];
                 const double Ia = 0.4*ra*ra/invM[a], Ib = 0.4*rb*rb/invM[b];
+                // (a fixed partner: the other's inertia alone)
+                const double Ieff =
+                    invM[a] == 0 ? Ib : (invM[b] == 0 ? Ia : Ia*Ib/(Ia + Ib));
                 const Spin Jr = rollingImpulse
                 (
                     w[a] - w[b], n, pm.muR*(ra*rb/(ra + rb))*std::abs(res.J),
-                    Ia*Ib/(Ia + Ib)
+                    Ieff
                 );
                 timp[ta] += Jr;
                 timp[tb] -= Jr;
@@ -594,6 +597,8 @@ void Engine<D>::computeContacts()
             s.fn = -fn*n; s.ft = ftVec;
             // (a partner is another processor's ghost: no local target)
             s.shared = target(a) < 0 || target(b) < 0;
+            s.fixedA = invM_[a] == 0;
+            s.fixedB = invM_[b] == 0;
             sampler_->contact(s);
         }
     };
@@ -628,6 +633,8 @@ void Engine<D>::computeContacts()
             s.ft[0] = invDt*fx; s.ft[1] = invDt*fy;
             // (a partner is another processor's ghost: no local target)
             s.shared = target(a) < 0 || target(b) < 0;
+            s.fixedA = invM_[a] == 0;
+            s.fixedB = invM_[b] == 0;
             sampler_->contact(s);
         };
         pairWork_.resize(np/2 + 1);

@@ -40,7 +40,7 @@ namespace
         const double* __restrict skin0, const Vec<2>* __restrict uf,
         const double* __restrict coef, Vec<2>* __restrict dragImpulse,
         const double* sm, const double* si, double& notFinite,
-        double& moved
+        double& moved, const bool hasFixed
     )
     {
         const __m128d zero = _mm_setzero_pd();
@@ -53,6 +53,18 @@ namespace
         double nfw = 0, mv = moved;
         for (int i = 0; i < n; ++i)
         {
+            if (hasFixed && invM[i] == 0)
+            {
+                // (a fixed grain: at rest, nothing accumulated moves it)
+                _mm_storeu_pd(imp[i].c, zero);
+                _mm_storeu_pd(mom[i].c, zero);
+                _mm_storeu_pd(v[i].c, zero);
+                _mm_storeu_pd(aPrev[i].c, zero);
+                w[i] = 0;
+                timp[i] = 0;
+                tdamp[i] = 0;
+                continue;
+            }
             const int sp = spc[i];
             const __m128d im = _mm_set1_pd(invM[i]);
             const __m128d v0 = _mm_loadu_pd(v[i].c);
@@ -249,7 +261,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             reinterpret_cast<const Vec<2>*>(x0), skin0,
             reinterpret_cast<const Vec<2>*>(uf),
             reinterpret_cast<const double*>(coef),
-            reinterpret_cast<Vec<2>*>(dragImpulse), sm, si, notFinite, moved
+            reinterpret_cast<Vec<2>*>(dragImpulse), sm, si, notFinite, moved,
+            hasFixed_
         );
         moved_ = moved > 0;
         accumulatorsZero_ = true;
@@ -259,6 +272,11 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     for (int i = 0; i < n; ++i)
     {
         const double im = invM[i];
+        if (hasFixed_ && im == 0)
+        {
+            fixedGrain(i);
+            continue;
+        }
         const int sp = spc[i];
         const Vec<D> v0 = v[i];
         Vec<D> v1 = v0 + dt*g + im*imp[i];

@@ -308,6 +308,8 @@ void Engine<D>::build()
             const int src = ghostSrc_[j - nLocal_];
             if (src >= 0 && src <= i) return;
         }
+        // (two fixed grains never meet)
+        if (hasFixed_ && invM_[i] == 0 && invM_[j] == 0) return;
         if (gid_[i] < gid_[j]) { pa_.push_back(i); pb_.push_back(j); }
         else { pa_.push_back(j); pb_.push_back(i); }
         pown_.push_back(i);
@@ -435,6 +437,8 @@ void Engine<D>::build()
     wp_.clear(); ww_.clear();
     for (int i = 0; i < nLocal_; ++i)
     {
+        // (a fixed grain has no wall contacts)
+        if (hasFixed_ && invM_[i] == 0) continue;
         for (int w = 0; w < int(walls_.size()); ++w)
         {
             const double h = dot(x_[i] - walls_[w].p, walls_[w].n);

@@ -40,7 +40,7 @@ int Engine<D>::add
     w_.push_back(w);
     aPrev_.push_back(Vec<D>::zero());
     r_.push_back(0.5*species_[s].d);
-    invM_.push_back(1.0/species_[s].mass());
+    invM_.push_back(invMassOf(s));
     uf_.push_back(Vec<D>::zero());
     alpha_.push_back(1.0);
     dragBeta_.push_back(0.0);
@@ -66,7 +66,7 @@ int Engine<D>::addGhost
     w_.push_back(w);
     aPrev_.push_back(aPrev);
     r_.push_back(0.5*species_[s].d);
-    invM_.push_back(1.0/species_[s].mass());
+    invM_.push_back(invMassOf(s));
     ghostSrc_.push_back(-1);
     ghostShift_.push_back(Vec<D>::zero());
     ghostSkin_.push_back(skin > 0 ? skin : set_.skin);

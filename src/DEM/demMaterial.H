@@ -36,11 +36,15 @@ struct Material
                              // rolling, never reversing it (0: off)
 };
 
-//- A particle class: diameter and density
+//- A particle class: diameter and density; a fixed class does not move
+//  (glued grains of a rough bed: no gravity, drag or contact force moves
+//  them; their contacts with moving grains act as those of a body of
+//  infinite mass)
 struct Species
 {
     double d;
     double rho;
+    bool fixed;
     double mass() const { return rho*3.14159265358979323846*d*d*d/6.0; }
     double inertia() const { return 0.1*mass()*d*d; }
 };

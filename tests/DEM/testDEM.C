@@ -347,6 +347,61 @@ int main(int argc, char* argv[])
         CHECK(vmax < 1e-9, "still moving %g", vmax);
     });
 
+    run("fixedGrainsActAsInfiniteMass", [&]()
+    {
+        // 1. A grain thrown head-on at a fixed grain (no gravity): the
+        //    fixed grain never moves; the other rebounds with the
+        //    restitution of the closed form for m* = m (a body of infinite
+        //    mass), as exactly as the normal oscillator is, at 6.5 and 30
+        //    steps per contact
+        double tc, eA;
+        analyticContact(k0, eta0, m0, tc, eA);
+        for (double steps : {6.5, 30.0})
+        {
+            Settings<2> s; s.dt = tc/steps; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+            Engine<2> e(s, law(), law());
+            const int sp = e.addSpecies(d0, rho0);
+            const int sf = e.addSpecies(d0, rho0, true);
+            e.add(1, sp, v2(0, 0), v2(0.5, 0), 0);
+            e.add(2, sf, v2(d0 + 1e-5, 0), v2(0, 0), 0);
+            const V2 xf = e.x(1);
+            bool touched = false;
+            for (int n = 0; n < 100000; ++n)
+            {
+                e.step();
+                touched = touched || e.stats().nContacts > 0;
+                if (touched && e.stats().nContacts == 0) break;
+            }
+            const double eNum = -e.v(0)[0]/0.5;
+            CHECK(touched && std::abs(eNum/eA - 1) < 1e-9,
+                "%g steps per contact: restitution %.12g vs %.12g", steps, eNum, eA);
+            CHECK(e.x(1)[0] == xf[0] && e.x(1)[1] == xf[1] && mag(e.v(1)) == 0
+               && e.isFixed(1) && !e.isFixed(0), "the fixed grain moved");
+        }
+
+        // 2. A column of two grains on a fixed grain under gravity: the
+        //    overlaps come to n m g/k (n grains above), the fixed grain
+        //    does not sink; two fixed grains that overlap exert nothing
+        Settings<2> s; s.dt = 2e-6; s.skin = 0.1e-3; s.g = v2(0, -9.81);
+        Engine<2> e(s, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        const int sf = e.addSpecies(d0, rho0, true);
+        e.addWall(v2(0, 0), v2(0, 1), "bottom");
+        e.add(1, sf, v2(0, 0.5*d0), v2(0, 0), 0);
+        e.add(2, sf, v2(0.9*d0, 0.5*d0), v2(0, 0), 0);     // overlaps the first
+        e.add(3, sp, v2(0, 1.5*d0 + 1e-6), v2(0, 0), 0);
+        e.add(4, sp, v2(0, 2.5*d0 + 3e-6), v2(0, 0), 0);
+        for (int n = 0; n < 200000; ++n) e.step();
+        const double u = m0*9.81/k0;
+        const double d1 = d0 - (e.x(2)[1] - e.x(0)[1]);
+        const double d2 = d0 - (e.x(3)[1] - e.x(2)[1]);
+        CHECK(std::abs(d1/(2*u) - 1) < 1e-6 && std::abs(d2/u - 1) < 1e-6,
+            "overlaps %g, %g vs %g, %g", d1, d2, 2*u, u);
+        CHECK(e.x(0)[1] == 0.5*d0 && e.x(1)[1] == 0.5*d0 && e.x(1)[0] == 0.9*d0,
+            "fixed grains moved: %.17g %.17g", e.x(0)[1], e.x(1)[1]);
+        CHECK(mag(e.v(2)) < 1e-9 && mag(e.v(3)) < 1e-9, "still moving");
+    });
+
     run("rollingFrictionOnPlane", [&]()
     {
         // A grain rolling without slip on the wall under gravity: with a
