@@ -570,10 +570,15 @@ void Engine<D>::computeContacts()
             {
                 // (I = m d^2/10 = 0.4 m r^2)
                 const double ra = Mono ? r0 : r[a], rb = Mono ? r0 : r[b];
-                const double Ia = 0.4*ra*ra/invM[a], Ib = 0.4*rb*rb/invM[b];
                 // (a fixed partner: the other's inertia alone)
-                const double Ieff =
-                    invM[a] == 0 ? Ib : (invM[b] == 0 ? Ia : Ia*Ib/(Ia + Ib));
+                double Ieff;
+                if (invM[a] == 0) Ieff = 0.4*rb*rb/invM[b];
+                else if (invM[b] == 0) Ieff = 0.4*ra*ra/invM[a];
+                else
+                {
+                    const double Ia = 0.4*ra*ra/invM[a], Ib = 0.4*rb*rb/invM[b];
+                    Ieff = Ia*Ib/(Ia + Ib);
+                }
                 const Spin Jr = rollingImpulse
                 (
                     w[a] - w[b], n, pm.muR*(ra*rb/(ra + rb))*std::abs(res.J),

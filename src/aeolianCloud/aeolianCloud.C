@@ -288,6 +288,24 @@ void Foam::aeolianCloud::readSettings()
                 << " Remove it or select spread." << exit(FatalIOError);
         }
     }
+    fixedLayer_ = "none";
+    if (const dictionary* bd = d.findDict("bedInit"))
+    {
+        fixedLayer_ = bd->getOrDefault<word>("fixedLayer", "none");
+        if
+        (
+            fixedLayer_ != "none" && fixedLayer_ != "regular"
+         && fixedLayer_ != "random"
+        )
+        {
+            FatalIOErrorInFunction(*bd)
+                << "Entry 'fixedLayer' in " << bd->name() << " is '"
+                << fixedLayer_ << "': the bed's bottom is the wall alone"
+                << " ('none', the default), or a row of glued grains on it,"
+                << " touching ('regular') or at random gaps ('random')."
+                << exit(FatalIOError);
+        }
+    }
     alphaMin_ = d.getOrDefault<scalar>("alphaMin", 0.2);
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
     {
@@ -859,23 +877,40 @@ void Foam::aeolianCloud::loadParcels()
 
     // Species from the distinct (d, rho) pairs of the parcels and of the
     // settings (the bed initialisation adds parcels of that class)
-    List<Pair<scalar>> spKeys;
-    auto speciesOf = [&](scalar d, scalar rho)
+    // (fixed grains of a rough bed: a fixed class of each, after the
+    // moving ones, on every processor in the same order, if the bed asks
+    // for a fixed layer or some processor has fixed grains)
+    // (the engine keeps its classes across a reload: they are found
+    // there, not added again)
+    auto speciesOf = [&](scalar d, scalar rho, bool fixed)
     {
-        forAll(spKeys, k)
+        const auto& sp = e.species();
+        for (label k = 0; k < label(sp.size()); ++k)
         {
-            if (spKeys[k].first() == d && spKeys[k].second() == rho) return k;
+            if (sp[k].d == d && sp[k].rho == rho && sp[k].fixed == fixed)
+            {
+                return k;
+            }
         }
-        e.addSpecies(d, rho);
-        spKeys.append(Pair<scalar>(d, rho));
-        return spKeys.size() - 1;
+        return label(e.addSpecies(d, rho, fixed));
     };
+    bool anyFixed = false;
+    for (const aeolianParcel& p : *this) anyFixed = anyFixed || p.fixed();
+    reduce(anyFixed, orOp<bool>());
+    usesFixed_ = anyFixed || fixedLayer_ != "none";
     {
         const dictionary& pd = dict_.subDict("particle");
         const scalar rho = pd.get<scalar>("rho");
         for (const Pair<scalar>& c : classes_)
         {
-            speciesOf(c.first(), rho);
+            speciesOf(c.first(), rho, false);
+        }
+        if (usesFixed_)
+        {
+            for (const Pair<scalar>& c : classes_)
+            {
+                speciesOf(c.first(), rho, true);
+            }
         }
     }
 
@@ -928,7 +963,7 @@ void Foam::aeolianCloud::loadParcels()
                     << " (bedInit: firstRow >= 0)." << exit(FatalIOError);
             }
         }
-        const label sp = speciesOf(p.d(), p.rho());
+        const label sp = speciesOf(p.d(), p.rho(), p.fixed());
         const int k = e.add(p.id(), sp, toV2(x), toV2(p.U()), p.omega().z());
         e.setAPrev(k, toV2(p.aPrev()));
         const labelList& ids = p.contactIds();
@@ -1348,14 +1383,13 @@ void Foam::aeolianCloud::storeParcels()
         {
             c = mesh_.findCell(x);
         }
-        addParticle
+        aeolianParcel* p = new aeolianParcel
         (
-            new aeolianParcel
-            (
-                mesh_, x, c, 2*e.radius(i),
-                e.species()[e.speciesOf(i)].rho, e.id(i)
-            )
+            mesh_, x, c, 2*e.radius(i), e.species()[e.speciesOf(i)].rho,
+            e.id(i)
         );
+        p->setFixed(e.isFixed(int(i)));
+        addParticle(p);
     }
 
     const auto hist = e.exportHistories();
@@ -1491,7 +1525,9 @@ void Foam::aeolianCloud::evolve()
         // sub-step used it: the law is evaluated only for the grains whose
         // slip moved beyond dragTolerance; the exchange stays exact, the
         // gas and the grains use the same betaEff)
-        const scalar x = e.dragBeta(int(i), dem::mag(ur))*dtGas/m;
+        // (a fixed grain has no drag: it takes nothing from the gas)
+        const scalar x =
+            e.isFixed(int(i)) ? 0 : e.dragBeta(int(i), dem::mag(ur))*dtGas/m;
         // 1 - exp(-x), by its series for the usual x ~ 1e-4 (error x^4/24)
         const scalar f =
             x < 1e-3 ? x*(1 - 0.5*x*(1 - x/3)) : -std::expm1(-x);
@@ -2001,7 +2037,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         wordList
         ({
             "nParticles", "spacing", "firstRow", "jitter", "seed",
-            "settleTime", "initialWind"
+            "settleTime", "initialWind", "fixedLayer"
         })
     );
     if (d.findDict("bedInit"))

@@ -121,6 +121,12 @@ private:
         //- Effective implicit drag coefficient per engine particle [kg/s]
         scalarField betaEff_;
 
+        //- The bed's fixed layer (bedInit/fixedLayer: none, regular,
+        //  random) and whether the engine has fixed classes (a fixed layer
+        //  asked for, or fixed grains in the state)
+        word fixedLayer_ = "none";
+        bool usesFixed_ = false;
+
         //- correctCoupling has run since the last evolve (gasStepDrag)
         bool stepDragValid_ = false;
 
@@ -344,6 +350,9 @@ public:
         //  sum over a cell's grains is minus the cell's gas source);
         //  false if there is none (no coupled step yet, -postProcess)
         bool gasStepDrag(const label i, label& cell, vector& force) const;
+
+        //- The bed's fixed layer (bedInit/fixedLayer)
+        const word& fixedLayer() const { return fixedLayer_; }
 
         //- Gravity [m/s^2]
         const vector& g() const { return g_; }

@@ -35,7 +35,8 @@ Foam::aeolianParcel::aeolianParcel
     U_(Zero),
     omega_(Zero),
     id_(id),
-    aPrev_(Zero)
+    aPrev_(Zero),
+    fixed_(0)
 {}
 
 
@@ -53,13 +54,14 @@ Foam::aeolianParcel::aeolianParcel
     U_(Zero),
     omega_(Zero),
     id_(-1),
-    aPrev_(Zero)
+    aPrev_(Zero),
+    fixed_(0)
 {
     if (readFields)
     {
         // Field by field, in ASCII and binary alike (the contact lists
         // have a variable length)
-        is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_
+        is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_ >> fixed_
             >> contactIds_ >> contactState_;
     }
     is.check(FUNCTION_NAME);
@@ -134,6 +136,20 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
             << " histories." << exit(FatalIOError);
     }
     const bool hasContacts = hasIds && hasState;
+
+    // Optional: the fixed grains of a rough bed (absent: none)
+    IOobject fIO(c.fieldIOobject("fixed", IOobject::READ_IF_PRESENT));
+    const bool hasFixed = valid && fIO.typeHeaderOk<IOField<label>>(true);
+    IOField<label> fixed(fIO, hasFixed);
+    if (hasFixed && fixed.size() != c.size())
+    {
+        FatalIOErrorInFunction(fixed.objectPath())
+            << "The file " << fixed.objectPath() << " holds " << fixed.size()
+            << " values for " << c.size() << " particles: the time directory"
+            << " is damaged (an interrupted write?). Restart from an earlier"
+            << " time." << exit(FatalIOError);
+    }
+
     CompactIOField<Field<label>, label> cIds(ciIO, hasContacts);
     CompactIOField<Field<scalar>, scalar> cState(csIO, hasContacts);
     if (hasContacts)
@@ -177,6 +193,7 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         p.omega_ = omega[i];
         p.id_ = id[i];
         if (hasAPrev) p.aPrev_ = aPrev[i];
+        if (hasFixed) p.fixed_ = fixed[i] != 0;
         if (hasContacts)
         {
             p.contactIds_ = cIds[i];
@@ -199,6 +216,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     IOField<vector> omega(c.fieldIOobject("omega", IOobject::NO_READ), np);
     IOField<label> id(c.fieldIOobject("id", IOobject::NO_READ), np);
     IOField<vector> aPrev(c.fieldIOobject("aPrev", IOobject::NO_READ), np);
+    IOField<label> fixed(c.fieldIOobject("fixed", IOobject::NO_READ), np);
     CompactIOField<Field<label>, label> cIds
     (
         c.fieldIOobject("contactIds", IOobject::NO_READ), np
@@ -217,6 +235,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
         omega[i] = p.omega_;
         id[i] = p.id_;
         aPrev[i] = p.aPrev_;
+        fixed[i] = p.fixed_;
         cIds[i] = p.contactIds_;
         cState[i] = p.contactState_;
         ++i;
@@ -228,6 +247,10 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     omega.write(np > 0);
     id.write(np > 0);
     aPrev.write(np > 0);
+    // (only a cloud with fixed grains on some processor has the file)
+    label nFixed = 0;
+    forAll(fixed, j) nFixed += fixed[j] != 0;
+    if (returnReduce(nFixed, sumOp<label>()) > 0) fixed.write(np > 0);
     // The contact lists are always written in binary: in ASCII their class
     // reads as a plain field of fields, which v1912's reconstructPar skips
     // (it would lose the histories)
@@ -273,6 +296,7 @@ Foam::Ostream& Foam::operator<<(Ostream& os, const aeolianParcel& p)
         << token::SPACE << p.omega_
         << token::SPACE << p.id_
         << token::SPACE << p.aPrev_
+        << token::SPACE << p.fixed_
         << token::SPACE << p.contactIds_
         << token::SPACE << p.contactState_;
 

@@ -45,6 +45,9 @@ class aeolianParcel
         label id_;
         vector aPrev_;
 
+        //- Of a fixed class (a glued grain of a rough bed): 0 or 1
+        label fixed_;
+
         //- Owned contact histories: partner id (wall w: -(w+1)) and state
         //  (tangential displacement, previous normal force) per entry
         labelList contactIds_;
@@ -109,6 +112,8 @@ public:
         const vector& omega() const { return omega_; }
         label id() const { return id_; }
         const vector& aPrev() const { return aPrev_; }
+        bool fixed() const { return fixed_ != 0; }
+        void setFixed(const bool f) { fixed_ = f; }
         const labelList& contactIds() const { return contactIds_; }
         const scalarList& contactState() const { return contactState_; }
 

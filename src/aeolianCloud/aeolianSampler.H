@@ -59,6 +59,9 @@ public:
 
     //- Mass [kg] and diameter [m]
     double mass(int i) const { return e_.mass(i); }
+
+    //- A glued grain of a rough bed (part of the bottom: it never moves)
+    bool fixed(int i) const { return e_.isFixed(i); }
     double d(int i) const { return 2*e_.radius(i); }
 
     //- Reflecting planes: their number, the height of one whose plane is

@@ -21,6 +21,15 @@ Description
             seed        1;
             settleTime  0.1;     // [s]
 
+            // Optional: the bed's bottom. none (the default): the grains
+            // lie on the soft-sphere wall. regular: a row of glued grains
+            // on the wall, touching (evenly spread over the width), of the
+            // bed's own sizes; random: the same at random gaps (their sum
+            // a fifth of the width). The loose lattice starts a largest
+            // diameter higher. Glued grains never move; their contacts
+            // with the others are those of a body of infinite mass.
+            fixedLayer  none;
+
             // Optional: start the wind from the log law above the settled
             // bed surface y_s instead of from rest (the gas needs ~20 s to
             // develop from rest). Above y_s: U = uStar/kappa ln((y-y_s+z0)/z0),
@@ -66,6 +75,13 @@ int main(int argc, char *argv[])
         "The cloud's name (default: cloud): its settings in"
         " constant/<name>Properties, its grains in <time>/lagrangian/<name>"
     );
+    argList::addBoolOption
+    (
+        "glueBottomRow",
+        "Glue the bottom row of the start time's bed instead of making a"
+        " bed: the grains whose centres lie within a largest diameter of"
+        " the bottom become fixed (at rest), the start time is rewritten"
+    );
     #include "setRootCase.H"
     #include "createTime.H"
     #include "createMesh.H"
@@ -95,6 +111,40 @@ int main(int argc, char *argv[])
     (
         IOobject("g", runTime.constant(), mesh, IOobject::MUST_READ)
     );
+
+    if (args.found("glueBottomRow"))
+    {
+        // A bed of the start time with its bottom row glued: a rough fixed
+        // bottom of the bed's own grains, where they lie
+        aeolianCloud bed
+        (
+            args.getOrDefault<word>("cloudName", "cloud"),
+            Uc, rhoc, rhoc*nuc, dimensionedVector(g), true
+        );
+        scalar dMax = 0;
+        for (const Pair<scalar>& c : bed.classes()) dMax = max(dMax, c.first());
+        const scalar y0 = mesh.bounds().min().y();
+        label n = 0, nBefore = 0;
+        for (aeolianParcel& p : bed)
+        {
+            nBefore += p.fixed();
+            if (!p.fixed() && p.position().y() - y0 < dMax)
+            {
+                p.setFixed(true);
+                p.setState(Zero, Zero, Zero);
+                ++n;
+            }
+        }
+        reduce(n, sumOp<label>());
+        reduce(nBefore, sumOp<label>());
+        bed.reload();
+        bed.write();
+        Info<< "Glued " << n << " grains (centres below " << y0 + dMax
+            << " m) of time " << runTime.timeName() << " to the bottom";
+        if (nBefore) Info<< " (" << nBefore << " were glued already)";
+        Info<< nl << "End\n" << endl;
+        return 0;
+    }
 
     aeolianCloud cloud
     (
@@ -254,13 +304,63 @@ int main(int argc, char *argv[])
     const scalar dx = Lx/perRow;
     const scalar zMid = 0.5*(bb.min().z() + bb.max().z());
 
+    // The fixed layer: a row of glued grains on the wall
+    const word& layer = cloud.fixedLayer();
+    DynamicList<scalar> fixedX, fixedD;
+    if (layer != "none")
+    {
+        if (N < perRow)
+        {
+            FatalIOErrorInFunction(bd)
+                << "Entry 'fixedLayer' " << layer << " in " << bd.name()
+                << ": the bed of nParticles " << N << " grains fills less"
+                << " than one row (" << perRow << " grains) above its fixed"
+                << " layer of one row: the moving bed would be thinner than"
+                << " its bottom. More grains, or fixedLayer none."
+                << exit(FatalIOError);
+        }
+        // Sizes by the number fractions of the classes, until they fill
+        // the width (regular) or four fifths of it (random)
+        scalarField nf(cls.size());
+        forAll(cls, k) nf[k] = cls[k].second()/pow3(cls[k].first());
+        nf /= sum(nf);
+        const scalar fill = layer == "regular" ? 1.0 : 0.8;
+        scalar width = 0;
+        while (true)
+        {
+            scalar u = rnd.sample01<scalar>();
+            label k = 0;
+            while (k < cls.size() - 1 && u > nf[k]) { u -= nf[k]; ++k; }
+            const scalar dk = cls[k].first();
+            if (width + dk > fill*Lx) break;
+            fixedD.append(dk);
+            width += dk;
+        }
+        // The gaps: equal (regular) or random (random), summing to the rest
+        // of the width (the last gap wraps to the first grain)
+        const label M = fixedD.size();
+        scalarField gap(M, 1.0);
+        if (layer == "random")
+        {
+            forAll(gap, k) gap[k] = rnd.sample01<scalar>();
+        }
+        gap *= (Lx - width)/max(sum(gap), VSMALL);
+        scalar xk = bb.min().x();
+        forAll(fixedD, k)
+        {
+            fixedX.append(xk + 0.5*fixedD[k]);
+            xk += fixedD[k] + gap[k];
+        }
+    }
+    const scalar lift = layer != "none" ? dMax : 0;
+
     for (label i = 0; i < N; ++i)
     {
         const label row = i/perRow, col = i % perRow;
         const point x
         (
             bb.min().x() + (col + 0.5)*dx + jitter*dMax*(2*rnd.sample01<scalar>() - 1),
-            bb.min().y() + firstRow + 0.5*dMax + row*spacing*dMax,
+            bb.min().y() + lift + firstRow + 0.5*dMax + row*spacing*dMax,
             zMid
         );
         const label celli = mesh.findCell(x);
@@ -276,8 +376,24 @@ int main(int argc, char *argv[])
             new aeolianParcel(mesh, x, celli, cls[classOf[i]].first(), rho, i + 1)
         );
     }
+    forAll(fixedX, k)
+    {
+        // (on the wall: the centre a radius above it, by a hair)
+        const point x(fixedX[k], bb.min().y() + 0.5*fixedD[k]*(1 + 1e-9), zMid);
+        const label celli = mesh.findCell(x);
+        aeolianParcel* p =
+            new aeolianParcel(mesh, x, celli, fixedD[k], rho, N + k + 1);
+        p->setFixed(true);
+        cloud.addParticle(p);
+    }
     Info<< "Created " << N << " grains in " << (N + perRow - 1)/perRow
-        << " rows of " << perRow << nl << endl;
+        << " rows of " << perRow;
+    if (fixedX.size())
+    {
+        Info<< ", above a fixed layer (" << layer << ") of " << fixedX.size()
+            << " glued grains";
+    }
+    Info<< nl << endl;
 
     cloud.reload();
     cloud.settle(settleTime);

@@ -206,19 +206,19 @@ void StressProfileBins::pairContact
 
 void StressProfileBins::wallContact
 (
-    double ya, double yc, double Fx, double Fy
+    double ya, double yc, double Fx, double Fy, double w
 )
 {
     const int ic = bin(yc);
-    if (ic >= 0) B(batch_, bWall, ic) += 1;
+    if (ic >= 0) B(batch_, bWall, ic) += w;
 
     // The wall is the lower body: the particle (upper) gets F from it, so
     // the upper-on-lower force is -F, at every plane below the centre
     for (int e = 0; e < nEdges() && edges_[e] < ya; ++e)
     {
-        E(batch_, eSx, e) -= Fx;
-        E(batch_, eSy, e) += Fy;
-        E(batch_, eNs, e) += 1;
+        E(batch_, eSx, e) -= w*Fx;
+        E(batch_, eSy, e) += w*Fy;
+        E(batch_, eNs, e) += w;
     }
 }
 

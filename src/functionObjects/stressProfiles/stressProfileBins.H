@@ -258,8 +258,12 @@ public:
         );
 
         //- A wall contact: particle centre ya, contact height yc, force on
-        //  the particle (by the wall: the lower body)
-        void wallContact(double ya, double yc, double Fx, double Fy);
+        //  the particle (by the wall: the lower body); weight w as for a
+        //  pair (a glued grain of the bottom is a wall too)
+        void wallContact
+        (
+            double ya, double yc, double Fx, double Fy, double w = 1
+        );
 
         //- Side of height y: the number of edges at or below y (a grain
         //  crosses edge k when its side changes across k + 1)

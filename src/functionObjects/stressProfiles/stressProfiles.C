@@ -1237,6 +1237,8 @@ void Foam::functionObjects::stressProfiles::beginSample
     bins_->countSample();
     for (int i = 0; i < grains.size(); ++i)
     {
+        // (a glued grain is part of the bottom, as the wall is)
+        if (grains.fixed(i)) continue;
         bins_->particle(grains.y(i), grains.mass(i), grains.u(i), grains.v(i));
     }
 }
@@ -1326,6 +1328,15 @@ void Foam::functionObjects::stressProfiles::contact
     if (c.b < 0)
     {
         bins_->wallContact(c.xa[1], c.xb[1], F[0], F[1]);
+    }
+    else if (c.fixedA || c.fixedB)
+    {
+        // A glued grain is part of the bottom: its contact with a moving
+        // grain as a wall's (the force on the moving one, at the midpoint)
+        const double w = c.shared ? 0.5 : 1;
+        const double y = c.fixedA ? c.xb[1] : c.xa[1];
+        const double s = c.fixedA ? -1 : 1;
+        bins_->wallContact(y, 0.5*(c.xa[1] + c.xb[1]), s*F[0], s*F[1], w);
     }
     else
     {
