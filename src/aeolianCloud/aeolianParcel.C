@@ -102,18 +102,28 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
     IOField<label> id(c.fieldIOobject("id", IOobject::MUST_READ), valid);
     c.checkFieldIOobject(c, id);
 
+    // An optional field that is present must have a value per particle
+    auto checkSize = [&c](const regIOobject& f, label n, const char* fix)
+    {
+        if (n == c.size()) return;
+        FatalIOErrorInFunction(f.objectPath())
+            << "The file " << f.objectPath() << " holds " << n
+            << " values for " << c.size() << " particles: the time directory"
+            << " is damaged (an interrupted write?). Restart from an earlier"
+            << " time" << fix << "." << exit(FatalIOError);
+    };
+
     // Optional: absent in a bed written by hand; if present, complete
     IOobject aIO(c.fieldIOobject("aPrev", IOobject::READ_IF_PRESENT));
     const bool hasAPrev = valid && aIO.typeHeaderOk<IOField<vector>>(true);
     IOField<vector> aPrev(aIO, hasAPrev);
-    if (hasAPrev && aPrev.size() != c.size())
+    if (hasAPrev)
     {
-        FatalIOErrorInFunction(aPrev.objectPath())
-            << "The file " << aPrev.objectPath() << " holds " << aPrev.size()
-            << " values for " << c.size() << " particles: the time directory"
-            << " is damaged (an interrupted write?). Restart from an earlier"
-            << " time, or remove the file (the first step then starts without"
-            << " the previous accelerations)." << exit(FatalIOError);
+        checkSize
+        (
+            aPrev, aPrev.size(), ", or remove the file (the first step then"
+            " starts without the previous accelerations)"
+        );
     }
 
     // The contact histories: both files or none, one entry per particle and
@@ -141,14 +151,7 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
     IOobject fIO(c.fieldIOobject("fixed", IOobject::READ_IF_PRESENT));
     const bool hasFixed = valid && fIO.typeHeaderOk<IOField<label>>(true);
     IOField<label> fixed(fIO, hasFixed);
-    if (hasFixed && fixed.size() != c.size())
-    {
-        FatalIOErrorInFunction(fixed.objectPath())
-            << "The file " << fixed.objectPath() << " holds " << fixed.size()
-            << " values for " << c.size() << " particles: the time directory"
-            << " is damaged (an interrupted write?). Restart from an earlier"
-            << " time." << exit(FatalIOError);
-    }
+    if (hasFixed) checkSize(fixed, fixed.size(), "");
 
     CompactIOField<Field<label>, label> cIds(ciIO, hasContacts);
     CompactIOField<Field<scalar>, scalar> cState(csIO, hasContacts);

@@ -1249,6 +1249,9 @@ void Foam::functionObjects::stressProfiles::beginGasStep
     const aeolianGrains& grains
 )
 {
+    // (the batch of this gas step's crossings: its time, the end of the
+    // step, as the gas sample's)
+    setBatchOf(time().value());
     side_.resize(grains.size());
     for (int i = 0; i < grains.size(); ++i)
     {
@@ -1283,7 +1286,6 @@ void Foam::functionObjects::stressProfiles::afterStep
         beginGasStep(grains);
         return;
     }
-    setBatchOf(time().value());
     const std::vector<double>& e = bins_->edges();
     const int ne = bins_->nEdges();
     for (int i = 0; i < grains.size(); ++i)
