@@ -43,6 +43,33 @@ Engine<D>::Engine
     {
         throw std::invalid_argument("neighbour-list skin must be positive");
     }
+    if (pair.law != wall.law)
+    {
+        throw std::invalid_argument
+        (
+            "the wall contact law must be the pair contact law"
+        );
+    }
+    if (pair.law == ContactLaw::hertzMindlin)
+    {
+        for (const Material* m : {&pair, &wall})
+        {
+            if
+            (
+                !(m->youngsModulus > 0) || !(m->poissonsRatio > -1)
+             || !(m->poissonsRatio < 0.5) || !(m->restitution > 0)
+             || !(m->restitution <= 1) || !(m->impactVelocity > 0)
+            )
+            {
+                throw std::invalid_argument
+                (
+                    "Hertz-Mindlin needs a positive Young's modulus, a"
+                    " Poisson's ratio in (-1, 0.5), a restitution in (0, 1]"
+                    " and a positive impact velocity"
+                );
+            }
+        }
+    }
     for (int k = 0; k < D; ++k)
     {
         if (s.periodic[k] && !(s.hi[k] > s.lo[k]))
@@ -107,6 +134,9 @@ void Engine<D>::buildLaws()
     pairOsc_.assign(ns*ns, NormalOscillator());
     pairInvDsum_.assign(ns*ns, 0.0);
     wallOsc_.assign(ns, NormalOscillator());
+    const bool hertz = pairMat_.law == ContactLaw::hertzMindlin;
+    pairHertz_.assign(hertz ? ns*ns : 0, HertzMindlin());
+    wallHertz_.assign(hertz ? ns : 0, HertzMindlin());
     for (int i = 0; i < ns; ++i)
     {
         const double mi = species_[i].mass();
@@ -119,11 +149,21 @@ void Engine<D>::buildLaws()
             const bool fi = species_[i].fixed, fj = species_[j].fixed;
             const double meff =
                 fi ? (fj ? 0.5*mi : mj) : (fj ? mi : mi*mj/(mi + mj));
+            if (hertz)
+            {
+                pairHertz_[i*ns + j] = pairHertz(species_[i], species_[j]);
+                continue;
+            }
             pairOsc_[i*ns + j] = NormalOscillator
             (
                 pairMat_.kn, pairMat_.etan, meff, set_.dt,
                 pairMat_.clampNormal
             );
+        }
+        if (hertz)
+        {
+            wallHertz_[i] = wallHertz(species_[i]);
+            continue;
         }
         wallOsc_[i] = NormalOscillator
         (
@@ -135,8 +175,49 @@ void Engine<D>::buildLaws()
 
 
 template<int D>
+HertzMindlin Engine<D>::pairHertz(const Species& a, const Species& b) const
+{
+    const Material& m = pairMat_;
+    const double Y = m.youngsModulus, nu = m.poissonsRatio;
+    const double ra = 0.5*a.d, rb = 0.5*b.d;
+    const double ma = a.mass(), mb = b.mass();
+    // (a fixed partner: the other's mass)
+    const double meff =
+        a.fixed ? (b.fixed ? 0.5*ma : mb) : (b.fixed ? ma : ma*mb/(ma + mb));
+    return HertzMindlin
+    (
+        HertzMindlin::effectiveYoung(Y, nu, Y, nu),
+        HertzMindlin::effectiveShear(Y, nu, Y, nu),
+        ra*rb/(ra + rb), meff, m.restitution, set_.dt, m.clampNormal
+    );
+}
+
+
+template<int D>
+HertzMindlin Engine<D>::wallHertz(const Species& a) const
+{
+    // The grains' material (the pair law) against the wall's
+    const double Y = pairMat_.youngsModulus, nu = pairMat_.poissonsRatio;
+    const double Yw = wallMat_.youngsModulus, nw = wallMat_.poissonsRatio;
+    return HertzMindlin
+    (
+        HertzMindlin::effectiveYoung(Y, nu, Yw, nw),
+        HertzMindlin::effectiveShear(Y, nu, Yw, nw),
+        0.5*a.d, a.mass(), wallMat_.restitution, set_.dt,
+        wallMat_.clampNormal
+    );
+}
+
+
+template<int D>
 void Engine<D>::checkTimeStep() const
 {
+    if (pairMat_.law == ContactLaw::hertzMindlin)
+    {
+        checkTimeStepHertz();
+        return;
+    }
+
     const double dt = set_.dt;
     const int ns = int(species_.size());
     const double pi = 3.14159265358979323846;
@@ -247,6 +328,95 @@ void Engine<D>::checkTimeStep() const
                 wallMat_, si.mass(), ri*ri/si.inertia(), "particle-wall",
                 warnedWall
             );
+        }
+    }
+}
+
+template<int D>
+void Engine<D>::checkTimeStepHertz() const
+{
+    const double dt = set_.dt;
+    const int ns = int(species_.size());
+    bool warnedPair = false, warnedWall = false;
+
+    // One contact type: the undamped head-on impact at the impact velocity
+    // (the shortest contact the run expects: its duration goes as
+    // v^-1/5) resolved in minStepsPerContact steps; the tangential spring
+    // at that impact's largest overlap within the explicit update's limits
+    auto check = [&](const HertzMindlin& law, const Material& m, double la2I,
+        const char* what, bool& warned)
+    {
+        const double v = m.impactVelocity;
+        const double tc = law.contactTime(v);
+        const double steps = tc/dt;
+        const double dmax = law.maxOverlap(v);
+        const double meff = law.meff();
+        const double mt = 1.0/(1.0/meff + la2I);
+        const double wt = std::sqrt(law.tangentialStiffness(dmax)/mt);
+        const double dampT = law.tangentialDamping(dmax)*dt/mt;
+
+        std::ostringstream os;
+        if (steps < set_.minStepsPerContact)
+        {
+            os  << "DEM time step " << dt << " s resolves a " << what
+                << " Hertz contact (Young's modulus " << m.youngsModulus
+                << " Pa, Poisson's ratio " << m.poissonsRatio
+                << ", effective mass " << meff << " kg) at the impact"
+                << " velocity " << v << " m/s (contact duration " << tc
+                << " s) in " << steps << " steps, fewer than"
+                << " minStepsPerContact = " << set_.minStepsPerContact
+                << ". Reduce the DEM time step to at most "
+                << tc/set_.minStepsPerContact << " s (or raise the number"
+                << " of DEM sub-steps per gas step), or lower the Young's"
+                << " modulus.";
+            throw std::invalid_argument(os.str());
+        }
+        if (m.mu > 0 && (wt*dt > 1.2 || dampT > 1.5))
+        {
+            os  << "DEM time step " << dt << " s is too large for the "
+                << what << " Mindlin tangential spring at the impact"
+                << " velocity " << v << " m/s (largest overlap " << dmax
+                << " m: k_t = " << law.tangentialStiffness(dmax)
+                << " N/m, tangential mass " << mt << " kg: w_t dt = "
+                << wt*dt << " (limit 1.2), eta_t dt/m_t = " << dampT
+                << " (limit 1.5)). Reduce the DEM time step to at most "
+                << std::min(1.2/wt, 1.5*dt/std::max(dampT, 1e-300)) << " s.";
+            throw std::invalid_argument(os.str());
+        }
+        if (m.mu > 0 && guard_ && !warned && (wt*dt > 1.05 || dampT > 1.1))
+        {
+            warned = true;
+            os  << "the " << what << " Mindlin tangential spring is stiff"
+                << " for the DEM step " << dt << " s at the impact velocity "
+                << v << " m/s: w_t dt = " << wt*dt << ", eta_t dt/m_t = "
+                << dampT << ". Stable for one contact (the limits 1.2 and"
+                << " 1.5), but in a packing only up to about 1.05 and 1.1."
+                << " For a bed at rest lower the DEM step to "
+                << std::min(1.05/wt, 1.1*dt/std::max(dampT, 1e-300))
+                << " s or less.";
+            guard_->warning(os.str());
+        }
+    };
+
+    for (int i = 0; i < ns; ++i)
+    {
+        const Species& si = species_[i];
+        for (int j = i; j < ns; ++j)
+        {
+            const Species& sj = species_[j];
+            if (si.fixed && sj.fixed) continue;
+            double la2I = 0;
+            if (!si.fixed) la2I += 0.25*si.d*si.d/si.inertia();
+            if (!sj.fixed) la2I += 0.25*sj.d*sj.d/sj.inertia();
+            check(pairHertz(si, sj), pairMat_, la2I,
+                si.fixed || sj.fixed
+              ? "particle-fixed particle" : "particle-particle",
+                warnedPair);
+        }
+        if (!walls_.empty() && !si.fixed)
+        {
+            check(wallHertz(si), wallMat_, 0.25*si.d*si.d/si.inertia(),
+                "particle-wall", warnedWall);
         }
     }
 }

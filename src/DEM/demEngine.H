@@ -61,6 +61,7 @@ Description
 
 #include "demVector.H"
 #include "demNormalOscillator.H"
+#include "demHertzMindlin.H"
 #include "demMaterial.H"
 #include "demSettings.H"
 #include "demWalls.H"
@@ -123,6 +124,7 @@ private:
 
     // Contact laws per species pair / species-wall
     std::vector<NormalOscillator> pairOsc_, wallOsc_;
+    std::vector<HertzMindlin> pairHertz_, wallHertz_;
     std::vector<double> pairInvDsum_;   // 1/(r_a + r_b) per species pair
     bool lawsValid_ = false;
 
@@ -242,6 +244,14 @@ private:
         }
 
         void buildLaws();
+
+        //- The Hertz-Mindlin law of a pair of classes and of a class
+        //  against the walls
+        HertzMindlin pairHertz(const Species& a, const Species& b) const;
+        HertzMindlin wallHertz(const Species& a) const;
+
+        //- checkTimeStep() of the Hertz-Mindlin law
+        void checkTimeStepHertz() const;
         void collectHistory();
         void collectHistoryByOwner();
         void dropGhosts();
@@ -249,8 +259,22 @@ private:
         void makePeriodicGhosts(double range);
         void refreshPeriodicGhosts();
 
-        template<bool Friction, bool Sample, bool Mono>
+        template<class Law, bool Friction, bool Sample, bool Mono>
         void computeContacts();
+
+        //- The pair and wall laws of a law type, by species (pairs: a*ns + b)
+        const std::vector<NormalOscillator>&
+        pairLaws(const NormalOscillator*) const { return pairOsc_; }
+        const std::vector<HertzMindlin>&
+        pairLaws(const HertzMindlin*) const { return pairHertz_; }
+        const std::vector<NormalOscillator>&
+        wallLaws(const NormalOscillator*) const { return wallOsc_; }
+        const std::vector<HertzMindlin>&
+        wallLaws(const HertzMindlin*) const { return wallHertz_; }
+
+        //- The contact pass of a law with the step's options
+        template<class Law>
+        void computeContactsOf(bool friction, bool sample, bool mono);
 
         //- One step of the locals and the reflections; false if some
         //  state became non-finite

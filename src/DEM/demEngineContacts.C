@@ -22,6 +22,30 @@ namespace dem
 
 namespace
 {
+    //- The tangential coefficients of a contact's step: the law's
+    //  constants (linear spring-dashpot) or those of the step's overlap
+    //  (Hertz-Mindlin)
+    struct TangentCoeffs
+    {
+        double kt, etat, invKt;
+    };
+
+    inline TangentCoeffs tangentCoeffs
+    (
+        const NormalOscillator::Result&, const Material& m, double invKt
+    )
+    {
+        return TangentCoeffs{m.kt, m.etat, invKt};
+    }
+
+    inline TangentCoeffs tangentCoeffs
+    (
+        const HertzMindlin::Result& r, const Material&, double
+    )
+    {
+        return TangentCoeffs{r.kt, r.etat, r.kt > 0 ? 1.0/r.kt : 0.0};
+    }
+
     //- Tangential spring-dashpot of a contact over its time in contact tIn
     //  this step: the spring takes the slip, the force is capped by
     //  Coulomb's mu |f_n| and, when sliding, the spring is scaled back to
@@ -29,18 +53,18 @@ namespace
     template<class Tangent, class K>
     inline Tangent tangentialForce
     (
-        const Material& m, double invKt, Tangent& dT, const Tangent& vt,
-        double tIn, double fnAbs, bool& slide
+        const TangentCoeffs& tc, const double mu, Tangent& dT,
+        const Tangent& vt, double tIn, double fnAbs, bool& slide
     )
     {
         dT += vt*tIn;
-        Tangent ft = -m.kt*dT - m.etat*vt;
-        const double cap = m.mu*fnAbs;
+        Tangent ft = -tc.kt*dT - tc.etat*vt;
+        const double cap = mu*fnAbs;
         slide = K::magT(ft) > cap;
         if (slide)
         {
             K::scaleTo(ft, cap);
-            dT = (-invKt)*(ft + m.etat*vt);
+            dT = (-tc.invKt)*(ft + tc.etat*vt);
         }
         return ft;
     }
@@ -50,16 +74,16 @@ namespace
     template<>
     inline double tangentialForce<double, Kinematics<2>>
     (
-        const Material& m, double invKt, double& dT, const double& vt,
-        double tIn, double fnAbs, bool& slide
+        const TangentCoeffs& tc, const double mu, double& dT,
+        const double& vt, double tIn, double fnAbs, bool& slide
     )
     {
         dT += vt*tIn;
-        const double ft = -m.kt*dT - m.etat*vt;
-        const double cap = m.mu*fnAbs;
+        const double ft = -tc.kt*dT - tc.etat*vt;
+        const double cap = mu*fnAbs;
         slide = std::abs(ft) > cap;
         const double fc = slide ? std::copysign(cap, ft) : ft;
-        const double dTs = (-invKt)*(fc + m.etat*vt);
+        const double dTs = (-tc.invKt)*(fc + tc.etat*vt);
         dT = slide ? dTs : dT;
         return fc;
     }
@@ -440,7 +464,7 @@ namespace
 
 
 template<int D>
-template<bool Friction, bool Sample, bool Mono>
+template<class Law, bool Friction, bool Sample, bool Mono>
 void Engine<D>::computeContacts()
 {
     typedef Kinematics<D> K;
@@ -456,7 +480,9 @@ void Engine<D>::computeContacts()
 
     // One species (the paper's case): the law's constants stay in
     // registers instead of being looked up per pair
-    const NormalOscillator osc0 = pairOsc_[0];
+    const std::vector<Law>& pairLaw = pairLaws(static_cast<const Law*>(0));
+    const std::vector<Law>& wallLaw = wallLaws(static_cast<const Law*>(0));
+    const Law osc0 = ns ? pairLaw[0] : Law();
     const double r0 = ns ? 0.5*species_[0].d : 0;
     const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
     const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
@@ -507,15 +533,13 @@ void Engine<D>::computeContacts()
         const Vec<D> n = (1.0/dist)*dx;
         const double delta = rs - dist;
         const double ddelta = dot(dv, n);
-        const NormalOscillator& osc =
-            Mono ? osc0 : pairOsc_[spc[a]*ns + spc[b]];
+        const Law& osc = Mono ? osc0 : pairLaw[spc[a]*ns + spc[b]];
         const double meff = osc.meff();
 
         // Other forces on the pair, predicted from the previous step
         const double ao = dot(da, n) + pFn[c]*invMab;
 
-        const NormalOscillator::Result res =
-            osc.step(delta, ddelta, meff*ao);
+        const typename Law::Result res = osc.step(delta, ddelta, meff*ao);
 
         if (res.J == 0 && !res.active)
         {
@@ -546,9 +570,10 @@ void Engine<D>::computeContacts()
             const Tangent vt = K::slip(dv, n, w[a], la, w[b], lb);
             const double tIn = res.tIn;
             bool slide;
+            const TangentCoeffs tc = tangentCoeffs(res, pm, invKtPair);
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                pm, invKtPair, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                tc, pm.mu, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
                 slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
@@ -563,8 +588,8 @@ void Engine<D>::computeContacts()
             // update is not stable without in a packing
             if (!slide)
             {
-                tdamp[ta] += tIn*pm.etat*la*la;
-                tdamp[tb] += tIn*pm.etat*lb*lb;
+                tdamp[ta] += tIn*tc.etat*la*la;
+                tdamp[tb] += tIn*tc.etat*lb*lb;
             }
             if (pm.muR > 0)
             {
@@ -617,8 +642,9 @@ void Engine<D>::computeContacts()
     // contact over the whole step, or both apart) goes through pair().
     if
     (
-        D == 2 && Mono && set_.vectorisePairs && !osc0.fastPath().clamp
-     && !(pairMat_.muR > 0)
+        D == 2 && Mono && set_.vectorisePairs
+     && pairMat_.law == ContactLaw::linearSpringDashpot
+     && !pairOsc_[0].fastPath().clamp && !(pairMat_.muR > 0)
     )
     {
         // A contact over the whole step, for the sampler: pair c, its
@@ -655,7 +681,7 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
-            osc0.fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
+            pairOsc_[0].fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
             maxRatio, nContacts, stats_.nPairsVectorised,
             pairWork_.data(), pairWorkApart_.data()
         );
@@ -679,9 +705,9 @@ void Engine<D>::computeContacts()
             continue;
         }
         const Vec<D> n = -wl.n;
-        const NormalOscillator& osc = wallOsc_[spc_[i]];
+        const Law& osc = wallLaw[spc_[i]];
         const double ao = dot(aPrev_[i], n) + wFn_[c]*invM_[i];
-        const NormalOscillator::Result res =
+        const typename Law::Result res =
             osc.step(delta, ddelta, osc.meff()*ao);
         if (res.J == 0 && !res.active)
         {
@@ -703,16 +729,17 @@ void Engine<D>::computeContacts()
             const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
             const double tIn = res.tIn;
             bool slide;
+            const TangentCoeffs tc = tangentCoeffs(res, wm, invKtWall);
             const Tangent ft = tangentialForce<Tangent, K>
             (
-                wm, invKtWall, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
+                tc, wm.mu, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
                 slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
-            if (!slide) tdamp_[i] += tIn*wm.etat*l*l;
+            if (!slide) tdamp_[i] += tIn*tc.etat*l*l;
             if (wm.muR > 0)
             {
                 timp_[i] += rollingImpulse
@@ -742,18 +769,22 @@ void Engine<D>::computeContacts()
     stats_.nContacts = nContacts;
 }
 
-// The contact passes step() selects (friction, sampling, one species)
+// The contact passes step() selects (law, friction, sampling, one species)
+#define aeolianDemInstantiateContactsLaw(D, Law)                             \
+    template void Engine<D>::computeContacts<Law, true, true, true>();       \
+    template void Engine<D>::computeContacts<Law, true, true, false>();      \
+    template void Engine<D>::computeContacts<Law, true, false, true>();      \
+    template void Engine<D>::computeContacts<Law, true, false, false>();     \
+    template void Engine<D>::computeContacts<Law, false, true, true>();      \
+    template void Engine<D>::computeContacts<Law, false, true, false>();     \
+    template void Engine<D>::computeContacts<Law, false, false, true>();     \
+    template void Engine<D>::computeContacts<Law, false, false, false>();
 #define aeolianDemInstantiateContacts(D)                                     \
-    template void Engine<D>::computeContacts<true, true, true>();            \
-    template void Engine<D>::computeContacts<true, true, false>();           \
-    template void Engine<D>::computeContacts<true, false, true>();           \
-    template void Engine<D>::computeContacts<true, false, false>();          \
-    template void Engine<D>::computeContacts<false, true, true>();           \
-    template void Engine<D>::computeContacts<false, true, false>();          \
-    template void Engine<D>::computeContacts<false, false, true>();          \
-    template void Engine<D>::computeContacts<false, false, false>();
+    aeolianDemInstantiateContactsLaw(D, NormalOscillator)                    \
+    aeolianDemInstantiateContactsLaw(D, HertzMindlin)
 aeolianDemInstantiateContacts(2)
 aeolianDemInstantiateContacts(3)
+#undef aeolianDemInstantiateContactsLaw
 #undef aeolianDemInstantiateContacts
 
 // * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //

@@ -21,6 +21,7 @@ Description
 #include <cmath>
 #include <sstream>
 #include <limits>
+#include <initializer_list>
 
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
     // Two pairs at a time in the 2D pair loop (x86-64 always has SSE2;

@@ -428,19 +428,13 @@ void Engine<D>::step(bool sample)
     const bool friction = pairMat_.mu > 0 || wallMat_.mu > 0;
     const bool s = sample && sampler_;
     const bool mono = species_.size() == 1;
-    if (friction)
+    if (pairMat_.law == ContactLaw::hertzMindlin)
     {
-        if (s) mono ? computeContacts<true, true, true>()
-                    : computeContacts<true, true, false>();
-        else mono ? computeContacts<true, false, true>()
-                  : computeContacts<true, false, false>();
+        computeContactsOf<HertzMindlin>(friction, s, mono);
     }
     else
     {
-        if (s) mono ? computeContacts<false, true, true>()
-                    : computeContacts<false, true, false>();
-        else mono ? computeContacts<false, false, true>()
-                  : computeContacts<false, false, false>();
+        computeContactsOf<NormalOscillator>(friction, s, mono);
     }
 
     checkOverlap();
@@ -449,6 +443,26 @@ void Engine<D>::step(bool sample)
     ++stats_.nSteps;
 
     if (guard_) guard_->afterStep();
+}
+
+template<int D>
+template<class Law>
+void Engine<D>::computeContactsOf(bool friction, bool s, bool mono)
+{
+    if (friction)
+    {
+        if (s) mono ? computeContacts<Law, true, true, true>()
+                    : computeContacts<Law, true, true, false>();
+        else mono ? computeContacts<Law, true, false, true>()
+                  : computeContacts<Law, true, false, false>();
+    }
+    else
+    {
+        if (s) mono ? computeContacts<Law, false, true, true>()
+                    : computeContacts<Law, false, true, false>();
+        else mono ? computeContacts<Law, false, false, true>()
+                  : computeContacts<Law, false, false, false>();
+    }
 }
 
 // * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //

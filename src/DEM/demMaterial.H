@@ -22,9 +22,17 @@ namespace dem
 
 typedef std::int64_t GlobalId;
 
-//- Contact law coefficients (linear spring-dashpot, Coulomb friction)
+//- The contact laws
+enum class ContactLaw
+{
+    linearSpringDashpot,    // the paper's: exact over a step
+    hertzMindlin            // Hertz-Mindlin, LIGGGHTS's 'hertz' conventions
+};
+
+//- Contact law coefficients (the law, its coefficients, Coulomb friction)
 struct Material
 {
+    ContactLaw law = ContactLaw::linearSpringDashpot;
     double kn = 1500;        // normal stiffness [N/m]
     double etan = 0.002;     // normal damping [N s/m]
     double kt = 1500;        // tangential stiffness [N/m]
@@ -34,6 +42,15 @@ struct Material
     double muR = 0;          // rolling friction: a constant torque
                              // muR R_eff |f_n| against the relative
                              // rolling, never reversing it (0: off)
+
+    // hertzMindlin (kn, etan, kt, etat unused): the material of the
+    // grains (a pair law) or of the wall (a wall law; the grains' own
+    // material is the pair law's)
+    double youngsModulus = 0;   // [Pa]
+    double poissonsRatio = 0;
+    double restitution = 0;     // e of LIGGGHTS's damping coefficient
+    double impactVelocity = 0;  // [m/s] the fastest head-on impact the
+                                // time-step check resolves
 };
 
 //- A particle class: diameter and density; a fixed class does not move

@@ -15,6 +15,8 @@
 #include "zeroGradientFvPatchFields.H"
 #include "emptyPolyPatch.H"
 #include "HashSet.H"
+#include "aeolianEntries.H"
+#include "aeolianContactModel.H"
 #include <unordered_map>
 #include <vector>
 
@@ -53,65 +55,8 @@ namespace
         return r;
     }
 
-    //- Positive entry of a dictionary, with a clear error
-    Foam::scalar positive
-    (
-        const Foam::dictionary& dict, const Foam::word& key,
-        const Foam::scalar deflt = -1
-    )
-    {
-        using namespace Foam;
-        scalar v = deflt;
-        if (deflt < 0 || dict.found(key)) v = dict.get<scalar>(key);
-        if (!(v > 0) || !std::isfinite(v))
-        {
-            FatalIOErrorInFunction(dict)
-                << "Entry '" << key << "' in " << dict.name()
-                << " must be a positive number; it is " << v << "."
-                << exit(FatalIOError);
-        }
-        return v;
-    }
-
-    Foam::scalar nonNegative
-    (
-        const Foam::dictionary& dict, const Foam::word& key
-    )
-    {
-        using namespace Foam;
-        const scalar v = dict.get<scalar>(key);
-        if (!(v >= 0) || !std::isfinite(v))
-        {
-            FatalIOErrorInFunction(dict)
-                << "Entry '" << key << "' in " << dict.name()
-                << " must be zero or positive; it is " << v << "."
-                << exit(FatalIOError);
-        }
-        return v;
-    }
-
-    dem::Material readMaterial(const Foam::dictionary& dict)
-    {
-        dem::Material m;
-        m.kn = positive(dict, "kn");
-        m.etan = nonNegative(dict, "etan");
-        m.kt = positive(dict, "kt", m.kn);
-        m.etat = dict.found("etat") ? nonNegative(dict, "etat") : m.etan;
-        m.mu = nonNegative(dict, "mu");
-        m.clampNormal = dict.getOrDefault<Foam::Switch>("clampNormal", false);
-        m.muR = dict.found("rollingFriction") ? nonNegative(dict, "rollingFriction") : 0;
-        if (m.muR > 1 || (m.muR > 0 && !(m.mu > 0)))
-        {
-            using namespace Foam;
-            FatalIOErrorInFunction(dict)
-                << "Entry 'rollingFriction' in " << dict.name() << " is "
-                << m.muR << ": the rolling friction coefficient (a torque"
-                << " muR R_eff |f_n| against the rolling) must lie in [0, 1]"
-                << " (sand: 0.01-0.1), and needs 'mu' > 0 (a rolling grain"
-                << " must grip)." << exit(FatalIOError);
-        }
-        return m;
-    }
+    using Foam::aeolianEntries::positive;
+    using Foam::aeolianEntries::nonNegative;
 }
 
 
@@ -698,9 +643,9 @@ void Foam::aeolianCloud::buildEngine()
     y0_ = bb.min().y();
     rangeEstimate_ = 3*dMax + s.skin;
 
-    const dem::Material pair = readMaterial(d.subDict("contact"));
-    const dem::Material wall =
-        d.found("wallContact") ? readMaterial(d.subDict("wallContact")) : pair;
+    contactModel_ = aeolianContactModel::New(d);
+    const dem::Material& pair = contactModel_->pair();
+    const dem::Material& wall = contactModel_->wall();
 
     try
     {
@@ -713,6 +658,8 @@ void Foam::aeolianCloud::buildEngine()
             << ex.what() << "." << exit(FatalIOError);
     }
     engine_->setGuard(&guard_);
+    Info<< "Cloud: contactModel " << contactModel_->type() << ": "
+        << contactModel_->summary().c_str() << endl;
 
     if (Pstream::parRun())
     {
@@ -1858,7 +1805,8 @@ bool Foam::aeolianCloud::writeObject
 void Foam::aeolianCloud::checkKeys
 (
     const dictionary& dict,
-    const wordList& allowed
+    const wordList& allowed,
+    bool (*alsoAllowed)(const word&)
 )
 {
     // Edit distance, for a "did you mean" hint
@@ -1883,6 +1831,7 @@ void Foam::aeolianCloud::checkKeys
     for (const word& key : dict.toc())
     {
         if (key == "FoamFile" || allowed.found(key)) continue;
+        if (alsoAllowed && alsoAllowed(key)) continue;
 
         word hint;
         label best = 3;
@@ -2004,6 +1953,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
 
     // Every entry the cloud (and aeolianBedInit) reads: extend these lists
     // together with the code that reads a new entry
+    aeolianContactModel::refuseFormerForm(d);
     checkKeys
     (
         d,
@@ -2012,24 +1962,21 @@ void Foam::aeolianCloud::checkSettingsKeys() const
             "nSubSteps", "sortInterval", "minStepsPerContact", "alphaMin", "skin",
             "maxSkin", "skinSteps",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
-            "alphaFloorWarn", "particle", "contact", "wallContact", "walls",
+            "alphaFloorWarn", "particle", "contactModel", "walls",
             "reflectors", "drag", "bedInit", "startEmpty", "voidFraction",
             "spreadCoeffs"
-        })
+        }),
+        // (every contact model's Coeffs: a case may keep another's to
+        // switch to; 'contact' is refused with the new form by the model)
+        &aeolianContactModel::isCoeffsEntry
     );
 
-    const wordList material
-    ({
-        "kn", "etan", "kt", "etat", "mu", "clampNormal", "rollingFriction"
-    });
     auto sub = [&](const word& name, const wordList& allowed)
     {
         const dictionary* sd = d.findDict(name);
         if (sd) checkKeys(*sd, allowed);
     };
     sub("particle", wordList({"d", "rho", "sizes", "logNormal"}));
-    sub("contact", material);
-    sub("wallContact", material);
     sub("drag", wordList({"type"}));
     sub
     (
@@ -2057,31 +2004,7 @@ void Foam::aeolianCloud::checkDamping() const
     scalar m = GREAT;
     for (const auto& sp : e.species()) m = min(m, scalar(sp.mass()));
 
-    auto check = [&](const dem::Material& mat, scalar meff, const word& what)
-    {
-        const scalar etaCrit = 2*std::sqrt(mat.kn*meff);
-        if (mat.etan < etaCrit) return;
-        WarningInFunction
-            << "The " << what << " contact of " << dict_.name()
-            << " is over-damped: etan = " << mat.etan << " N s/m >= critical "
-            << "2 sqrt(kn m*) = " << etaCrit << " N s/m (m* = " << meff
-            << " kg), so a collision does not rebound." << nl;
-        if (!mat.clampNormal)
-        {
-            Warning
-                << "    With the paper's normal force (clampNormal false) an"
-                << " over-damped contact never releases by itself: the"
-                << " overlap decays as exp(-t kn/etan) (time constant "
-                << mat.etan/mat.kn << " s) and the dashpot pulls the grains"
-                << " together (attractive normal force) until other forces"
-                << " part them; such pairs stay glued and are counted as"
-                << " contacts. Set clampNormal true to release a contact when"
-                << " its normal force reaches zero." << nl;
-        }
-        Warning<< endl;
-    };
-    check(e.pairMaterial(), 0.5*m, "particle-particle");
-    if (!e.walls().empty()) check(e.wallMaterial(), m, "particle-wall");
+    contactModel_->check(m, !e.walls().empty());
 }
 
 

@@ -39,6 +39,7 @@ SourceFiles
 #include "IOdictionary.H"
 #include "OFstream.H"
 #include "aeolianDragModel.H"
+#include "aeolianContactModel.H"
 #include "demEngine.H"
 #include "aeolianGhostExchange.H"
 #include "aeolianSampler.H"
@@ -114,6 +115,9 @@ private:
         //- The engine and the parcel <-> engine index map
         autoPtr<engineType> engine_;
         autoPtr<aeolianDragModel> drag_;
+
+        //- The contact law (contactModel) the engine is set up with
+        autoPtr<aeolianContactModel> contactModel_;
 
         //- Cell of each engine particle (located once per gas step)
         labelList cellOf_;
@@ -260,8 +264,14 @@ public:
 
     //- Refuse the entries of dict that are not in allowed, with a "Did you
     //  mean" hint and the allowed list (a misspelt entry would otherwise be
-    //  ignored and its default used); the project's dictionaries share it
-    static void checkKeys(const dictionary& dict, const wordList& allowed);
+    //  ignored and its default used), except those alsoAllowed accepts;
+    //  the project's dictionaries share it
+    static void checkKeys
+    (
+        const dictionary& dict,
+        const wordList& allowed,
+        bool (*alsoAllowed)(const word&) = nullptr
+    );
 
     //- The grain classes of the 'particle' dictionary: (diameter, mass
     //  fraction) pairs, the fractions summing to 1. One class d unless
