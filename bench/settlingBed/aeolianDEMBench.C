@@ -8,9 +8,11 @@ Application
 
 Description
     The settling-bed benchmark with the project's DEM engine alone:
-        aeolianDEMBench lattice.txt <steps> [final.txt] [skin/d]
-    2D, x periodic over [0, 0.15) m, wall at y = 0, gravity, the paper's
-    contact law (k 1500 N/m, eta 0.002 N s/m, mu 0.4), dt 2e-6 s.
+        aeolianDEMBench lattice.txt <steps> [final.txt] [skin/d] [law]
+    2D, x periodic over [0, 0.15) m, wall at y = 0, gravity, dt 2e-6 s;
+    law 'hooke' (default): the paper's contact law (k 1500 N/m, eta 0.002
+    N s/m, mu 0.4); 'hertz': Hertz-Mindlin with Young's modulus 5e7 Pa,
+    Poisson's ratio 0.3, restitution 0.6, mu 0.4 (in.hertz.liggghts).
     Prints 'key value' lines; writes the final state as '# id x y d rho vx vy'.
 
 \*---------------------------------------------------------------------------*/
@@ -34,7 +36,8 @@ int main(int argc, char* argv[])
     if (argc < 3)
     {
         std::fprintf(stderr,
-            "usage: %s lattice.txt steps [final.txt] [skin/d]\n", argv[0]);
+            "usage: %s lattice.txt steps [final.txt] [skin/d] [hooke|hertz]\n",
+            argv[0]);
         return 2;
     }
     const long steps = std::atol(argv[2]);
@@ -68,6 +71,21 @@ int main(int argc, char* argv[])
     s.lo[1] = 0; s.hi[1] = 1;
 
     Material m;   // the paper's law (defaults)
+    const std::string law = argc > 5 ? argv[5] : "hooke";
+    if (law == "hertz")
+    {
+        m.law = ContactLaw::hertzMindlin;
+        m.youngsModulus = 5e7;
+        m.poissonsRatio = 0.3;
+        m.restitution = 0.6;
+        m.mu = 0.4;
+        m.impactVelocity = 1;
+    }
+    else if (law != "hooke")
+    {
+        std::fprintf(stderr, "unknown law '%s' (hooke or hertz)\n", law.c_str());
+        return 2;
+    }
     Engine<2> e(s, m, m);
     std::vector<int> spIds;
     std::vector<std::pair<double, double>> spKeys;
