@@ -69,8 +69,27 @@ namespace
         return ft;
     }
 
-    //- The same in 2D (a scalar tangent), without a branch: whether a
-    //  contact slides is data-dependent and unpredictable
+    //- The same in 2D (a scalar tangent), without a branch (whether a
+    //  contact slides is data-dependent and unpredictable), for one lane
+    //  type: the one text of the one-pair and the two-pair paths.
+    //  negKt = -k_t, negInvKt = -1/k_t; slide: the lanes that slide
+    template<class L, class M>
+    inline L tangential2D
+    (
+        const L negKt, const L etat, const L mu, const L negInvKt, L& dT,
+        const L vt, const L tIn, const L fnAbs, M& slide
+    )
+    {
+        dT = dT + vt*tIn;
+        const L ft = negKt*dT - etat*vt;
+        const L cap = mu*fnAbs;
+        slide = absL(ft) > cap;
+        const L fc = select(slide, copysignL(cap, ft), ft);
+        const L dTs = negInvKt*(fc + etat*vt);
+        dT = select(slide, dTs, dT);
+        return fc;
+    }
+
     template<>
     inline double tangentialForce<double, Kinematics<2>>
     (
@@ -78,14 +97,10 @@ namespace
         const double& vt, double tIn, double fnAbs, bool& slide
     )
     {
-        dT += vt*tIn;
-        const double ft = -tc.kt*dT - tc.etat*vt;
-        const double cap = mu*fnAbs;
-        slide = std::abs(ft) > cap;
-        const double fc = slide ? std::copysign(cap, ft) : ft;
-        const double dTs = (-tc.invKt)*(fc + tc.etat*vt);
-        dT = slide ? dTs : dT;
-        return fc;
+        return tangential2D<double, bool>
+        (
+            -tc.kt, tc.etat, mu, -tc.invKt, dT, vt, tIn, fnAbs, slide
+        );
     }
 }
 
@@ -177,13 +192,93 @@ namespace
         return _mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr));
     }
 
+    //- A law on two lanes: its normal step and its tangential
+    //  coefficients. normal(): the impulse J and position moment P of the
+    //  lanes in contact over the whole step (bits whole), the lanes with
+    //  no impulse (bits none: apart, or a free flight that does not reach
+    //  contact within the step); a lane in neither has an onset or a
+    //  release within the step (pair() does it)
+    template<class Law> struct PairLanes;
+
+    template<>
+    struct PairLanes<NormalOscillator>
+    {
+        NormalOscillator::Whole<Lane2> k;
+        Lane2 negKt, etat, negInvKt;
+
+        PairLanes(const NormalOscillator& o, const Material& m, double invKt)
+        :
+            k(o), negKt(-m.kt), etat(m.etat), negInvKt(-invKt)
+        {}
+
+        inline void normal
+        (
+            const Lane2 delta, const Lane2 ddelta, const Lane2 Fe,
+            const int apart, int& whole, int& none, Lane2& J, Lane2& P,
+            Lane2& nKt, Lane2& eta, Lane2& nInvKt
+        ) const
+        {
+            Lane2 d1, v1;
+            NormalOscillator::propagate(k, delta, ddelta, Fe, d1, v1);
+            whole = ((delta > Lane2(0.0)) && (d1 > Lane2(0.0))).bits() & ~apart;
+            none = apart;
+            if ((whole | apart) != 3)
+            {
+                // (only when a lane is neither: the free flight's division)
+                const Lane2 d1Free =
+                    NormalOscillator::freeFlight(k, delta, ddelta, Fe);
+                none |=
+                    ((delta <= Lane2(0.0)) && (d1Free <= Lane2(0.0))).bits();
+            }
+            NormalOscillator::impulse(k, delta, ddelta, Fe, d1, v1, J, P);
+            nKt = negKt;
+            eta = etat;
+            nInvKt = negInvKt;
+        }
+    };
+
+    template<>
+    struct PairLanes<HertzMindlin>
+    {
+        HertzMindlin::Whole<Lane2> k;
+
+        PairLanes(const HertzMindlin& h, const Material&, double)
+        :
+            k(h)
+        {}
+
+        inline void normal
+        (
+            const Lane2 delta, const Lane2 ddelta, const Lane2,
+            const int apart, int& whole, int& none, Lane2& J, Lane2& P,
+            Lane2& nKt, Lane2& eta, Lane2& nInvKt
+        ) const
+        {
+            Mask2 force, active;
+            Lane2 kt;
+            HertzMindlin::stepLanes
+            (
+                k, delta, ddelta, force, active, J, P, kt, eta
+            );
+            // (an onset, delta <= 0 at the start: pair(), whose lever
+            // arms take the overlap's positive part)
+            whole = (force && active && (delta > Lane2(0.0))).bits() & ~apart;
+            none = apart | (!force).bits();
+            nKt = -kt;
+            // (as tangentCoeffs: -(1/k_t))
+            nInvKt = -(Lane2(1.0)/kt);
+        }
+    };
+
+
     //- Two pairs at a time, 2D, one species: the operations of pair() in
-    //  the same order on both lanes (bitwise the same results). Returns
-    //  the number of pairs done (even). A lane may be apart, in contact
-    //  over the whole step, or in a free flight that does not reach
-    //  contact within the step; a couple with a lane in any other case
-    //  (onset or release within the step) goes through pair().
-    template<bool Friction, bool Sample, class F, class G>
+    //  the same order on both lanes (bitwise the same results: the law's
+    //  normal step and the tangential spring are one text for both).
+    //  Returns the number of pairs done (even). A lane may be apart, in
+    //  contact over the whole step, or with no impulse in the step; a
+    //  couple with a lane in any other case (onset or release within the
+    //  step) goes through pair().
+    template<class Law, bool Friction, bool Sample, class F, class G>
     inline std::size_t pairsSSE2
     (
         const std::size_t np, F& pair, G& sample,
@@ -195,9 +290,10 @@ namespace
         double* __restrict pDt, Vec<2>* __restrict imp,
         Vec<2>* __restrict mom, double* __restrict timp,
         double* __restrict tdamp,
-        const NormalOscillator::FastPath& k, const double r0,
+        const PairLanes<Law>& law, const double dt0, const double meff0,
+        const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
-        const double invKt, double& maxRatio, long& nContacts,
+        double& maxRatio, long& nContacts,
         long& nVectorised, unsigned* __restrict work,
         unsigned char* __restrict workApart
     )
@@ -208,18 +304,12 @@ namespace
         const __m128d one = _mm_set1_pd(1.0);
         const __m128d rs = _mm_set1_pd(2*r0);
         const __m128d r0v = _mm_set1_pd(r0);
-        const __m128d dt = _mm_set1_pd(k.dt);
-        const __m128d invDt = _mm_set1_pd(1.0/k.dt);
-        const __m128d halfDt = _mm_set1_pd(0.5*k.dt);
-        const __m128d meff = _mm_set1_pd(k.meff);
-        const __m128d invK = _mm_set1_pd(k.invK);
-        const __m128d M00 = _mm_set1_pd(k.M00), M01 = _mm_set1_pd(k.M01);
-        const __m128d M10 = _mm_set1_pd(k.M10), M11 = _mm_set1_pd(k.M11);
+        const __m128d dt = _mm_set1_pd(dt0);
+        const __m128d invDt = _mm_set1_pd(1.0/dt0);
+        const __m128d halfDt = _mm_set1_pd(0.5*dt0);
+        const __m128d meff = _mm_set1_pd(meff0);
         const __m128d invMsum = _mm_set1_pd(invMsum0);
-        const __m128d negKt = _mm_set1_pd(-pm.kt);
-        const __m128d etat = _mm_set1_pd(pm.etat);
-        const __m128d mu = _mm_set1_pd(pm.mu);
-        const __m128d negInvKt = _mm_set1_pd(-invKt);
+        const Lane2 mu(pm.mu);
 
         // Pass 1, without branches: the quick rejection of every couple.
         // A rejected lane's force and spring are zeroed here; the couples
@@ -287,42 +377,14 @@ namespace
             );
             const __m128d Fe = _mm_mul_pd(meff, ao);
 
-            // NormalOscillator::step, contact over the whole step
-            const __m128d uInf = _mm_mul_pd(Fe, invK);
-            const __m128d u0 = _mm_sub_pd(delta, uInf);
-            const __m128d d1 = _mm_add_pd
+            // The law's step
+            int whole, none;
+            Lane2 J2, P2, negKt, etat, negInvKt;
+            law.normal
             (
-                _mm_add_pd(_mm_mul_pd(M00, u0), _mm_mul_pd(M01, ddelta)),
-                uInf
+                Lane2(delta), Lane2(ddelta), Lane2(Fe), apart, whole, none,
+                J2, P2, negKt, etat, negInvKt
             );
-            const __m128d v1 =
-                _mm_add_pd(_mm_mul_pd(M10, u0), _mm_mul_pd(M11, ddelta));
-            // Each lane is apart (quick rejection), in contact over the
-            // whole step, in free flight that does not reach contact
-            // within the step (step() returns no impulse), or something
-            // else (onset or release within the step: pair())
-            const int whole = _mm_movemask_pd
-            (
-                _mm_and_pd(_mm_cmpgt_pd(delta, zero), _mm_cmpgt_pd(d1, zero))
-            ) & ~apart;
-            int none = apart;
-            if ((whole | apart) != 3)
-            {
-                // (only when a lane is neither: the free flight's division)
-                const __m128d aFree = _mm_div_pd(Fe, meff);
-                const __m128d d1Free = _mm_add_pd
-                (
-                    _mm_add_pd(delta, _mm_mul_pd(ddelta, dt)),
-                    _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, aFree), dt), dt)
-                );
-                none |= _mm_movemask_pd
-                (
-                    _mm_and_pd
-                    (
-                        _mm_cmple_pd(delta, zero), _mm_cmple_pd(d1Free, zero)
-                    )
-                );
-            }
             if (none == 3)
             {
                 pFn[c] = 0; pFn[c + 1] = 0;
@@ -335,19 +397,7 @@ namespace
                 pair(c); pair(c + 1);
                 continue;
             }
-            const __m128d J = _mm_sub_pd
-            (
-                _mm_mul_pd(Fe, dt), _mm_mul_pd(meff, _mm_sub_pd(v1, ddelta))
-            );
-            const __m128d P = _mm_sub_pd
-            (
-                _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, Fe), dt), dt),
-                _mm_mul_pd
-                (
-                    meff,
-                    _mm_sub_pd(_mm_sub_pd(d1, delta), _mm_mul_pd(dt, ddelta))
-                )
-            );
+            const __m128d J = J2.v, P = P2.v;
 
             const __m128d fn = _mm_mul_pd(J, invDt);
             const __m128d ratio = _mm_mul_pd(delta, _mm_set1_pd(invDsum0));
@@ -376,29 +426,14 @@ namespace
                     _mm_mul_pd(_mm_set_pd(w[b1], w[b0]), l)
                 );
                 const __m128d fnAbs = _mm_andnot_pd(sign, fn);
-                dT = _mm_loadu_pd(pDt + c);
-                dT = _mm_add_pd(dT, _mm_mul_pd(vt, dt));
-                const __m128d ft = _mm_sub_pd
+                Lane2 dT2(_mm_loadu_pd(pDt + c));
+                Mask2 slide;
+                const __m128d fc = tangential2D<Lane2, Mask2>
                 (
-                    _mm_mul_pd(negKt, dT), _mm_mul_pd(etat, vt)
-                );
-                const __m128d cap = _mm_mul_pd(mu, fnAbs);
-                const __m128d slide =
-                    _mm_cmpgt_pd(_mm_andnot_pd(sign, ft), cap);
-                const __m128d capSigned =
-                    _mm_or_pd(_mm_andnot_pd(sign, cap), _mm_and_pd(sign, ft));
-                const __m128d fc = _mm_or_pd
-                (
-                    _mm_and_pd(slide, capSigned), _mm_andnot_pd(slide, ft)
-                );
-                const __m128d dTs = _mm_mul_pd
-                (
-                    negInvKt, _mm_add_pd(fc, _mm_mul_pd(etat, vt))
-                );
-                dT = _mm_or_pd
-                (
-                    _mm_and_pd(slide, dTs), _mm_andnot_pd(slide, dT)
-                );
+                    negKt, etat, mu, negInvKt, dT2, Lane2(vt), Lane2(dt),
+                    Lane2(fnAbs), slide
+                ).v;
+                dT = dT2.v;
 
                 FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
                 FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
@@ -409,7 +444,8 @@ namespace
                 // the spin's own damping of the sticking lanes (see pair())
                 TD = _mm_andnot_pd
                 (
-                    slide, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat), l), l)
+                    slide.v,
+                    _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat.v), l), l)
                 );
             }
 
@@ -635,16 +671,17 @@ void Engine<D>::computeContacts()
 
     std::size_t c0 = 0;
 #ifdef AEOLIAN_DEM_SSE2
-    // Two pairs at a time (2D, one species, the paper's unclamped law): the
-    // same operations in the same order as pair(), on both lanes of SSE2
-    // registers, so the results (and the samples) are bitwise those of
-    // pair(); a couple of pairs that is not in the common case (both in
-    // contact over the whole step, or both apart) goes through pair().
+    // Two pairs at a time (2D, one species, an unclamped law without
+    // rolling friction): the same operations in the same order as pair(),
+    // on both lanes of SSE2 registers (the law's step and the tangential
+    // spring are one text for both), so the results (and the samples) are
+    // bitwise those of pair(); a couple of pairs that is not in the common
+    // case (both in contact over the whole step, or without impulse)
+    // goes through pair().
     if
     (
-        D == 2 && Mono && set_.vectorisePairs
-     && pairMat_.law == ContactLaw::linearSpringDashpot
-     && !pairOsc_[0].fastPath().clamp && !(pairMat_.muR > 0)
+        D == 2 && Mono && set_.vectorisePairs && !osc0.clamp()
+     && !(pairMat_.muR > 0)
     )
     {
         // A contact over the whole step, for the sampler: pair c, its
@@ -671,7 +708,7 @@ void Engine<D>::computeContacts()
         pairWork_.resize(np/2 + 1);
         pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 2D, the only case that gets here)
-        c0 = pairsSSE2<Friction, Sample>
+        c0 = pairsSSE2<Law, Friction, Sample>
         (
             np, pair, sampleLane, pa, pb, pta, ptb,
             reinterpret_cast<const Vec<2>*>(x),
@@ -681,8 +718,8 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
-            pairOsc_[0].fastPath(), r0, invMsum0, invDsum0, pm, invKtPair,
-            maxRatio, nContacts, stats_.nPairsVectorised,
+            PairLanes<Law>(osc0, pm, invKtPair), dt, osc0.meff(), r0,
+            invMsum0, invDsum0, pm, maxRatio, nContacts, stats_.nPairsVectorised,
             pairWork_.data(), pairWorkApart_.data()
         );
     }

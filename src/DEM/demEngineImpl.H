@@ -23,12 +23,9 @@ Description
 #include <limits>
 #include <initializer_list>
 
-#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-    // Two pairs at a time in the 2D pair loop (x86-64 always has SSE2;
-    // -DAEOLIAN_DEM_NO_SSE2 keeps the plain loop)
-    #include <emmintrin.h>
-    #define AEOLIAN_DEM_SSE2
-#endif
+// (demLanes.H: AEOLIAN_DEM_SSE2, two pairs at a time in the 2D pair loop;
+// x86-64 always has SSE2; -DAEOLIAN_DEM_NO_SSE2 keeps the plain loop)
+#include "demLanes.H"
 
 namespace aeolian
 {

@@ -39,6 +39,8 @@ Description
 #ifndef aeolianDEM_demHertzMindlin_H
 #define aeolianDEM_demHertzMindlin_H
 
+#include "demLanes.H"
+
 #include <cmath>
 
 namespace aeolian
@@ -104,29 +106,66 @@ public:
         return 1.0/(2*(2 - na)*(1 + na)/Ya + 2*(2 - nb)*(1 + nb)/Yb);
     }
 
+    //- The constants of the step in a lane type
+    template<class L>
+    struct Whole
+    {
+        L cn, gn, ct, gt, dt, halfDt;
+        explicit Whole(const HertzMindlin& h)
+        :
+            cn(h.cn_), gn(h.gn_), ct(h.ct_), gt(h.gt_), dt(h.dt_),
+            halfDt(0.5*h.dt_)
+        {}
+    };
+
+    //- A step from overlap d0 and rate v0 (the one text of the one-pair
+    //  and the two-pair paths): whether the mid-step overlap is positive
+    //  (force) and the end-of-step one (active); where force holds, the
+    //  impulse J, the position moment P and the tangential coefficients
+    //  (elsewhere they are not numbers)
+    template<class L, class M>
+    static inline void stepLanes
+    (
+        const Whole<L>& k, const L d0, const L v0, M& force, M& active,
+        L& J, L& P, L& kt, L& etat
+    )
+    {
+        const L dm = d0 + k.halfDt*v0;
+        force = dm > L(0.0);
+        active = d0 + k.dt*v0 > L(0.0);
+        const L s = sqrtL(dm), q = sqrtL(s);
+        J = (k.cn*dm*s + k.gn*q*v0)*k.dt;
+        P = k.halfDt*J;
+        kt = k.ct*s;
+        etat = k.gt*q;
+    }
+
     //- Step a contact from overlap d0 (> 0 overlapping) and overlap rate
     //  v0 (the other forces Fe do not enter the explicit step)
     Result step(double d0, double v0, double) const
     {
         Result r;
-        const double dm = d0 + 0.5*dt_*v0;
-        if (!(dm > 0))
+        const Whole<double> k(*this);
+        bool force, active;
+        if (!(d0 + k.halfDt*v0 > 0))
         {
             r.J = 0; r.P = 0; r.active = false; r.tIn = 0;
             r.kt = 0; r.etat = 0;
             return r;
         }
-        const double s = std::sqrt(dm), q = std::sqrt(s);
-        double fn = cn_*dm*s + gn_*q*v0;
-        if (clamp_ && fn < 0) fn = 0;
-        r.J = fn*dt_;
-        r.P = 0.5*dt_*r.J;
-        r.active = d0 + dt_*v0 > 0;
+        stepLanes(k, d0, v0, force, active, r.J, r.P, r.kt, r.etat);
+        if (clamp_ && r.J < 0)
+        {
+            r.J = 0;
+            r.P = 0;
+        }
+        r.active = active;
         r.tIn = dt_;
-        r.kt = ct_*s;
-        r.etat = gt_*q;
         return r;
     }
+
+    //- The variant that releases at zero normal force
+    bool clamp() const { return clamp_; }
 
     double meff() const { return meff_; }
 

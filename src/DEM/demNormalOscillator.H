@@ -37,6 +37,8 @@ Description
 #ifndef aeolianDEM_demNormalOscillator_H
 #define aeolianDEM_demNormalOscillator_H
 
+#include "demLanes.H"
+
 #include <cmath>
 #include <algorithm>
 
@@ -103,17 +105,56 @@ public:
 
     double meff() const { return meff_; }
 
-    //- The constants of the whole-step path of step() (for a vectorised
-    //  copy of it)
-    struct FastPath
+    //- The constants of the whole-step path of step() in a lane type
+    template<class L>
+    struct Whole
     {
-        double M00, M01, M10, M11, invK, meff, dt;
-        bool clamp;
+        L M00, M01, M10, M11, invK, meff, dt;
+        explicit Whole(const NormalOscillator& o)
+        :
+            M00(o.M00_), M01(o.M01_), M10(o.M10_), M11(o.M11_),
+            invK(o.invK_), meff(o.meff_), dt(o.dt_)
+        {}
     };
-    FastPath fastPath() const
+
+    //- A contact over the whole step from overlap d0, rate v0 and the
+    //  other forces Fe: the overlap d1 and rate v1 at the end of the step
+    //  (the one text of the one-pair and the two-pair paths)
+    template<class L>
+    static inline void propagate
+    (
+        const Whole<L>& k, const L d0, const L v0, const L Fe, L& d1, L& v1
+    )
     {
-        return FastPath{M00_, M01_, M10_, M11_, invK_, meff_, dt_, clamp_};
+        const L uInf = Fe*k.invK;
+        const L u0 = d0 - uInf;
+        d1 = k.M00*u0 + k.M01*v0 + uInf;
+        v1 = k.M10*u0 + k.M11*v0;
     }
+
+    //- The impulse J and position moment P of that step
+    template<class L>
+    static inline void impulse
+    (
+        const Whole<L>& k, const L d0, const L v0, const L Fe, const L d1,
+        const L v1, L& J, L& P
+    )
+    {
+        J = Fe*k.dt - k.meff*(v1 - v0);
+        P = L(0.5)*Fe*k.dt*k.dt - k.meff*(d1 - d0 - k.dt*v0);
+    }
+
+    //- The overlap at the end of a free flight of a step from overlap d0,
+    //  rate v0, under the other forces Fe alone
+    template<class L>
+    static inline L freeFlight(const Whole<L>& k, const L d0, const L v0, const L Fe)
+    {
+        const L a = Fe/k.meff;
+        return d0 + v0*k.dt + L(0.5)*a*k.dt*k.dt;
+    }
+
+    //- The variant that releases at zero normal force
+    bool clamp() const { return clamp_; }
 };
 
 
@@ -124,15 +165,13 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     if (d0 > 0)
     {
         // Fast path: the contact lasts the whole step
-        const double uInf = Fe*invK_;
-        const double u0 = d0 - uInf;
-        const double d1 = M00_*u0 + M01_*v0 + uInf;
-        const double v1 = M10_*u0 + M11_*v0;
+        const Whole<double> k(*this);
+        double d1, v1;
+        propagate(k, d0, v0, Fe, d1, v1);
 
         if (releaseFunction(d1, v1) > 0)
         {
-            r.J = Fe*dt_ - meff_*(v1 - v0);
-            r.P = 0.5*Fe*dt_*dt_ - meff_*(d1 - d0 - dt_*v0);
+            impulse(k, d0, v0, Fe, d1, v1, r.J, r.P);
             r.active = true;
             r.tIn = dt_;
             return r;
@@ -151,7 +190,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
         // Free flight: d(t) = d0 + v0 t + a t^2/2 with a = Fe/m*.
         // Smallest root in (0, dt] with the overlap increasing.
         const double a = Fe/meff_;
-        const double d1 = d0 + v0*dt_ + 0.5*a*dt_*dt_;
+        const double d1 = freeFlight(Whole<double>(*this), d0, v0, Fe);
         if (d1 <= 0) return r;
         double t;
         if (std::abs(a)*dt_ < 1e-12*std::abs(v0) || a == 0)

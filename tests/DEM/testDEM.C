@@ -610,11 +610,13 @@ int main(int argc, char* argv[])
         } stokes;
         std::vector<double> samples[2];
         bool withDrag = false;
+        // (and with the Hertz-Mindlin law: its step is one text for both)
+        Material mat = law();
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
         {
             Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
-            Engine<2> e(s, law(), law());
+            Engine<2> e(s, mat, mat);
             bed600(e, true);
             if (withDrag)
             {
@@ -690,6 +692,29 @@ int main(int argc, char* argv[])
 #endif
         std::printf("  %ld pair evaluations two at a time, all %zu values"
             " and %zu sample values equal (with drag too)\n", n1, s1.size(),
+            samples[1].size());
+
+        // Hertz-Mindlin (a sand-like modulus resolved at the bed's step)
+        mat.law = ContactLaw::hertzMindlin;
+        mat.youngsModulus = 5e7;
+        mat.poissonsRatio = 0.3;
+        mat.restitution = 0.6;
+        mat.impactVelocity = 1;
+        std::vector<double> h1, h2;
+        long m1 = 0, m2 = 0;
+        const long hDiffer = bothLoops(h1, h2, m1, m2);
+        const long hsDiffer = bitwiseDiffer(samples[0], samples[1]);
+        CHECK(h1.size() == h2.size() && hDiffer == 0,
+            "Hertz-Mindlin: %ld of %zu values differ", hDiffer, h1.size());
+        CHECK(samples[0].size() == samples[1].size() && hsDiffer == 0
+           && !samples[0].empty(),
+            "Hertz-Mindlin samples: %zu vs %zu values, %ld differ",
+            samples[1].size(), samples[0].size(), hsDiffer);
+#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+        CHECK(m1 > 1000000, "Hertz-Mindlin: only %ld pair evaluations vectorised", m1);
+#endif
+        std::printf("  Hertz-Mindlin: %ld pair evaluations two at a time,"
+            " all %zu values and %zu sample values equal\n", m1, h1.size(),
             samples[1].size());
     });
 

@@ -1,0 +1,131 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE). This file is part of
+    aeolianDPMFoam; it does not depend on OpenFOAM.
+
+Description
+    The lane types the contact kernels are written for: a kernel is a
+    template on its lane type, so that one text gives the one-pair path
+    (double, its masks bool) and the two-pairs-at-a-time path (Lane2, an
+    SSE2 register of two doubles, its masks Mask2) with the same operations
+    in the same order: bitwise the same results by construction.
+
+    A lane type has +, -, *, / and the comparisons > and <= (a mask), and
+    the functions select(mask, a, b), absL, copysignL, sqrtL.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef aeolianDEM_demLanes_H
+#define aeolianDEM_demLanes_H
+
+#include <cmath>
+
+#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+    #include <emmintrin.h>
+    #define AEOLIAN_DEM_SSE2
+#endif
+
+namespace aeolian
+{
+namespace dem
+{
+
+// * * * * * * * * * * * * * * * Scalar lane  * * * * * * * * * * * * * * * //
+
+inline double select(const bool m, const double a, const double b)
+{
+    return m ? a : b;
+}
+inline double absL(const double a) { return std::abs(a); }
+inline double copysignL(const double mag, const double s)
+{
+    return std::copysign(mag, s);
+}
+inline double sqrtL(const double a) { return std::sqrt(a); }
+
+
+// * * * * * * * * * * * * * * * SSE2 lanes * * * * * * * * * * * * * * * * //
+
+#ifdef AEOLIAN_DEM_SSE2
+
+//- Two doubles, one per pair
+struct Lane2
+{
+    __m128d v;
+    Lane2() {}
+    explicit Lane2(const __m128d a) : v(a) {}
+    //- The same value in both lanes
+    Lane2(const double a) : v(_mm_set1_pd(a)) {}
+};
+
+//- A comparison's result: all bits set in a lane where it holds
+struct Mask2
+{
+    __m128d v;
+    //- Bit k set where lane k holds
+    int bits() const { return _mm_movemask_pd(v); }
+};
+
+inline Lane2 operator+(const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_add_pd(a.v, b.v));
+}
+inline Lane2 operator-(const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_sub_pd(a.v, b.v));
+}
+inline Lane2 operator*(const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_mul_pd(a.v, b.v));
+}
+inline Lane2 operator/(const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_div_pd(a.v, b.v));
+}
+inline Lane2 operator-(const Lane2 a)
+{
+    return Lane2(_mm_xor_pd(a.v, _mm_set1_pd(-0.0)));
+}
+inline Mask2 operator>(const Lane2 a, const Lane2 b)
+{
+    return Mask2{_mm_cmpgt_pd(a.v, b.v)};
+}
+inline Mask2 operator<=(const Lane2 a, const Lane2 b)
+{
+    return Mask2{_mm_cmple_pd(a.v, b.v)};
+}
+inline Mask2 operator&&(const Mask2 a, const Mask2 b)
+{
+    return Mask2{_mm_and_pd(a.v, b.v)};
+}
+inline Mask2 operator!(const Mask2 a)
+{
+    return Mask2{_mm_xor_pd(a.v, _mm_castsi128_pd(_mm_set1_epi32(-1)))};
+}
+inline Lane2 select(const Mask2 m, const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_or_pd(_mm_and_pd(m.v, a.v), _mm_andnot_pd(m.v, b.v)));
+}
+inline Lane2 absL(const Lane2 a)
+{
+    return Lane2(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v));
+}
+inline Lane2 copysignL(const Lane2 mag, const Lane2 s)
+{
+    const __m128d sign = _mm_set1_pd(-0.0);
+    return Lane2
+    (
+        _mm_or_pd(_mm_andnot_pd(sign, mag.v), _mm_and_pd(sign, s.v))
+    );
+}
+inline Lane2 sqrtL(const Lane2 a) { return Lane2(_mm_sqrt_pd(a.v)); }
+
+#endif
+
+} // End namespace dem
+} // End namespace aeolian
+
+#endif
+
+// ************************************************************************* //
