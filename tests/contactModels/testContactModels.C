@@ -202,7 +202,7 @@ int main(int argc, char* argv[])
             for (double v : {0.1, 5.0})
             {
                 const double tc = law.contactTime(v);
-                for (double spc : {20.0, 50.0})
+                for (double spc : {6.5, 10.0, 20.0, 50.0})
                 {
                     double worst = 0;
                     for (double phase : {0.1, 0.37, 0.8})
