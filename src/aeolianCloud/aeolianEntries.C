@@ -5,23 +5,98 @@
 \*---------------------------------------------------------------------------*/
 
 #include "aeolianEntries.H"
+#include "ITstream.H"
+#include "OStringStream.H"
 #include "error.H"
 #include <cmath>
+
+Foam::scalar Foam::aeolianEntries::number
+(
+    const dictionary& dict, const word& key, const bool integer
+)
+{
+    const ITstream& is = dict.lookup(key);
+    const bool ok =
+        is.size() == 1 && (integer ? is[0].isLabel() : is[0].isNumber());
+    if (!ok)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entry '" << key << "' in " << dict.name() << " is '"
+            << is.toString().c_str() << "': expected "
+            << (integer ? "one integer" : "one number") << exit(FatalIOError);
+    }
+    return is[0].number();
+}
+
+
+void Foam::aeolianEntries::outOfRange
+(
+    const dictionary& dict, const word& key, const scalar val,
+    const std::string& range
+)
+{
+    FatalIOErrorInFunction(dict)
+        << "Entry '" << key << "' = " << val << " in " << dict.name()
+        << " is out of range: valid " << key << " " << range.c_str()
+        << exit(FatalIOError);
+}
+
+
+Foam::label Foam::aeolianEntries::integer
+(
+    const dictionary& dict, const word& key, const label lo, const label hi
+)
+{
+    const label v = label(number(dict, key, true));
+    if (v < lo || v > hi)
+    {
+        OStringStream r;
+        if (hi == labelMax) r << ">= " << lo;
+        else r << "in [" << lo << ", " << hi << "]";
+        outOfRange(dict, key, v, r.str());
+    }
+    return v;
+}
+
+
+Foam::label Foam::aeolianEntries::integer
+(
+    const dictionary& dict, const word& key, const label deflt,
+    const label lo, const label hi
+)
+{
+    return dict.found(key) ? integer(dict, key, lo, hi) : deflt;
+}
+
+
+Foam::scalar Foam::aeolianEntries::finite
+(
+    const dictionary& dict, const word& key
+)
+{
+    const scalar v = number(dict, key, false);
+    if (!std::isfinite(v)) outOfRange(dict, key, v, "finite");
+    return v;
+}
+
+
+Foam::scalar Foam::aeolianEntries::finite
+(
+    const dictionary& dict, const word& key, const scalar deflt
+)
+{
+    return dict.found(key) ? finite(dict, key) : deflt;
+}
+
 
 Foam::scalar Foam::aeolianEntries::positive
 (
     const dictionary& dict, const word& key, const scalar deflt
 )
 {
-    scalar v = deflt;
-    if (deflt < 0 || dict.found(key)) v = dict.get<scalar>(key);
-    if (!(v > 0) || !std::isfinite(v))
-    {
-        FatalIOErrorInFunction(dict)
-            << "Entry '" << key << "' in " << dict.name()
-            << " must be a positive number; it is " << v << "."
-            << exit(FatalIOError);
-    }
+    if (deflt >= 0 && !dict.found(key)) return deflt;
+    const scalar v = finite(dict, key);
+    if (!(v > 0)) outOfRange(dict, key, v, "> 0 (finite)");
     return v;
 }
 
@@ -31,14 +106,8 @@ Foam::scalar Foam::aeolianEntries::nonNegative
     const dictionary& dict, const word& key
 )
 {
-    const scalar v = dict.get<scalar>(key);
-    if (!(v >= 0) || !std::isfinite(v))
-    {
-        FatalIOErrorInFunction(dict)
-            << "Entry '" << key << "' in " << dict.name()
-            << " must be zero or positive; it is " << v << "."
-            << exit(FatalIOError);
-    }
+    const scalar v = finite(dict, key);
+    if (!(v >= 0)) outOfRange(dict, key, v, ">= 0 (finite)");
     return v;
 }
 
@@ -50,16 +119,15 @@ Foam::scalar Foam::aeolianEntries::inRange
     const char* why
 )
 {
-    const scalar v = dict.get<scalar>(key);
+    const scalar v = finite(dict, key);
     const bool ok =
         (loClosed ? v >= lo : v > lo) && (hiClosed ? v <= hi : v < hi);
-    if (!ok || !std::isfinite(v))
+    if (!ok)
     {
-        FatalIOErrorInFunction(dict)
-            << "Entry '" << key << "' in " << dict.name() << " must lie in "
-            << (loClosed ? "[" : "(") << lo << ", " << hi
-            << (hiClosed ? "]" : ")") << " (" << why << "); it is " << v
-            << "." << exit(FatalIOError);
+        OStringStream r;
+        r   << "in " << (loClosed ? "[" : "(") << lo << ", " << hi
+            << (hiClosed ? "]" : ")") << " (" << why << ")";
+        outOfRange(dict, key, v, r.str());
     }
     return v;
 }

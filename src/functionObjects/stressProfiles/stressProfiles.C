@@ -5,6 +5,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "stressProfiles.H"
+#include "aeolianEntries.H"
 #include "addToRunTimeSelectionTable.H"
 #include "fvc.H"
 #include "OFstream.H"
@@ -31,104 +32,13 @@ namespace functionObjects
 
 namespace
 {
-
-using namespace Foam;
-
-//- The value of a mandatory entry that must be one number (an integer if
-//  integer): FatalIOError naming the entry otherwise
-scalar numberEntry(const dictionary& dict, const word& key, bool integer)
-{
-    const ITstream& is = dict.lookup(key);
-    const bool ok =
-        is.size() == 1 && (integer ? is[0].isLabel() : is[0].isNumber());
-    if (!ok)
-    {
-        FatalIOErrorInFunction(dict)
-            << "Entry '" << key << "' in " << dict.name() << " is '"
-            << is.toString().c_str() << "': expected "
-            << (integer ? "one integer" : "one number") << exit(FatalIOError);
-    }
-    return is[0].number();
+    // (the project's checked entries: src/aeolianCloud/aeolianEntries.H)
+    using Foam::aeolianEntries::number;
+    using Foam::aeolianEntries::outOfRange;
+    using Foam::aeolianEntries::integer;
+    using Foam::aeolianEntries::finite;
+    using Foam::aeolianEntries::positive;
 }
-
-
-//- FatalIOError: entry key = val is outside its valid range
-template<class T>
-void outOfRange
-(
-    const dictionary& dict,
-    const word& key,
-    const T& val,
-    const std::string& range
-)
-{
-    FatalIOErrorInFunction(dict)
-        << "Entry '" << key << "' = " << val << " in " << dict.name()
-        << " is out of range: valid " << key << " " << range.c_str()
-        << exit(FatalIOError);
-}
-
-
-//- A mandatory integer entry in [lo, hi]
-label labelEntry
-(
-    const dictionary& dict,
-    const word& key,
-    const label lo,
-    const label hi
-)
-{
-    const label v = label(numberEntry(dict, key, true));
-    if (v < lo || v > hi)
-    {
-        OStringStream r;
-        if (hi == labelMax) r << ">= " << lo;
-        else r << "in [" << lo << ", " << hi << "]";
-        outOfRange(dict, key, v, r.str());
-    }
-    return v;
-}
-
-
-//- An optional integer entry in [lo, hi]
-label labelEntry
-(
-    const dictionary& dict,
-    const word& key,
-    const label deflt,
-    const label lo,
-    const label hi
-)
-{
-    return dict.found(key) ? labelEntry(dict, key, lo, hi) : deflt;
-}
-
-
-//- A mandatory finite scalar entry
-scalar finiteEntry(const dictionary& dict, const word& key)
-{
-    const scalar v = numberEntry(dict, key, false);
-    if (!std::isfinite(v)) outOfRange(dict, key, v, "finite");
-    return v;
-}
-
-
-//- An optional finite scalar entry
-scalar finiteEntry(const dictionary& dict, const word& key, scalar deflt)
-{
-    return dict.found(key) ? finiteEntry(dict, key) : deflt;
-}
-
-
-//- A finite scalar entry > 0
-scalar positiveEntry(const dictionary& dict, const word& key)
-{
-    const scalar v = finiteEntry(dict, key);
-    if (!(v > 0)) outOfRange(dict, key, v, "> 0 (finite)");
-    return v;
-}
-
-} // End anonymous namespace
 
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
@@ -170,9 +80,9 @@ void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
     }
     else
     {
-        const label n = labelEntry(dict, "nBins", 1, 1000000);
-        const scalar y0 = finiteEntry(dict, "y0");
-        const scalar y1 = finiteEntry(dict, "y1");
+        const label n = integer(dict, "nBins", 1, 1000000);
+        const scalar y0 = finite(dict, "y0");
+        const scalar y1 = finite(dict, "y1");
         if (!(y1 > y0))
         {
             FatalIOErrorInFunction(dict)
@@ -192,7 +102,7 @@ void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
         if (g == "geometric")
         {
             // (growth ratio >= 1: the first bin is the smallest)
-            h1 = finiteEntry(dict, "firstHeight");
+            h1 = finite(dict, "firstHeight");
             if (!(h1 > 0) || h1*n > y1 - y0)
             {
                 OStringStream r;
@@ -974,8 +884,8 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
     cloudName_ = dict.lookupOrDefault<word>("cloud", "cloud");
     UName_ = dict.lookupOrDefault<word>("U", "U.air");
     nutName_ = dict.lookupOrDefault<word>("nut", "nut.air");
-    timeStart_ = finiteEntry(dict, "timeStart", -GREAT);
-    timeEnd_ = finiteEntry(dict, "timeEnd", GREAT);
+    timeStart_ = finite(dict, "timeStart", -GREAT);
+    timeEnd_ = finite(dict, "timeEnd", GREAT);
     if (!(timeEnd_ > timeStart_))
     {
         FatalIOErrorInFunction(dict)
@@ -984,15 +894,15 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
             << " [timeStart, timeEnd] is empty; timeEnd must be > timeStart"
             << exit(FatalIOError);
     }
-    sampleInterval_ = labelEntry(dict, "sampleInterval", 10, 1, labelMax);
-    nBatches_ = labelEntry(dict, "nBatches", 10, 1, 1000000);
+    sampleInterval_ = integer(dict, "sampleInterval", 10, 1, labelMax);
+    nBatches_ = integer(dict, "nBatches", 10, 1, 1000000);
     topStressGiven_ = dict.found("topStress");
-    topStress_ = finiteEntry(dict, "topStress", 0);
+    topStress_ = finite(dict, "topStress", 0);
     topStressChecked_ = false;
 
     const bool rhoGiven = dict.found("rho"), nuGiven = dict.found("nu");
-    if (rhoGiven) rho_ = positiveEntry(dict, "rho");
-    if (nuGiven) nu_ = positiveEntry(dict, "nu");
+    if (rhoGiven) rho_ = positive(dict, "rho");
+    if (nuGiven) nu_ = positive(dict, "nu");
     if (!rhoGiven || !nuGiven)
     {
         IOdictionary tp
