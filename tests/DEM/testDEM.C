@@ -676,23 +676,30 @@ int main(int argc, char* argv[])
                 differ, d1.size(), dragSum);
             withDrag = false;
         }
-        std::vector<double> s1, s2;
-        long n1 = 0, n2 = 0;
-        const long differ = bothLoops(s1, s2, n1, n2);
-        CHECK(s1.size() == s2.size() && differ == 0,
-            "%ld of %zu values differ", differ, s1.size());
-        const long sDiffer = bitwiseDiffer(samples[0], samples[1]);
-        CHECK(samples[0].size() == samples[1].size() && sDiffer == 0
-           && !samples[0].empty(),
-            "samples: %zu vs %zu values, %ld differ", samples[1].size(),
-            samples[0].size(), sDiffer);
-        CHECK(n2 == 0, "%ld pairs vectorised with vectorisePairs off", n2);
+        // both loops with the law mat: states and samples bitwise equal
+        auto compare = [&](const char* name)
+        {
+            std::vector<double> s1, s2;
+            long n1 = 0, n2 = 0;
+            const long differ = bothLoops(s1, s2, n1, n2);
+            CHECK(s1.size() == s2.size() && differ == 0,
+                "%s: %ld of %zu values differ", name, differ, s1.size());
+            const long sDiffer = bitwiseDiffer(samples[0], samples[1]);
+            CHECK(samples[0].size() == samples[1].size() && sDiffer == 0
+               && !samples[0].empty(),
+                "%s samples: %zu vs %zu values, %ld differ", name,
+                samples[1].size(), samples[0].size(), sDiffer);
+            CHECK(n2 == 0, "%s: %ld pairs vectorised with vectorisePairs off",
+                name, n2);
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-        CHECK(n1 > 1000000, "only %ld pair evaluations vectorised", n1);
+            CHECK(n1 > 1000000, "%s: only %ld pair evaluations vectorised",
+                name, n1);
 #endif
-        std::printf("  %ld pair evaluations two at a time, all %zu values"
-            " and %zu sample values equal (with drag too)\n", n1, s1.size(),
-            samples[1].size());
+            std::printf("  %s: %ld pair evaluations two at a time, all %zu"
+                " values and %zu sample values equal\n", name, n1,
+                s1.size(), samples[1].size());
+        };
+        compare("linear spring-dashpot");
 
         // Hertz-Mindlin (a sand-like modulus resolved at the bed's step)
         mat.law = ContactLaw::hertzMindlin;
@@ -700,22 +707,7 @@ int main(int argc, char* argv[])
         mat.poissonsRatio = 0.3;
         mat.restitution = 0.6;
         mat.impactVelocity = 1;
-        std::vector<double> h1, h2;
-        long m1 = 0, m2 = 0;
-        const long hDiffer = bothLoops(h1, h2, m1, m2);
-        const long hsDiffer = bitwiseDiffer(samples[0], samples[1]);
-        CHECK(h1.size() == h2.size() && hDiffer == 0,
-            "Hertz-Mindlin: %ld of %zu values differ", hDiffer, h1.size());
-        CHECK(samples[0].size() == samples[1].size() && hsDiffer == 0
-           && !samples[0].empty(),
-            "Hertz-Mindlin samples: %zu vs %zu values, %ld differ",
-            samples[1].size(), samples[0].size(), hsDiffer);
-#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-        CHECK(m1 > 1000000, "Hertz-Mindlin: only %ld pair evaluations vectorised", m1);
-#endif
-        std::printf("  Hertz-Mindlin: %ld pair evaluations two at a time,"
-            " all %zu values and %zu sample values equal\n", m1, h1.size(),
-            samples[1].size());
+        compare("Hertz-Mindlin");
     });
 
     run("tangentialHistorySurvivesRebuild", [&]()
