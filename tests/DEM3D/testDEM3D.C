@@ -1,0 +1,392 @@
+/*---------------------------------------------------------------------------*\
+    aeolianDPMFoam: CFD-DEM of wind-blown sand
+    Copyright (C) 2026 aeolianDPMFoam developers
+    License: GPL-3.0-or-later (see LICENSE).
+
+Description
+    Tests of the DEM engine in 3D (Engine<3>: spin and tangential history
+    as vectors, walls of any orientation, periodicity in x and z) against
+    independent truths: the closed forms of the linear spring-dashpot
+    along any direction, gross sliding on a wall in any tangential
+    direction, the 2D engine for a collision in a plane and the isotropy of
+    space for that collision turned about two axes, a static column as an
+    exact fixed point, the conservation of momentum and angular momentum of
+    a free cluster, a pair across the periodic z boundary, and a restart
+    from exported histories.
+
+\*---------------------------------------------------------------------------*/
+
+#include "demEngine.H"
+#include "aeolianTest.H"
+
+#include <cstdio>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace aeolian::dem;
+
+typedef Vec<2> V2;
+typedef Vec<3> V3;
+
+static V2 v2(double x, double y) { V2 r; r[0] = x; r[1] = y; return r; }
+static V3 v3(double x, double y, double z)
+{
+    V3 r; r[0] = x; r[1] = y; r[2] = z; return r;
+}
+static V3 unit(const V3& a) { return (1.0/mag(a))*a; }
+static V3 cross(const V3& a, const V3& b) { return Kinematics<3>::cross(a, b); }
+
+static const double pi = 3.14159265358979323846;
+static const double d0 = 0.33e-3, rho0 = 2650, k0 = 1500, eta0 = 0.002;
+static const double m0 = rho0*pi*d0*d0*d0/6;
+static const double I0 = 0.1*m0*d0*d0;
+
+static Material law(double mu = 0.4, bool clamp = false)
+{
+    Material m; m.kn = k0; m.kt = k0; m.etan = eta0; m.etat = eta0; m.mu = mu;
+    m.clampNormal = clamp;
+    return m;
+}
+
+// Closed-form duration and restitution of the linear contact
+static void analytic(double meff, double& tc, double& e)
+{
+    const double g = eta0/(2*meff), w0 = std::sqrt(k0/meff);
+    tc = pi/std::sqrt(w0*w0 - g*g);
+    e = std::exp(-g*tc);
+}
+
+// Rotation of a about the unit axis u by angle t (Rodrigues)
+static V3 rotate(const V3& a, const V3& u, double t)
+{
+    return std::cos(t)*a + std::sin(t)*cross(u, a)
+         + (1 - std::cos(t))*dot(u, a)*u;
+}
+
+
+int main(int argc, char* argv[])
+{
+    double tcP, eP, tcW, eW;
+    analytic(0.5*m0, tcP, eP);
+    analytic(m0, tcW, eW);
+
+    run("headOnAlongAnyDirection", [&]()
+    {
+        // A head-on pair along n and a grain hitting a tilted wall: the
+        // restitution and, from the free flights before and after, the
+        // duration of the closed forms, at any step and onset phase
+        const V3 n = unit(v3(1, 2, 3));
+        for (double spc : {6.5, 26.0})
+        {
+            for (double phase : {0.13, 0.71})
+            {
+                const double dt = tcP/spc, v = 0.5, gap = phase*v*dt;
+                Settings<3> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+                Engine<3> e(s, law(0), law(0));
+                const int sp = e.addSpecies(d0, rho0);
+                e.add(1, sp, V3::zero(), 0.5*v*n, V3::zero());
+                e.add(2, sp, (d0 + gap)*n, -0.5*v*n, V3::zero());
+                double t = 0, tc = -1;
+                for (int k = 0; k < 100000; ++k)
+                {
+                    e.step(); t += dt;
+                    const double sep = dot(e.x(1) - e.x(0), n) - d0;
+                    const double vRel = dot(e.v(1) - e.v(0), n);
+                    if (e.stats().nContacts == 0 && sep > 0 && vRel > 0)
+                    {
+                        tc = t - sep/vRel - gap/v;
+                        break;
+                    }
+                }
+                const double er = dot(e.v(1) - e.v(0), n)/v;
+                CHECK(std::abs(er - eP) < 1e-6*eP, "pair spc %g: e %.9f vs %.9f", spc, er, eP);
+                CHECK(std::abs(tc - tcP) < 1e-6*tcP, "pair spc %g: tc %.9g vs %.9g", spc, tc, tcP);
+                // off the line of centres nothing happens
+                const V3 dv = e.v(1) - e.v(0);
+                CHECK(mag(dv - dot(dv, n)*n) < 1e-12*v, "pair: sideways %g", mag(dv - dot(dv, n)*n));
+
+                const V3 nw = unit(v3(0.3, 1, 0.2));
+                Engine<3> w(s, law(0), law(0));
+                const int sw = w.addSpecies(d0, rho0);
+                w.addWall(V3::zero(), nw, "tilted");
+                w.add(1, sw, (0.5*d0 + gap)*nw, -v*nw, V3::zero());
+                for (int k = 0; k < 100000; ++k)
+                {
+                    w.step();
+                    if (w.stats().nContacts == 0 && dot(w.v(0), nw) > 0) break;
+                }
+                const double ew = dot(w.v(0), nw)/v;
+                CHECK(std::abs(ew - eW) < 1e-6*eW, "wall spc %g: e %.9f vs %.9f", spc, ew, eW);
+            }
+        }
+    });
+
+    run("grossSlidingOnWallAnyDirection", [&]()
+    {
+        // Gross sliding throughout on the floor (clamped normal force, so
+        // int |f_n| = J_n = m vn (1 + e)): the tangential velocity drops by
+        // mu J_n/m along the slip, the spin becomes (mu J_n r/I) n x t
+        const double vn = 0.05, ut = 0.5, mu = 0.4;
+        for (double theta : {0.0, 0.5, 2.0})
+        {
+            const V3 t = v3(std::cos(theta), 0, std::sin(theta));
+            const V3 n = v3(0, 1, 0);
+            Settings<3> s; s.dt = tcW/200; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+            Engine<3> e(s, law(mu, true), law(mu, true));
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(V3::zero(), n, "floor");
+            e.add(1, sp, v3(0, 0.5*d0 + 1e-7, 0), ut*t - vn*n, V3::zero());
+            bool touched = false;
+            for (int k = 0; k < 100000; ++k)
+            {
+                e.step();
+                if (e.stats().nContacts) touched = true;
+                else if (touched) break;
+            }
+            const double vy = dot(e.v(0), n);
+            const double Jn = m0*(vn + vy);
+            const V3 vtA = (ut - mu*Jn/m0)*t;
+            const V3 wA = (mu*Jn*0.5*d0/I0)*cross(n, t);
+            const V3 vt = e.v(0) - vy*n;
+            CHECK(mag(vt - vtA) < 2e-3*mu*Jn/m0, "theta %g: vt (%g %g %g) vs (%g %g %g)", theta,
+                vt[0], vt[1], vt[2], vtA[0], vtA[1], vtA[2]);
+            CHECK(mag(e.w(0) - wA) < 5e-3*mag(wA), "theta %g: w (%g %g %g) vs (%g %g %g)", theta,
+                e.w(0)[0], e.w(0)[1], e.w(0)[2], wA[0], wA[1], wA[2]);
+        }
+    });
+
+    run("planeCollisionAs2DAndIsotropic", [&]()
+    {
+        // An oblique pair collision with spins and sticking friction in the
+        // x-y plane gives the 2D engine's outcome; the same collision
+        // turned about two axes gives the turned outcome
+        const double dt = tcP/13;
+        const V2 xb = v2(0.9*d0, 0.45*d0 + 1e-7), va = v2(0.3, 0.05), vb = v2(-0.2, 0.1);
+        const double wa = 150, wb = -80;
+        Settings<2> s2; s2.dt = dt; s2.skin = 0.2e-3; s2.minStepsPerContact = 1;
+        Engine<2> e2(s2, law(), law());
+        const int sp2 = e2.addSpecies(d0, rho0);
+        e2.add(1, sp2, V2::zero(), va, wa);
+        e2.add(2, sp2, xb, vb, wb);
+        for (int k = 0; k < 200; ++k) e2.step();
+
+        const V3 axis = unit(v3(1, -2, 0.5));
+        for (double angle : {0.0, 0.9})
+        {
+            auto R = [&](const V3& a) { return rotate(a, axis, angle); };
+            Settings<3> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+            Engine<3> e(s, law(), law());
+            const int sp = e.addSpecies(d0, rho0);
+            e.add(1, sp, V3::zero(), R(v3(va[0], va[1], 0)), R(v3(0, 0, wa)));
+            e.add(2, sp, R(v3(xb[0], xb[1], 0)), R(v3(vb[0], vb[1], 0)), R(v3(0, 0, wb)));
+            for (int k = 0; k < 200; ++k) e.step();
+            double dv = 0, dw = 0, dx = 0;
+            for (int i = 0; i < 2; ++i)
+            {
+                const V3 v2d = R(v3(e2.v(i)[0], e2.v(i)[1], 0));
+                const V3 w2d = R(v3(0, 0, e2.w(i)));
+                const V3 x2d = R(v3(e2.x(i)[0], e2.x(i)[1], 0));
+                dv = std::max(dv, mag(e.v(i) - v2d));
+                dw = std::max(dw, mag(e.w(i) - w2d));
+                dx = std::max(dx, mag(e.x(i) - x2d));
+            }
+            CHECK(dv < 1e-10 && dw < 1e-7 && dx < 1e-15, "angle %g: |dv| %g, |dw| %g, |dx| %g", angle, dv, dw, dx);
+            // the collision did happen and changed the spins
+            CHECK(std::abs(e2.w(0) - wa) > 10, "2D spin unchanged: %g", e2.w(0));
+        }
+    });
+
+    run("staticColumnExactFixedPoint3D", [&]()
+    {
+        // Three grains stacked on the floor under gravity, the z direction
+        // periodic: the overlaps are n m g/k (n: the grains above each
+        // contact) and the column stays at rest
+        Settings<3> s; s.dt = 2e-6; s.skin = 0.1e-3; s.g = v3(0, -9.81, 0);
+        s.periodic[2] = true; s.lo = v3(-1, -1, 0); s.hi = v3(1, 1, 10*d0);
+        Engine<3> e(s, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        e.addWall(V3::zero(), v3(0, 1, 0), "floor");
+        for (int i = 0; i < 3; ++i)
+        {
+            e.add(i + 1, sp, v3(0, 0.5*d0 + i*1.01*d0 + 1e-6, d0), V3::zero(), V3::zero());
+        }
+        for (int k = 0; k < 200000; ++k) e.step();
+        const double u = m0*9.81/k0;
+        const double dw = 0.5*d0 - e.x(0)[1];
+        const double d12 = d0 - (e.x(1)[1] - e.x(0)[1]);
+        const double d23 = d0 - (e.x(2)[1] - e.x(1)[1]);
+        CHECK(std::abs(dw/(3*u) - 1) < 1e-6, "wall %g vs %g", dw, 3*u);
+        CHECK(std::abs(d12/(2*u) - 1) < 1e-6, "pair12 %g vs %g", d12, 2*u);
+        CHECK(std::abs(d23/u - 1) < 1e-6, "pair23 %g vs %g", d23, u);
+        std::vector<V3> x0;
+        for (int i = 0; i < 3; ++i) x0.push_back(e.x(i));
+        for (int k = 0; k < 1000; ++k) e.step();
+        double vmax = 0, dxmax = 0;
+        for (int i = 0; i < 3; ++i)
+        {
+            vmax = std::max(vmax, mag(e.v(i)));
+            dxmax = std::max(dxmax, mag(e.x(i) - x0[i]));
+        }
+        CHECK(vmax < 1e-12 && dxmax < 1e-15, "moving: |v| %g, |dx| %g", vmax, dxmax);
+    });
+
+    run("freeClusterConservesMomenta3D", [&]()
+    {
+        // 300 grains with random velocities and spins colliding with
+        // friction, no gravity, no walls, no periodicity: momentum to
+        // round-off; angular momentum (orbital and spin) to the
+        // integrator's small error per contact without the tangential
+        // dashpot, and to the first-order error of the spin update's
+        // implicit dashpot factor with it (docs/model.md: one scalar
+        // factor scales all of a grain's spin components)
+        // (without the dashpot at two steps: the error of a fixed time is
+        // of first order in the step, its error per step of second order)
+        double drift[2] = {0, 0};
+        for (const int run : {0, 1, 2})
+        {
+            const double etat = run == 2 ? eta0 : 0.0;
+            const double dt = run == 1 ? 1e-7 : 2e-7;
+            Settings<3> s; s.dt = dt; s.skin = 0.05e-3; s.minStepsPerContact = 1;
+            Material m = law();
+            m.etat = etat;
+            Engine<3> e(s, m, m);
+            const int sp = e.addSpecies(d0, rho0);
+            std::mt19937 rng(11u);
+            std::uniform_real_distribution<double> u(-1, 1);
+            int id = 1;
+            for (int i = 0; i < 7 && id <= 300; ++i)
+                for (int j = 0; j < 7 && id <= 300; ++j)
+                    for (int k = 0; k < 7 && id <= 300; ++k, ++id)
+                    {
+                        const V3 x = 1.6*d0*v3(i + 0.05*u(rng), j + 0.05*u(rng), k + 0.05*u(rng));
+                        e.add(id, sp, x, 0.5*v3(u(rng), u(rng), u(rng)), 300*v3(u(rng), u(rng), u(rng)));
+                    }
+            auto momenta = [&](V3& P, V3& L, double& pScale, double& lScale)
+            {
+                P = V3::zero(); L = V3::zero(); pScale = 0; lScale = 0;
+                for (int i = 0; i < e.nLocal(); ++i)
+                {
+                    const V3 p = m0*e.v(i);
+                    const V3 l = cross(e.x(i), p) + I0*e.w(i);
+                    P += p; L += l; pScale += mag(p); lScale += mag(l);
+                }
+            };
+            V3 P0, L0, P1, L1;
+            double ps, ls, ps1, ls1;
+            momenta(P0, L0, ps, ls);
+            long contacts = 0;
+            const int nSteps = int(std::lround(1e-3/dt));
+            for (int k = 0; k < nSteps; ++k) { e.step(); contacts += e.stats().nContacts; }
+            momenta(P1, L1, ps1, ls1);
+            const double tol = etat > 0 ? 3e-5 : 2e-6;
+            if (run < 2) drift[run] = mag(L1 - L0)/ls;
+            CHECK(mag(P1 - P0) < 1e-13*ps, "etat %g: dP %g of %g", etat, mag(P1 - P0), ps);
+            CHECK(mag(L1 - L0) < tol*ls, "etat %g: dL %g of %g", etat, mag(L1 - L0), ls);
+            CHECK(contacts > 10000, "only %ld contact-steps", contacts);
+            std::printf("  etat %g, dt %g s: momentum drift %.2g, angular momentum drift %.2g (relative), %ld contact-steps\n",
+                etat, dt, mag(P1 - P0)/ps, mag(L1 - L0)/ls, contacts);
+        }
+        CHECK(drift[0] > 1.7*drift[1] && drift[0] < 2.3*drift[1],
+            "not of first order: drift %g at 2e-7 s, %g at 1e-7 s", drift[0], drift[1]);
+    });
+
+    run("pairAcrossPeriodicZAndCorner", [&]()
+    {
+        // A sticking oblique pair across the periodic z boundary, and one
+        // across the corner of the periodic x and z boundaries (a periodic
+        // image in both directions), give the same grains as the pair
+        // inside the box
+        const double L = 10*d0;
+        auto collide = [&](double x0, double z0, std::vector<V3>& out)
+        {
+            Settings<3> s; s.dt = tcP/13; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+            s.periodic[0] = true; s.periodic[2] = true;
+            s.lo = v3(0, -1, 0); s.hi = v3(L, 1, L);
+            Engine<3> e(s, law(), law());
+            const int sp = e.addSpecies(d0, rho0);
+            auto wrap = [&](double z) { return z >= L ? z - L : z; };
+            e.add(1, sp, v3(wrap(x0), 0, wrap(z0)), v3(0.1, 0, 0.2), v3(50, 0, 0));
+            e.add(2, sp, v3(wrap(x0 + 0.6*d0), 0.1*d0, wrap(z0 + 0.78*d0)),
+                v3(-0.1, 0.05, -0.2), v3(0, 20, 0));
+            for (int k = 0; k < 300; ++k) e.step();
+            out.clear();
+            for (int i = 0; i < 2; ++i) { out.push_back(e.v(i)); out.push_back(e.w(i)); }
+        };
+        std::vector<V3> inside, acrossZ, corner;
+        collide(4*d0, 4*d0, inside);
+        collide(4*d0, L - 0.3*d0, acrossZ);
+        collide(L - 0.3*d0, L - 0.3*d0, corner);
+        double dZ = 0, dC = 0;
+        for (std::size_t k = 0; k < inside.size(); ++k)
+        {
+            dZ = std::max(dZ, mag(inside[k] - acrossZ[k]));
+            dC = std::max(dC, mag(inside[k] - corner[k]));
+        }
+        const double change = mag(inside[0] - v3(0.1, 0, 0.2));
+        CHECK(change > 1e-3, "no collision (change %g)", change);
+        CHECK(dZ < 1e-9, "across z: differs by %g", dZ);
+        CHECK(dC < 1e-9, "across the corner: differs by %g", dC);
+    });
+
+    run("restartFromExportedHistory3D", [&]()
+    {
+        // A settling heap with friction (x and z periodic); at a time its
+        // state and contact histories go into a fresh engine: the
+        // continuation equals the uninterrupted run to the round-off
+        // growth of the sums (a fresh neighbour list sums the forces of a
+        // grain in another order; the grains in another order too, at
+        // which the round-off grows faster, the spins fastest)
+        Settings<3> s; s.dt = 2e-6; s.skin = 0.05e-3; s.g = v3(0, -9.81, 0);
+        s.periodic[0] = true; s.periodic[2] = true;
+        s.lo = v3(0, 0, 0); s.hi = v3(5*0.34e-3, 1, 5*0.34e-3);
+        auto setUp = [&](Engine<3>& e)
+        {
+            e.addSpecies(d0, rho0);
+            e.addWall(V3::zero(), v3(0, 1, 0), "floor");
+        };
+        for (const bool reversed : {false, true})
+        {
+            Engine<3> a(s, law(), law());
+            setUp(a);
+            for (int i = 0; i < 75; ++i)
+            {
+                a.add(100 + i, 0, v3((i % 5)*0.34e-3 + 1e-5*(i % 3), 0.2e-3 + (i/25)*0.36e-3,
+                    ((i/5) % 5)*0.34e-3 + 1e-5*(i % 2)), v3(0.01*(i % 4), 0, -0.01*(i % 3)), V3::zero());
+            }
+            for (int k = 0; k < 15000; ++k) a.step();
+            Engine<3> b(s, law(), law());
+            setUp(b);
+            std::vector<HistoryEntry<3>> hist;
+            const int n = a.nLocal();
+            for (int ii = 0; ii < n; ++ii)
+            {
+                const int i = reversed ? n - 1 - ii : ii;
+                const int j = b.add(a.id(i), 0, a.x(i), a.v(i), a.w(i));
+                b.setAPrev(j, a.aPrev(i));
+                const auto h = a.exportHistory(i);
+                hist.insert(hist.end(), h.begin(), h.end());
+            }
+            b.importHistory(hist);
+            const int nCont = reversed ? 100 : 1000;
+            for (int k = 0; k < nCont; ++k) { a.step(); b.step(); }
+            double dmax = 0, wmax = 0;
+            for (int i = 0; i < n; ++i)
+            {
+                const int j = reversed ? n - 1 - i : i;
+                dmax = std::max(dmax, mag(a.x(i) - b.x(j)));
+                wmax = std::max(wmax, mag(a.w(i) - b.w(j)));
+            }
+            CHECK(hist.size() > 100, "few histories exported: %zu", hist.size());
+            CHECK(dmax < 1e-15 && wmax < 1e-6, "%s: after %d steps |dx| %g, |dw| %g",
+                reversed ? "reversed" : "same order", nCont, dmax, wmax);
+            std::printf("  %s, %d steps on: |dx| %.2g m, |dw| %.2g rad/s\n",
+                reversed ? "grains reversed" : "same order", nCont, dmax, wmax);
+        }
+    });
+
+    return aeolianTest::summary();
+}
+
+// ************************************************************************* //
