@@ -265,8 +265,9 @@ namespace
             whole = (force && active && (delta > Lane2(0.0))).bits() & ~apart;
             none = apart | (!force).bits();
             nKt = -kt;
-            // (as tangentCoeffs: -(1/k_t))
-            nInvKt = -(Lane2(1.0)/kt);
+            // (as tangentCoeffs: -(1/k_t); a lane without force, k_t = 0,
+            // divides by 1: no division by zero)
+            nInvKt = -(Lane2(1.0)/select(force, kt, Lane2(1.0)));
         }
     };
 

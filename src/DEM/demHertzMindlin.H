@@ -122,7 +122,7 @@ public:
     //  and the two-pair paths): whether the mid-step overlap is positive
     //  (force) and the end-of-step one (active); where force holds, the
     //  impulse J, the position moment P and the tangential coefficients
-    //  (elsewhere they are not numbers)
+    //  (elsewhere zero)
     template<class L, class M>
     static inline void stepLanes
     (
@@ -133,7 +133,9 @@ public:
         const L dm = d0 + k.halfDt*v0;
         force = dm > L(0.0);
         active = d0 + k.dt*v0 > L(0.0);
-        const L s = sqrtL(dm), q = sqrtL(s);
+        // (the overlap's positive part: a lane without force takes no
+        // square root of a negative number)
+        const L s = sqrtL(maxL(dm, L(0.0))), q = sqrtL(s);
         J = (k.cn*dm*s + k.gn*q*v0)*k.dt;
         P = k.halfDt*J;
         kt = k.ct*s;

@@ -12,7 +12,10 @@ Description
     in the same order: bitwise the same results by construction.
 
     A lane type has +, -, *, / and the comparisons > and <= (a mask), and
-    the functions select(mask, a, b), absL, copysignL, sqrtL.
+    the functions select(mask, a, b), absL, copysignL, sqrtL, maxL. A
+    kernel keeps every lane's operations valid (no square root of a
+    negative number, no division by zero): OpenFOAM traps floating-point
+    exceptions (FOAM_SIGFPE), also in the lanes whose results are dropped.
 
 \*---------------------------------------------------------------------------*/
 
@@ -43,6 +46,7 @@ inline double copysignL(const double mag, const double s)
     return std::copysign(mag, s);
 }
 inline double sqrtL(const double a) { return std::sqrt(a); }
+inline double maxL(const double a, const double b) { return a > b ? a : b; }
 
 
 // * * * * * * * * * * * * * * * SSE2 lanes * * * * * * * * * * * * * * * * //
@@ -120,6 +124,10 @@ inline Lane2 copysignL(const Lane2 mag, const Lane2 s)
     );
 }
 inline Lane2 sqrtL(const Lane2 a) { return Lane2(_mm_sqrt_pd(a.v)); }
+inline Lane2 maxL(const Lane2 a, const Lane2 b)
+{
+    return Lane2(_mm_max_pd(a.v, b.v));
+}
 
 #endif
 

@@ -159,6 +159,7 @@ static double wallCollision(double dt, double gap, double vn, const Material& ma
 
 int main(int argc, char* argv[])
 {
+    aeolianTest::trapFloatingPointExceptions();
     const double pi = 3.14159265358979323846;
     double tcP, eP, tcW, eW;
     analyticContact(k0, eta0, 0.5*m0, tcP, eP);
@@ -979,6 +980,8 @@ int main(int argc, char* argv[])
 
     run("nonFiniteStateGuard", [&]()
     {
+        // (non-finite states on purpose: no trap)
+        aeolianTest::trapFloatingPointExceptions(false);
         // A NaN gas velocity handed to a grain: the step that makes its
         // state non-finite is stopped with the particle id, position and
         // step in the message (guard tripped through a handler too)
@@ -1009,6 +1012,7 @@ int main(int argc, char* argv[])
            && msg.find("position") != std::string::npos,
             "message: %s", msg.c_str());
         CHECK(handler.last == msg, "handler not called: '%s'", handler.last.c_str());
+        aeolianTest::trapFloatingPointExceptions();
     });
 
     run("tangentialDampingPacking", [&]()

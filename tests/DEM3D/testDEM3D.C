@@ -68,6 +68,7 @@ static V3 rotate(const V3& a, const V3& u, double t)
 
 int main(int argc, char* argv[])
 {
+    aeolianTest::trapFloatingPointExceptions();
     double tcP, eP, tcW, eW;
     analytic(0.5*m0, tcP, eP);
     analytic(m0, tcW, eW);

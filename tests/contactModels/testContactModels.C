@@ -116,6 +116,7 @@ static Impact pairCollision(double e, double v, double dt, double phase)
 
 int main(int argc, char* argv[])
 {
+    aeolianTest::trapFloatingPointExceptions();
     run("hertzCoefficientsAreLIGGGHTSs", [&]()
     {
         // LIGGGHTS normal_model_hertz: Sn = 2 Y* sqrt(R* d), St = 8 G*

@@ -19,6 +19,7 @@ Description
 #include <exception>
 #include <functional>
 #include <string>
+#include <fenv.h>
 
 namespace aeolianTest
 {
@@ -41,6 +42,17 @@ namespace aeolianTest
             ++nFail();
         }
         std::fflush(stdout);
+    }
+
+    //- Trap invalid operations, divisions by zero and overflows as
+    //  OpenFOAM does (FOAM_SIGFPE): a kernel that computes a square root
+    //  of a negative number even in a lane whose result it drops stops the
+    //  test (on = false: off again, for a test that makes non-finite
+    //  states on purpose)
+    inline void trapFloatingPointExceptions(const bool on = true)
+    {
+        const int e = FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW;
+        if (on) feenableexcept(e); else fedisableexcept(e);
     }
 
     //- Print the closing line; the exit code of main
