@@ -106,6 +106,133 @@ namespace
 
 namespace
 {
+    //- A 3D vector of a lane type
+    template<class L>
+    struct V3L
+    {
+        L x, y, z;
+    };
+
+    template<class L>
+    inline V3L<L> operator+(const V3L<L>& a, const V3L<L>& b)
+    {
+        return V3L<L>{a.x + b.x, a.y + b.y, a.z + b.z};
+    }
+    template<class L>
+    inline V3L<L> operator-(const V3L<L>& a, const V3L<L>& b)
+    {
+        return V3L<L>{a.x - b.x, a.y - b.y, a.z - b.z};
+    }
+    template<class L>
+    inline V3L<L> operator*(const L s, const V3L<L>& a)
+    {
+        return V3L<L>{a.x*s, a.y*s, a.z*s};
+    }
+    //- (as dot() of Vec: the sum from 0, component by component)
+    template<class L>
+    inline L dotL(const V3L<L>& a, const V3L<L>& b)
+    {
+        return L(0.0) + a.x*b.x + a.y*b.y + a.z*b.z;
+    }
+    template<class L>
+    inline V3L<L> crossL(const V3L<L>& a, const V3L<L>& b)
+    {
+        return V3L<L>
+        {
+            a.y*b.z - a.z*b.y, a.z*b.x - a.x*b.z, a.x*b.y - a.y*b.x
+        };
+    }
+    template<class L, class M>
+    inline V3L<L> selectV(const M m, const V3L<L>& a, const V3L<L>& b)
+    {
+        return V3L<L>{select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+    }
+
+    inline V3L<double> toL(const Vec<3>& a)
+    {
+        return V3L<double>{a.c[0], a.c[1], a.c[2]};
+    }
+    inline Vec<3> fromL(const V3L<double>& a)
+    {
+        Vec<3> r; r.c[0] = a.x; r.c[1] = a.y; r.c[2] = a.z;
+        return r;
+    }
+
+    //- The 3D tangential spring-dashpot of a contact over its time in
+    //  contact tIn, for one lane type (the one text of the one-pair and
+    //  the two-pair paths): the stored displacement dT turned onto the
+    //  current tangent plane (its magnitude kept), the slip of the contact
+    //  point from the relative velocity dv and wab = l_a w_a + l_b w_b,
+    //  the spring updated with the slip, the force (on the first body)
+    //  capped at mu |f_n| and, when sliding, the spring scaled back to the
+    //  cap. Without a square root of a negative number or a division by
+    //  zero in any lane. negKt = -k_t, negInvKt = -1/k_t
+    template<class L, class M>
+    inline V3L<L> tangential3D
+    (
+        const L negKt, const L etat, const L mu, const L negInvKt,
+        V3L<L>& dT, const V3L<L>& n, const V3L<L>& dv, const V3L<L>& wab,
+        const L tIn, const L fnAbs, M& slide
+    )
+    {
+        const L m0sq = dotL(dT, dT);
+        dT = dT - dotL(dT, n)*n;
+        const L m1sq = dotL(dT, dT);
+        const M turned = m1sq > L(0.0);
+        dT = select(turned, sqrtL(m0sq/select(turned, m1sq, L(1.0))), L(1.0))*dT;
+
+        const V3L<L> vc = dv + crossL(wab, n);
+        const V3L<L> vt = vc - dotL(vc, n)*n;
+
+        dT = dT + tIn*vt;
+        V3L<L> ft = negKt*dT - etat*vt;
+        const L cap = mu*fnAbs;
+        const L f2 = dotL(ft, ft);
+        slide = f2 > cap*cap;
+        ft = select(slide, cap/sqrtL(select(slide, f2, L(1.0))), L(1.0))*ft;
+        dT = selectV(slide, negInvKt*(ft + etat*vt), dT);
+        return ft;
+    }
+
+    //- The tangential force of one contact over its step: in 2D the
+    //  scalar tangent (tangentialForce), in 3D tangential3D; b's spin and
+    //  lever arm zero for a wall
+    inline double contactTangent
+    (
+        const TangentCoeffs& tc, const double mu, double& dT,
+        const Vec<2>& n, const Vec<2>& dv, const double wa, const double la,
+        const double wb, const double lb, const double tIn,
+        const double fnAbs, bool& slide
+    )
+    {
+        typedef Kinematics<2> K;
+        K::rotateHistory(dT, n);
+        const double vt = K::slip(dv, n, wa, la, wb, lb);
+        return tangentialForce<double, K>(tc, mu, dT, vt, tIn, fnAbs, slide);
+    }
+
+    inline Vec<3> contactTangent
+    (
+        const TangentCoeffs& tc, const double mu, Vec<3>& dT,
+        const Vec<3>& n, const Vec<3>& dv, const Vec<3>& wa, const double la,
+        const Vec<3>& wb, const double lb, const double tIn,
+        const double fnAbs, bool& slide
+    )
+    {
+        V3L<double> d = toL(dT);
+        const V3L<double> ft = tangential3D<double, bool>
+        (
+            -tc.kt, tc.etat, mu, -tc.invKt, d, toL(n), toL(dv),
+            la*toL(wa) + lb*toL(wb), tIn, fnAbs, slide
+        );
+        dT = fromL(d);
+        return fromL(ft);
+    }
+}
+
+
+namespace
+{
     //- Rolling friction of a contact over its time in it: the angular
     //  impulse on the first body, a constant torque muR R_eff |f_n| against
     //  the relative rolling spin wr (its part about the contact's tangent
@@ -496,6 +623,213 @@ namespace
         }
         return cEnd;
     }
+
+    //- p[i0] - p[j0] and p[i1] - p[j1] (two pairs, 3D) as the x, y and z
+    //  components of both pairs
+    inline V3L<Lane2> difference3
+    (
+        const Vec<3>* __restrict p, int i0, int j0, int i1, int j1
+    )
+    {
+        const __m128d e0 =
+            _mm_sub_pd(_mm_loadu_pd(p[i0].c), _mm_loadu_pd(p[j0].c));
+        const __m128d e1 =
+            _mm_sub_pd(_mm_loadu_pd(p[i1].c), _mm_loadu_pd(p[j1].c));
+        return V3L<Lane2>
+        {
+            Lane2(_mm_unpacklo_pd(e0, e1)), Lane2(_mm_unpackhi_pd(e0, e1)),
+            Lane2
+            (
+                _mm_sub_pd
+                (
+                    _mm_set_pd(p[i1].c[2], p[i0].c[2]),
+                    _mm_set_pd(p[j1].c[2], p[j0].c[2])
+                )
+            )
+        };
+    }
+
+    //- Two 3D vectors as the lanes of one
+    inline V3L<Lane2> lanes3(const Vec<3>& a0, const Vec<3>& a1)
+    {
+        return V3L<Lane2>
+        {
+            Lane2(_mm_set_pd(a1.c[0], a0.c[0])),
+            Lane2(_mm_set_pd(a1.c[1], a0.c[1])),
+            Lane2(_mm_set_pd(a1.c[2], a0.c[2]))
+        };
+    }
+
+    //- Lane k of a 3D vector of lanes
+    inline Vec<3> lane3(const V3L<Lane2>& a, const int k)
+    {
+        Vec<3> r;
+        r.c[0] = k ? lane1(a.x.v) : lane0(a.x.v);
+        r.c[1] = k ? lane1(a.y.v) : lane0(a.y.v);
+        r.c[2] = k ? lane1(a.z.v) : lane0(a.z.v);
+        return r;
+    }
+
+    //- |a| lane by lane, and a's sum from 0 (as relativeTravel())
+    inline Lane2 sumAbs(const V3L<Lane2>& a)
+    {
+        return Lane2(0.0) + absL(a.x) + absL(a.y) + absL(a.z);
+    }
+
+    //- Two pairs at a time, 3D, one species: the operations of pair() in
+    //  the same order on both lanes (the law's normal step and
+    //  tangential3D are one text for both), as pairsSSE2 in 2D
+    template<class Law, bool Friction, bool Sample, class F, class G>
+    inline std::size_t pairsSSE2_3D
+    (
+        const std::size_t np, F& pair, G& sample,
+        const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict pta, const int* __restrict ptb,
+        const Vec<3>* __restrict x, const Vec<3>* __restrict v,
+        const Vec<3>* __restrict ap, const Vec<3>* __restrict w,
+        double* __restrict pFn, Vec<3>* __restrict pDt,
+        Vec<3>* __restrict imp, Vec<3>* __restrict mom,
+        Vec<3>* __restrict timp, double* __restrict tdamp,
+        const PairLanes<Law>& law, const double dt0, const double meff0,
+        const double r0, const double invMsum0, const double invDsum0,
+        const Material& pm, double& maxRatio, long& nContacts,
+        long& nVectorised, unsigned* __restrict work,
+        unsigned char* __restrict workApart
+    )
+    {
+        const Lane2 half(0.5), dt(dt0), invDt(1.0/dt0), halfDt(0.5*dt0);
+        const Lane2 meff(meff0), invMsum(invMsum0), rs(2*r0), r0v(r0);
+        const Lane2 mu(pm.mu), invDsum(invDsum0);
+        const Vec<3> zero3 = Vec<3>::zero();
+
+        // Pass 1, without branches: the quick rejection of every couple
+        // (relativeTravel()'s bound)
+        std::size_t c = 0;
+        std::size_t nw = 0;
+        for (; c + 1 < np; c += 2)
+        {
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+            const V3L<Lane2> D = difference3(x, b0, a0, b1, a1);
+            const V3L<Lane2> DV = difference3(v, a0, b0, a1, b1);
+            const V3L<Lane2> DA = difference3(ap, a0, b0, a1, b1);
+            const Lane2 pf(_mm_loadu_pd(pFn + c));
+            const Lane2 dist2 = dotL(D, D);
+            const Lane2 vs = sumAbs(DV);
+            const Lane2 as = sumAbs(DA) + absL(pf*invMsum);
+            const Lane2 rr = rs + (vs + halfDt*as)*dt;
+            const Mask2 am = dist2 > rr*rr;
+            _mm_storeu_pd(pFn + c, _mm_andnot_pd(am.v, pf.v));
+            const int apart = am.bits();
+            if (Friction)
+            {
+                if (apart & 1) pDt[c] = zero3;
+                if (apart & 2) pDt[c + 1] = zero3;
+            }
+            work[nw] = unsigned(c);
+            workApart[nw] = static_cast<unsigned char>(apart);
+            nw += (apart != 3);
+        }
+        const std::size_t cEnd = c;
+
+        // Pass 2: the couples with a lane not rejected
+        for (std::size_t q = 0; q < nw; ++q)
+        {
+            c = work[q];
+            const int apart = workApart[q];
+            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
+            const V3L<Lane2> D = difference3(x, b0, a0, b1, a1);
+            const V3L<Lane2> DV = difference3(v, a0, b0, a1, b1);
+            const V3L<Lane2> DA = difference3(ap, a0, b0, a1, b1);
+            const Lane2 dist2 = dotL(D, D);
+            const Lane2 aFn = Lane2(_mm_loadu_pd(pFn + c))*invMsum;
+            const Lane2 dist = sqrtL(dist2);
+            const Lane2 inv = Lane2(1.0)/dist;
+            const V3L<Lane2> N = inv*D;
+            const Lane2 delta = rs - dist;
+            const Lane2 ddelta = dotL(DV, N);
+            const Lane2 ao = dotL(DA, N) + aFn;
+            const Lane2 Fe = meff*ao;
+
+            int whole, none;
+            Lane2 J, P, negKt, etat, negInvKt;
+            law.normal
+            (
+                delta, ddelta, Fe, apart, whole, none, J, P, negKt, etat,
+                negInvKt
+            );
+            if (none == 3)
+            {
+                pFn[c] = 0; pFn[c + 1] = 0;
+                if (Friction) { pDt[c] = zero3; pDt[c + 1] = zero3; }
+                continue;
+            }
+            if ((whole | none) != 3)
+            {
+                // a lane with an onset or a release: this couple one by one
+                pair(c); pair(c + 1);
+                continue;
+            }
+
+            const Lane2 fn = J*invDt;
+            const Lane2 ratio = delta*invDsum;
+            V3L<Lane2> I = (-J)*N, M = (-P)*N;
+            V3L<Lane2> T{Lane2(0.0), Lane2(0.0), Lane2(0.0)}, Ft = T, dT = T;
+            Lane2 TD(0.0);
+            if (Friction)
+            {
+                // lever arms (delta > 0 here)
+                const Lane2 l = r0v - half*delta;
+                dT = lanes3(pDt[c], pDt[c + 1]);
+                const V3L<Lane2> wab =
+                    l*lanes3(w[a0], w[a1]) + l*lanes3(w[b0], w[b1]);
+                Mask2 slide;
+                const V3L<Lane2> ft = tangential3D<Lane2, Mask2>
+                (
+                    negKt, etat, mu, negInvKt, dT, N, DV, wab, dt, absL(fn),
+                    slide
+                );
+                Ft = dt*ft;
+                I = I + Ft;
+                M = M + halfDt*Ft;
+                T = dt*crossL(l*N, ft);
+                TD = select(slide, Lane2(0.0), dt*etat*l*l);
+            }
+
+            // Pair c, then pair c + 1 (the order of pair())
+            for (int k = 0; k < 2; ++k)
+            {
+                const std::size_t ck = c + k;
+                if (none & (1 << k))
+                {
+                    pFn[ck] = 0;
+                    if (Friction) pDt[ck] = zero3;
+                    continue;
+                }
+                const double fnk = k ? lane1(fn.v) : lane0(fn.v);
+                pFn[ck] = fnk;
+                if (Friction) pDt[ck] = lane3(dT, k);
+                maxRatio = std::max
+                (
+                    maxRatio, k ? lane1(ratio.v) : lane0(ratio.v)
+                );
+                ++nContacts;
+                ++nVectorised;
+                const int ta = pta[ck], tb = ptb[ck];
+                if (Friction)
+                {
+                    const Vec<3> Tk = lane3(T, k);
+                    const double tdk = k ? lane1(TD.v) : lane0(TD.v);
+                    timp[ta] += Tk; timp[tb] += Tk;
+                    tdamp[ta] += tdk; tdamp[tb] += tdk;
+                }
+                const Vec<3> Ik = lane3(I, k), Mk = lane3(M, k);
+                imp[ta] += Ik; mom[ta] += Mk;
+                imp[tb] -= Ik; mom[tb] -= Mk;
+                if (Sample) sample(ck, fnk, lane3(N, k), lane3(Ft, k));
+            }
+        }
+        return cEnd;
+    }
 }
 #endif
 
@@ -603,15 +937,13 @@ void Engine<D>::computeContacts()
             const double la = (Mono ? r0 : r[a]) - 0.5*std::max(delta, 0.0);
             const double lb = (Mono ? r0 : r[b]) - 0.5*std::max(delta, 0.0);
             Tangent& dT = pDt[c];
-            K::rotateHistory(dT, n);
-            const Tangent vt = K::slip(dv, n, w[a], la, w[b], lb);
             const double tIn = res.tIn;
             bool slide;
             const TangentCoeffs tc = tangentCoeffs(res, pm, invKtPair);
-            const Tangent ft = tangentialForce<Tangent, K>
+            const Tangent ft = contactTangent
             (
-                tc, pm.mu, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
-                slide
+                tc, pm.mu, dT, n, dv, w[a], la, w[b], lb, tIn,
+                std::abs(tIn == dt ? fn : res.J/tIn), slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;
@@ -724,6 +1056,51 @@ void Engine<D>::computeContacts()
             pairWork_.data(), pairWorkApart_.data()
         );
     }
+    if
+    (
+        D == 3 && Mono && set_.vectorisePairs && !osc0.clamp()
+     && !(pairMat_.muR > 0)
+    )
+    {
+        // A contact over the whole step, for the sampler (as pair())
+        auto sampleLane = [&]
+        (
+            const std::size_t c, const double fn, const Vec<3>& n,
+            const Vec<3>& Ft
+        ) __attribute__((always_inline))
+        {
+            const int a = pa[c], b = pb[c];
+            ContactSample<D> s;
+            s.a = gid_[a]; s.b = gid_[b];
+            s.xa = x[a]; s.xb = x[b];
+            for (int k = 0; k < 3; ++k)
+            {
+                s.fn[k] = n.c[k]*(-fn);
+                s.ft[k] = Ft.c[k]*invDt;
+            }
+            s.shared = target(a) < 0 || target(b) < 0;
+            s.fixedA = invM_[a] == 0;
+            s.fixedB = invM_[b] == 0;
+            sampler_->contact(s);
+        };
+        pairWork_.resize(np/2 + 1);
+        pairWorkApart_.resize(np/2 + 1);
+        // (the casts are the identity in 3D, the only case that gets here)
+        c0 = pairsSSE2_3D<Law, Friction, Sample>
+        (
+            np, pair, sampleLane, pa, pb, pta, ptb,
+            reinterpret_cast<const Vec<3>*>(x),
+            reinterpret_cast<const Vec<3>*>(v),
+            reinterpret_cast<const Vec<3>*>(ap),
+            reinterpret_cast<const Vec<3>*>(w), pFn,
+            reinterpret_cast<Vec<3>*>(pDt),
+            reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
+            reinterpret_cast<Vec<3>*>(timp), tdamp,
+            PairLanes<Law>(osc0, pm, invKtPair), dt, osc0.meff(), r0,
+            invMsum0, invDsum0, pm, maxRatio, nContacts,
+            stats_.nPairsVectorised, pairWork_.data(), pairWorkApart_.data()
+        );
+    }
 #endif
     for (std::size_t c = c0; c < np; ++c) pair(c);
 
@@ -763,15 +1140,13 @@ void Engine<D>::computeContacts()
         {
             const double l = r_[i] - std::max(delta, 0.0);
             Tangent& dT = wDt_[c];
-            K::rotateHistory(dT, n);
-            const Tangent vt = K::slip(v_[i], n, w_[i], l, Rot<D>::zero(), 0);
             const double tIn = res.tIn;
             bool slide;
             const TangentCoeffs tc = tangentCoeffs(res, wm, invKtWall);
-            const Tangent ft = tangentialForce<Tangent, K>
+            const Tangent ft = contactTangent
             (
-                tc, wm.mu, dT, vt, tIn, std::abs(tIn == dt ? fn : res.J/tIn),
-                slide
+                tc, wm.mu, dT, n, v_[i], w_[i], l, Rot<D>::zero(), 0, tIn,
+                std::abs(tIn == dt ? fn : res.J/tIn), slide
             );
             const Vec<D> Ft = tIn*K::vector(ft, n);
             I += Ft;

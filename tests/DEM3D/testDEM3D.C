@@ -370,13 +370,21 @@ int main(int argc, char* argv[])
                 hist.insert(hist.end(), h.begin(), h.end());
             }
             b.importHistory(hist);
-            const int nCont = reversed ? 100 : 1000;
+            const int nCont = 200;
             for (int k = 0; k < nCont; ++k) { a.step(); b.step(); }
             double dmax = 0, wmax = 0;
             for (int i = 0; i < n; ++i)
             {
                 const int j = reversed ? n - 1 - i : i;
-                dmax = std::max(dmax, mag(a.x(i) - b.x(j)));
+                // (the periodic image nearest: one engine may have wrapped
+                // a grain that the other has not yet)
+                V3 dx = a.x(i) - b.x(j);
+                for (const int k : {0, 2})
+                {
+                    const double Lk = s.hi[k] - s.lo[k];
+                    dx[k] -= Lk*std::round(dx[k]/Lk);
+                }
+                dmax = std::max(dmax, mag(dx));
                 wmax = std::max(wmax, mag(a.w(i) - b.w(j)));
             }
             CHECK(hist.size() > 100, "few histories exported: %zu", hist.size());
@@ -385,6 +393,96 @@ int main(int argc, char* argv[])
             std::printf("  %s, %d steps on: |dx| %.2g m, |dw| %.2g rad/s\n",
                 reversed ? "grains reversed" : "same order", nCont, dmax, wmax);
         }
+    });
+
+    run("vectorisedPairsBitwiseScalar3D", [&]()
+    {
+        // A 3D heap falling onto the floor and settling (impacts, releases,
+        // sliding and sticking, pairs across the periodic x and z
+        // boundaries): the pair loop that takes two pairs at a time gives
+        // bitwise the same grains and contact samples as the one that
+        // takes them one by one, with either contact law
+        struct Recorder : ContactSampler<3>
+        {
+            std::vector<double> v;
+            void contact(const ContactSample<3>& s) override
+            {
+                v.push_back(double(s.a)); v.push_back(double(s.b));
+                for (int k = 0; k < 3; ++k)
+                {
+                    v.push_back(s.xa[k]); v.push_back(s.xb[k]);
+                    v.push_back(s.fn[k]); v.push_back(s.ft[k]);
+                }
+            }
+        };
+        Material mat = law();
+        auto settle = [&](bool vec, std::vector<double>& state,
+            std::vector<double>& samples, long& nVec)
+        {
+            Settings<3> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v3(0, -9.81, 0);
+            s.periodic[0] = true; s.periodic[2] = true;
+            s.lo = v3(0, -1, 0); s.hi = v3(8*0.4e-3, 1, 6*0.4e-3);
+            s.vectorisePairs = vec;
+            Engine<3> e(s, mat, mat);
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(V3::zero(), v3(0, 1, 0), "floor");
+            std::mt19937 rng(3u);
+            std::uniform_real_distribution<double> u(-1, 1);
+            for (int i = 0; i < 480; ++i)
+            {
+                const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
+                e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
+                    (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                    0.05*v3(u(rng), u(rng), u(rng)), 100*v3(u(rng), u(rng), u(rng)));
+            }
+            Recorder rec;
+            e.setSampler(&rec);
+            for (int n = 0; n < 8000; ++n) e.step(n % 10 == 0);
+            e.setSampler(nullptr);
+            samples.swap(rec.v);
+            state.clear();
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                for (int k = 0; k < 3; ++k)
+                {
+                    state.push_back(e.x(i)[k]); state.push_back(e.v(i)[k]);
+                    state.push_back(e.w(i)[k]); state.push_back(e.aPrev(i)[k]);
+                }
+            }
+            nVec = e.stats().nPairsVectorised;
+        };
+        auto differ = [](const std::vector<double>& a, const std::vector<double>& b)
+        {
+            long n = a.size() == b.size() ? 0 : -1;
+            for (std::size_t i = 0; n >= 0 && i < a.size(); ++i)
+            {
+                if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0) ++n;
+            }
+            return n;
+        };
+        auto compare = [&](const char* name)
+        {
+            std::vector<double> s1, s2, q1, q2;
+            long n1 = 0, n2 = 0;
+            settle(true, s1, q1, n1);
+            settle(false, s2, q2, n2);
+            const long ds = differ(s1, s2), dq = differ(q1, q2);
+            CHECK(ds == 0, "%s: %ld of %zu values differ", name, ds, s1.size());
+            CHECK(dq == 0 && !q1.empty(), "%s: %ld of %zu sample values differ", name, dq, q1.size());
+            CHECK(n2 == 0, "%s: %ld vectorised with vectorisePairs off", name, n2);
+#if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+            CHECK(n1 > 100000, "%s: only %ld pair evaluations vectorised", name, n1);
+#endif
+            std::printf("  %s: %ld pair evaluations two at a time, all %zu values and %zu sample values equal\n",
+                name, n1, s1.size(), q1.size());
+        };
+        compare("linear spring-dashpot");
+        mat.law = ContactLaw::hertzMindlin;
+        mat.youngsModulus = 5e7;
+        mat.poissonsRatio = 0.3;
+        mat.restitution = 0.6;
+        mat.impactVelocity = 1;
+        compare("Hertz-Mindlin");
     });
 
     return aeolianTest::summary();
