@@ -98,11 +98,19 @@ void Foam::contactModels::linearSpringDashpot::check
 
 Foam::string Foam::contactModels::linearSpringDashpot::summary() const
 {
-    OStringStream os;
-    os  << "linear spring-dashpot (kn " << pair_.kn << " N/m, etan "
-        << pair_.etan << " N s/m, kt " << pair_.kt << " N/m, etat "
-        << pair_.etat << " N s/m, mu " << pair_.mu << ")";
-    return os.str();
+    auto describe = [](const aeolian::dem::Material& m)
+    {
+        OStringStream os;
+        os  << "kn " << m.kn << " N/m, etan " << m.etan << " N s/m, kt "
+            << m.kt << " N/m, etat " << m.etat << " N s/m, mu " << m.mu;
+        if (m.muR > 0) os << ", rollingFriction " << m.muR;
+        if (m.clampNormal) os << ", clampNormal";
+        return os.str();
+    };
+    const string p = describe(pair_), w = describe(wall_);
+    return "linear spring-dashpot (" + p + ")"
+        + (w == p ? string("") : string("; the wall: (" + w + ")"));
 }
+
 
 // ************************************************************************* //
