@@ -9,7 +9,7 @@ Description
     closed forms of the undamped Hertz impact (largest overlap, duration),
     the converged solution of the damped equation (restitution, its
     independence of the impact speed), the static overlap on a wall of
-    another material, Mindlin's tangential stiffness through the frequency
+    another material and on a glued grain, Mindlin's tangential stiffness through the frequency
     of a sticking grain's oscillation, and the time-step check.
 
 \*---------------------------------------------------------------------------*/
@@ -244,6 +244,31 @@ int main(int argc, char* argv[])
         // a wall of the grains' material would hold it deeper
         const double deltaSame = std::pow(m0*g/(4.0/3.0*(Y0/(2*(1 - nu0*nu0)))*std::sqrt(0.5*d0)), 2.0/3.0);
         CHECK(deltaSame > 1.3*delta, "the wall's modulus matters: %g vs %g", deltaSame, delta);
+    });
+
+    run("hertzRestingOnAGluedGrain", [&]()
+    {
+        // A grain on top of a glued grain of its own size (a fixed class:
+        // a body of infinite mass) rests at the static Hertz overlap of
+        // the pair, m g = 4/3 Y* sqrt(R/2) delta^3/2, and stays there
+        const double g = 9.81;
+        const double Ys = Y0/(2*(1 - nu0*nu0));
+        const double delta = std::pow(m0*g/(4.0/3.0*Ys*std::sqrt(0.25*d0)), 2.0/3.0);
+        Settings<2> s; s.dt = 2e-7; s.skin = 0.2e-3; s.g = v2(0, -g);
+        Engine<2> eng(s, hertz(0.5), hertz(0.5));
+        const int fixed = eng.addSpecies(d0, rho0, true);
+        const int sp = eng.addSpecies(d0, rho0);
+        eng.add(1, fixed, v2(0, 0), v2(0, 0), 0);
+        eng.add(2, sp, v2(0, d0 - delta), v2(0, 0), 0);
+        double vmax = 0;
+        for (int n = 0; n < 5000; ++n)
+        {
+            eng.step();
+            vmax = std::max(vmax, std::abs(eng.v(1)[1]));
+        }
+        CHECK(std::abs(eng.x(1)[1] - (d0 - delta)) < 1e-9*delta, "moved by %g of the overlap %g", (eng.x(1)[1] - (d0 - delta))/delta, delta);
+        CHECK(vmax < 1e-12, "speed %g", vmax);
+        CHECK(eng.x(0)[1] == 0 && eng.v(0)[1] == 0, "the glued grain moved");
     });
 
     run("mindlinStickingOscillation", [&]()
