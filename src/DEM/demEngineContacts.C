@@ -617,7 +617,9 @@ namespace
                 mom[tb].c[0] -= mxL[k]; mom[tb].c[1] -= myL[k];
                 if (Sample)
                 {
-                    sample(ck, fnL[k], nxL[k], nyL[k], fxL[k], fyL[k]);
+                    const double nk[2] = {nxL[k], nyL[k]};
+                    const double Fk[2] = {fxL[k], fyL[k]};
+                    sample(ck, fnL[k], nk, Fk);
                 }
             }
         }
@@ -825,7 +827,10 @@ namespace
                 const Vec<3> Ik = lane3(I, k), Mk = lane3(M, k);
                 imp[ta] += Ik; mom[ta] += Mk;
                 imp[tb] -= Ik; mom[tb] -= Mk;
-                if (Sample) sample(ck, fnk, lane3(N, k), lane3(Ft, k));
+                if (Sample)
+                {
+                    sample(ck, fnk, lane3(N, k).c, lane3(Ft, k).c);
+                }
             }
         }
         return cEnd;
@@ -1004,6 +1009,30 @@ void Engine<D>::computeContacts()
 
     std::size_t c0 = 0;
 #ifdef AEOLIAN_DEM_SSE2
+    // A contact over the whole step of the two-pair passes, for the
+    // sampler: pair c, its normal force fn (along -n on a), normal n and
+    // tangential impulse Ft over the step (as pair() makes them)
+    auto sampleLane = [&]
+    (
+        const std::size_t c, const double fn, const double* n,
+        const double* Ft
+    ) __attribute__((always_inline))
+    {
+        const int a = pa[c], b = pb[c];
+        ContactSample<D> s;
+        s.a = gid_[a]; s.b = gid_[b];
+        s.xa = x[a]; s.xb = x[b];
+        for (int k = 0; k < D; ++k)
+        {
+            s.fn[k] = n[k]*(-fn);
+            s.ft[k] = Ft[k]*invDt;
+        }
+        // (a partner is another processor's ghost: no local target)
+        s.shared = target(a) < 0 || target(b) < 0;
+        s.fixedA = invM_[a] == 0;
+        s.fixedB = invM_[b] == 0;
+        sampler_->contact(s);
+    };
     // Two pairs at a time (2D, one species, an unclamped law without
     // rolling friction): the same operations in the same order as pair(),
     // on both lanes of SSE2 registers (the law's step and the tangential
@@ -1017,27 +1046,6 @@ void Engine<D>::computeContacts()
      && !(pairMat_.muR > 0)
     )
     {
-        // A contact over the whole step, for the sampler: pair c, its
-        // normal force fn (along -n on a), normal n and tangential impulse
-        // Ft over the step (as pair() makes them)
-        auto sampleLane = [&]
-        (
-            const std::size_t c, const double fn, const double nx,
-            const double ny, const double fx, const double fy
-        ) __attribute__((always_inline))
-        {
-            const int a = pa[c], b = pb[c];
-            ContactSample<D> s;
-            s.a = gid_[a]; s.b = gid_[b];
-            s.xa = x[a]; s.xb = x[b];
-            s.fn[0] = -fn*nx; s.fn[1] = -fn*ny;
-            s.ft[0] = invDt*fx; s.ft[1] = invDt*fy;
-            // (a partner is another processor's ghost: no local target)
-            s.shared = target(a) < 0 || target(b) < 0;
-            s.fixedA = invM_[a] == 0;
-            s.fixedB = invM_[b] == 0;
-            sampler_->contact(s);
-        };
         pairWork_.resize(np/2 + 1);
         pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 2D, the only case that gets here)
@@ -1062,27 +1070,6 @@ void Engine<D>::computeContacts()
      && !(pairMat_.muR > 0)
     )
     {
-        // A contact over the whole step, for the sampler (as pair())
-        auto sampleLane = [&]
-        (
-            const std::size_t c, const double fn, const Vec<3>& n,
-            const Vec<3>& Ft
-        ) __attribute__((always_inline))
-        {
-            const int a = pa[c], b = pb[c];
-            ContactSample<D> s;
-            s.a = gid_[a]; s.b = gid_[b];
-            s.xa = x[a]; s.xb = x[b];
-            for (int k = 0; k < 3; ++k)
-            {
-                s.fn[k] = n.c[k]*(-fn);
-                s.ft[k] = Ft.c[k]*invDt;
-            }
-            s.shared = target(a) < 0 || target(b) < 0;
-            s.fixedA = invM_[a] == 0;
-            s.fixedB = invM_[b] == 0;
-            sampler_->contact(s);
-        };
         pairWork_.resize(np/2 + 1);
         pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 3D, the only case that gets here)
