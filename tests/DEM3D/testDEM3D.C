@@ -11,8 +11,9 @@ Description
     direction, the 2D engine for a collision in a plane and the isotropy of
     space for that collision turned about two axes, a static column as an
     exact fixed point, the conservation of momentum and angular momentum of
-    a free cluster, a pair across the periodic z boundary, and a restart
-    from exported histories.
+    a free cluster, a pair across the periodic z boundary, a restart from
+    exported histories, a packing that comes to rest at the paper's step,
+    and the two-pair path bitwise the one-pair path.
 
 \*---------------------------------------------------------------------------*/
 
@@ -483,6 +484,57 @@ int main(int argc, char* argv[])
         mat.restitution = 0.6;
         mat.impactVelocity = 1;
         compare("Hertz-Mindlin");
+    });
+
+    run("packingComesToRest3D", [&]()
+    {
+        // A 3D bed of 480 grains (friction 0.4, x and z periodic) settling
+        // onto the floor at the paper's DEM step 2e-6 s comes to rest within
+        // 0.3 s (the spin implicit in its own dashpots, as in 2D), with
+        // either contact law
+        Material mat = law();
+        for (const bool hertz : {false, true})
+        {
+            if (hertz)
+            {
+                mat.law = ContactLaw::hertzMindlin;
+                mat.youngsModulus = 5e7;
+                mat.poissonsRatio = 0.3;
+                mat.restitution = 0.6;
+                mat.impactVelocity = 1;
+            }
+            Settings<3> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v3(0, -9.81, 0);
+            s.periodic[0] = true; s.periodic[2] = true;
+            s.lo = v3(0, -1, 0); s.hi = v3(8*0.4e-3, 1, 6*0.4e-3);
+            Engine<3> e(s, mat, mat);
+            const int sp = e.addSpecies(d0, rho0);
+            e.addWall(V3::zero(), v3(0, 1, 0), "floor");
+            std::mt19937 rng(5u);
+            std::uniform_real_distribution<double> u(-1, 1);
+            for (int i = 0; i < 480; ++i)
+            {
+                const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
+                e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
+                    (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                    V3::zero(), V3::zero());
+            }
+            for (long k = 0; k < 150000; ++k) e.step();
+            double sum = 0, wsum = 0;
+            int nMoving = 0;
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const double sp2 = magSqr(e.v(i));
+                sum += sp2;
+                wsum += magSqr(e.w(i));
+                if (sp2 > 1e-8) ++nMoving;
+            }
+            const double vrms = std::sqrt(sum/e.nLocal());
+            const double wrms = std::sqrt(wsum/e.nLocal());
+            CHECK(vrms < 3e-5 && nMoving < 5, "%s: rms speed %.3g m/s, %d grains above 1e-4 m/s after 0.3 s",
+                hertz ? "Hertz-Mindlin" : "linear", vrms, nMoving);
+            std::printf("  %s: after 0.3 s rms speed %.2g m/s, rms spin %.2g rad/s, %d grains above 1e-4 m/s\n",
+                hertz ? "Hertz-Mindlin" : "linear spring-dashpot", vrms, wrms, nMoving);
+        }
     });
 
     return aeolianTest::summary();
