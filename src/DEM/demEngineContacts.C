@@ -46,33 +46,14 @@ namespace
         return TangentCoeffs{r.kt, r.etat, r.kt > 0 ? 1.0/r.kt : 0.0};
     }
 
-    //- Tangential spring-dashpot of a contact over its time in contact tIn
-    //  this step: the spring takes the slip, the force is capped by
-    //  Coulomb's mu |f_n| and, when sliding, the spring is scaled back to
-    //  the cap (not reset). Returns the force on the first body.
-    template<class Tangent, class K>
-    inline Tangent tangentialForce
-    (
-        const TangentCoeffs& tc, const double mu, Tangent& dT,
-        const Tangent& vt, double tIn, double fnAbs, bool& slide
-    )
-    {
-        dT += vt*tIn;
-        Tangent ft = -tc.kt*dT - tc.etat*vt;
-        const double cap = mu*fnAbs;
-        slide = K::magT(ft) > cap;
-        if (slide)
-        {
-            K::scaleTo(ft, cap);
-            dT = (-tc.invKt)*(ft + tc.etat*vt);
-        }
-        return ft;
-    }
-
-    //- The same in 2D (a scalar tangent), without a branch (whether a
-    //  contact slides is data-dependent and unpredictable), for one lane
-    //  type: the one text of the one-pair and the two-pair paths.
-    //  negKt = -k_t, negInvKt = -1/k_t; slide: the lanes that slide
+    //- The 2D tangential spring-dashpot (a scalar tangent) of a contact
+    //  over its time in contact tIn, for one lane type (the one text of
+    //  the one-pair and the two-pair paths): the spring takes the slip vt,
+    //  the force (on the first body) is capped by Coulomb's mu |f_n| and,
+    //  when sliding, the spring is scaled back to the cap (not reset).
+    //  Without a branch: whether a contact slides is data-dependent and
+    //  unpredictable. negKt = -k_t, negInvKt = -1/k_t; slide: the lanes
+    //  that slide
     template<class L, class M>
     inline L tangential2D
     (
@@ -88,19 +69,6 @@ namespace
         const L dTs = negInvKt*(fc + etat*vt);
         dT = select(slide, dTs, dT);
         return fc;
-    }
-
-    template<>
-    inline double tangentialForce<double, Kinematics<2>>
-    (
-        const TangentCoeffs& tc, const double mu, double& dT,
-        const double& vt, double tIn, double fnAbs, bool& slide
-    )
-    {
-        return tangential2D<double, bool>
-        (
-            -tc.kt, tc.etat, mu, -tc.invKt, dT, vt, tIn, fnAbs, slide
-        );
     }
 }
 
@@ -195,7 +163,7 @@ namespace
     }
 
     //- The tangential force of one contact over its step: in 2D the
-    //  scalar tangent (tangentialForce), in 3D tangential3D; b's spin and
+    //  scalar tangent (tangential2D), in 3D tangential3D; b's spin and
     //  lever arm zero for a wall
     inline double contactTangent
     (
@@ -205,10 +173,13 @@ namespace
         const double fnAbs, bool& slide
     )
     {
-        typedef Kinematics<2> K;
-        K::rotateHistory(dT, n);
-        const double vt = K::slip(dv, n, wa, la, wb, lb);
-        return tangentialForce<double, K>(tc, mu, dT, vt, tIn, fnAbs, slide);
+        // (the stored displacement is a component along the current
+        // tangent: it follows the rotation of the normal by construction)
+        const double vt = Kinematics<2>::slip(dv, n, wa, la, wb, lb);
+        return tangential2D<double, bool>
+        (
+            -tc.kt, tc.etat, mu, -tc.invKt, dT, vt, tIn, fnAbs, slide
+        );
     }
 
     inline Vec<3> contactTangent

@@ -139,10 +139,6 @@ template<> struct Kinematics<2>
         return dot(dv, tangentDir(n)) + wa*la + wb*lb;
     }
 
-    //- The stored displacement is a component along the current tangent,
-    //  so it follows the rotation of the normal by construction.
-    static void rotateHistory(double&, const Vec<2>&) {}
-
     static Vec<2> vector(double ft, const Vec<2>& n)
     {
         return ft*tangentDir(n);
@@ -152,9 +148,6 @@ template<> struct Kinematics<2>
     static double torque(double l, const Vec<2>&, double ft) { return l*ft; }
 
     static double magT(double t) { return std::abs(t); }
-
-    //- Scale a nonzero tangential force to magnitude cap
-    static void scaleTo(double& t, double cap) { t = std::copysign(cap, t); }
 };
 
 template<> struct Kinematics<3>
@@ -171,27 +164,6 @@ template<> struct Kinematics<3>
         return r;
     }
 
-    static Vec<3> slip
-    (
-        const Vec<3>& dv, const Vec<3>& n,
-        const Vec<3>& wa, double la, const Vec<3>& wb, double lb
-    )
-    {
-        Vec<3> vc = dv + cross(la*wa + lb*wb, n);
-        return vc - dot(vc, n)*n;
-    }
-
-    //- Project the stored displacement onto the current tangent plane,
-    //  keeping its magnitude (the contact frame has rotated)
-    static void rotateHistory(Vec<3>& dt, const Vec<3>& n)
-    {
-        const double m0 = mag(dt);
-        if (m0 == 0) return;
-        dt -= dot(dt, n)*n;
-        const double m1 = mag(dt);
-        if (m1 > 0) dt *= m0/m1;
-    }
-
     static Vec<3> vector(const Vec<3>& ft, const Vec<3>&) { return ft; }
 
     static Vec<3> torque(double l, const Vec<3>& n, const Vec<3>& ft)
@@ -200,13 +172,6 @@ template<> struct Kinematics<3>
     }
 
     static double magT(const Vec<3>& t) { return mag(t); }
-
-    //- Scale a nonzero tangential force to magnitude cap
-    static void scaleTo(Vec<3>& t, double cap)
-    {
-        const double m = mag(t);
-        t *= (m > 0 ? cap/m : 0.0);
-    }
 };
 
 } // End namespace dem
