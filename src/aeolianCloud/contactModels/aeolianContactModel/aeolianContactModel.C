@@ -105,6 +105,14 @@ void Foam::aeolianContactModel::readLaws()
 }
 
 
+Foam::string Foam::aeolianContactModel::summary() const
+{
+    const string p = describe(pair_), w = describe(wall_);
+    return title() + " (" + p + ")"
+        + (w == p ? string("") : string("; the wall: (" + w + ")"));
+}
+
+
 void Foam::aeolianContactModel::readFriction
 (
     aeolian::dem::Material& m, const dictionary& dict, const dictionary* parent

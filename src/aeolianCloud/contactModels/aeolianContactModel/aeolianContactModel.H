@@ -53,6 +53,10 @@ protected:
         //- The entries the model reads (for the key check)
         virtual wordList entries() const = 0;
 
+        //- The law's name and one law's coefficients, for summary()
+        virtual string title() const = 0;
+        virtual string describe(const aeolian::dem::Material& m) const = 0;
+
         //- Check the keys and read pair_ and wall_ (the derived
         //  constructors call it)
         void readLaws();
@@ -101,8 +105,9 @@ public:
     virtual void check(const scalar mLightest, const bool hasWalls) const
     {}
 
-    //- One line on the law for the log
-    virtual string summary() const = 0;
+    //- The law's name and coefficients for the log (and the wall's where
+    //  they differ)
+    string summary() const;
 };
 
 } // End namespace Foam

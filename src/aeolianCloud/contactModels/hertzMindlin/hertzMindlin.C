@@ -64,22 +64,19 @@ aeolian::dem::Material Foam::contactModels::hertzMindlin::read
 }
 
 
-Foam::string Foam::contactModels::hertzMindlin::summary() const
+Foam::string Foam::contactModels::hertzMindlin::describe
+(
+    const aeolian::dem::Material& m
+) const
 {
-    auto describe = [](const aeolian::dem::Material& m)
-    {
-        OStringStream os;
-        os  << "Young's modulus " << m.youngsModulus << " Pa, Poisson's ratio "
-            << m.poissonsRatio << ", restitution " << m.restitution
-            << ", mu " << m.mu << ", impactVelocity " << m.impactVelocity
-            << " m/s";
-        if (m.muR > 0) os << ", rollingFriction " << m.muR;
-        if (m.clampNormal) os << ", clampNormal";
-        return os.str();
-    };
-    const string p = describe(pair_), w = describe(wall_);
-    return "Hertz-Mindlin (" + p + ")"
-        + (w == p ? string("") : string("; the wall: (" + w + ")"));
+    OStringStream os;
+    os  << "Young's modulus " << m.youngsModulus << " Pa, Poisson's ratio "
+        << m.poissonsRatio << ", restitution " << m.restitution
+        << ", mu " << m.mu << ", impactVelocity " << m.impactVelocity
+        << " m/s";
+    if (m.muR > 0) os << ", rollingFriction " << m.muR;
+    if (m.clampNormal) os << ", clampNormal";
+    return os.str();
 }
 
 

@@ -63,7 +63,8 @@ public:
 
     explicit hertzMindlin(const dictionary& coeffs);
 
-    virtual string summary() const;
+    virtual string title() const { return "Hertz-Mindlin"; }
+    virtual string describe(const aeolian::dem::Material& m) const;
 };
 
 } // End namespace contactModels

@@ -96,20 +96,17 @@ void Foam::contactModels::linearSpringDashpot::check
 }
 
 
-Foam::string Foam::contactModels::linearSpringDashpot::summary() const
+Foam::string Foam::contactModels::linearSpringDashpot::describe
+(
+    const aeolian::dem::Material& m
+) const
 {
-    auto describe = [](const aeolian::dem::Material& m)
-    {
-        OStringStream os;
-        os  << "kn " << m.kn << " N/m, etan " << m.etan << " N s/m, kt "
-            << m.kt << " N/m, etat " << m.etat << " N s/m, mu " << m.mu;
-        if (m.muR > 0) os << ", rollingFriction " << m.muR;
-        if (m.clampNormal) os << ", clampNormal";
-        return os.str();
-    };
-    const string p = describe(pair_), w = describe(wall_);
-    return "linear spring-dashpot (" + p + ")"
-        + (w == p ? string("") : string("; the wall: (" + w + ")"));
+    OStringStream os;
+    os  << "kn " << m.kn << " N/m, etan " << m.etan << " N s/m, kt "
+        << m.kt << " N/m, etat " << m.etat << " N s/m, mu " << m.mu;
+    if (m.muR > 0) os << ", rollingFriction " << m.muR;
+    if (m.clampNormal) os << ", clampNormal";
+    return os.str();
 }
 
 

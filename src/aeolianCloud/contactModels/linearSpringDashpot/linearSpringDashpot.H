@@ -61,7 +61,8 @@ public:
     //  force no release)
     virtual void check(const scalar mLightest, const bool hasWalls) const;
 
-    virtual string summary() const;
+    virtual string title() const { return "linear spring-dashpot"; }
+    virtual string describe(const aeolian::dem::Material& m) const;
 };
 
 } // End namespace contactModels
