@@ -51,6 +51,54 @@ static Material law(double mu = 0.4, bool clamp = false)
     return m;
 }
 
+// Hertz-Mindlin with a sand-like reduced modulus, resolved at the paper's
+// DEM step
+static Material hertzLaw()
+{
+    Material m = law();
+    m.law = ContactLaw::hertzMindlin;
+    m.youngsModulus = 5e7;
+    m.poissonsRatio = 0.3;
+    m.restitution = 0.6;
+    m.impactVelocity = 1;
+    return m;
+}
+
+// A heap of 480 grains (8 x 6 columns of 10 rows, jittered, 1.1 d apart)
+// over the floor of a box periodic in x and z, at the paper's DEM step;
+// 'agitated': random velocities and spins
+static Settings<3> heapSettings()
+{
+    Settings<3> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v3(0, -9.81, 0);
+    s.periodic[0] = true; s.periodic[2] = true;
+    s.lo = v3(0, -1, 0); s.hi = v3(8*0.4e-3, 1, 6*0.4e-3);
+    return s;
+}
+
+static void heap480(Engine<3>& e, unsigned seed, bool agitated)
+{
+    const int sp = e.addSpecies(d0, rho0);
+    e.addWall(V3::zero(), v3(0, 1, 0), "floor");
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int i = 0; i < 480; ++i)
+    {
+        const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
+        if (agitated)
+        {
+            e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
+                (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                0.05*v3(u(rng), u(rng), u(rng)), 100*v3(u(rng), u(rng), u(rng)));
+        }
+        else
+        {
+            e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
+                (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                V3::zero(), V3::zero());
+        }
+    }
+}
+
 // Closed-form duration and restitution of the linear contact
 static void analytic(double meff, double& tc, double& e)
 {
@@ -420,22 +468,10 @@ int main(int argc, char* argv[])
         auto settle = [&](bool vec, std::vector<double>& state,
             std::vector<double>& samples, long& nVec)
         {
-            Settings<3> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v3(0, -9.81, 0);
-            s.periodic[0] = true; s.periodic[2] = true;
-            s.lo = v3(0, -1, 0); s.hi = v3(8*0.4e-3, 1, 6*0.4e-3);
+            Settings<3> s = heapSettings();
             s.vectorisePairs = vec;
             Engine<3> e(s, mat, mat);
-            const int sp = e.addSpecies(d0, rho0);
-            e.addWall(V3::zero(), v3(0, 1, 0), "floor");
-            std::mt19937 rng(3u);
-            std::uniform_real_distribution<double> u(-1, 1);
-            for (int i = 0; i < 480; ++i)
-            {
-                const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
-                e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
-                    (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
-                    0.05*v3(u(rng), u(rng), u(rng)), 100*v3(u(rng), u(rng), u(rng)));
-            }
+            heap480(e, 3u, true);
             Recorder rec;
             e.setSampler(&rec);
             for (int n = 0; n < 8000; ++n) e.step(n % 10 == 0);
@@ -478,11 +514,7 @@ int main(int argc, char* argv[])
                 name, n1, s1.size(), q1.size());
         };
         compare("linear spring-dashpot");
-        mat.law = ContactLaw::hertzMindlin;
-        mat.youngsModulus = 5e7;
-        mat.poissonsRatio = 0.3;
-        mat.restitution = 0.6;
-        mat.impactVelocity = 1;
+        mat = hertzLaw();
         compare("Hertz-Mindlin");
     });
 
@@ -492,32 +524,11 @@ int main(int argc, char* argv[])
         // onto the floor at the paper's DEM step 2e-6 s comes to rest within
         // 0.3 s (the spin implicit in its own dashpots, as in 2D), with
         // either contact law
-        Material mat = law();
         for (const bool hertz : {false, true})
         {
-            if (hertz)
-            {
-                mat.law = ContactLaw::hertzMindlin;
-                mat.youngsModulus = 5e7;
-                mat.poissonsRatio = 0.3;
-                mat.restitution = 0.6;
-                mat.impactVelocity = 1;
-            }
-            Settings<3> s; s.dt = 2e-6; s.skin = 0.3*d0; s.g = v3(0, -9.81, 0);
-            s.periodic[0] = true; s.periodic[2] = true;
-            s.lo = v3(0, -1, 0); s.hi = v3(8*0.4e-3, 1, 6*0.4e-3);
-            Engine<3> e(s, mat, mat);
-            const int sp = e.addSpecies(d0, rho0);
-            e.addWall(V3::zero(), v3(0, 1, 0), "floor");
-            std::mt19937 rng(5u);
-            std::uniform_real_distribution<double> u(-1, 1);
-            for (int i = 0; i < 480; ++i)
-            {
-                const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
-                e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
-                    (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
-                    V3::zero(), V3::zero());
-            }
+            const Material mat = hertz ? hertzLaw() : law();
+            Engine<3> e(heapSettings(), mat, mat);
+            heap480(e, 5u, false);
             for (long k = 0; k < 150000; ++k) e.step();
             double sum = 0, wsum = 0;
             int nMoving = 0;
