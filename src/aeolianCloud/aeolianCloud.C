@@ -17,6 +17,7 @@
 #include "HashSet.H"
 #include "aeolianEntries.H"
 #include "aeolianContactModel.H"
+#include "aeolianDim.H"
 #include <unordered_map>
 #include <vector>
 
@@ -29,8 +30,6 @@ using namespace aeolian;
 
 namespace
 {
-    typedef dem::Vec<2> V2;
-
     //- Run engine code; a C++ exception (the engine refusing a state) stops
     //  the run as a FatalError naming the time, never as an abort
     template<class Fn>
@@ -49,12 +48,51 @@ namespace
         }
     }
 
-    inline V2 toV2(const Foam::vector& v)
+    //- The engine and the exchange of the settings' dimension
+    template<int D>
+    using EnginePtr = Foam::autoPtr<aeolian::dem::Engine<D>>;
+    template<int D>
+    using ExchangePtr = Foam::autoPtr<Foam::aeolianGhostExchange<D>>;
+
+    void makeEngine
+    (
+        EnginePtr<2>& e2, EnginePtr<3>&, const dem::Settings<2>& s,
+        const dem::Material& pair, const dem::Material& wall
+    )
     {
-        V2 r; r[0] = v.x(); r[1] = v.y();
-        return r;
+        e2.reset(new aeolian::dem::Engine<2>(s, pair, wall));
     }
 
+    void makeEngine
+    (
+        EnginePtr<2>&, EnginePtr<3>& e3, const dem::Settings<3>& s,
+        const dem::Material& pair, const dem::Material& wall
+    )
+    {
+        e3.reset(new aeolian::dem::Engine<3>(s, pair, wall));
+    }
+
+    void makeExchange
+    (
+        ExchangePtr<2>& x2, ExchangePtr<3>&, const Foam::boundBox& box,
+        const dem::Vec<2>& L, const Foam::scalar range
+    )
+    {
+        x2.reset(new Foam::aeolianGhostExchange<2>(box, L, range));
+    }
+
+    void makeExchange
+    (
+        ExchangePtr<2>&, ExchangePtr<3>& x3, const Foam::boundBox& box,
+        const dem::Vec<3>& L, const Foam::scalar range
+    )
+    {
+        x3.reset(new Foam::aeolianGhostExchange<3>(box, L, range));
+    }
+
+    using Foam::aeolianDim::toVec;
+    using Foam::aeolianDim::toVector;
+    using Foam::aeolianDim::spinVector;
     using Foam::aeolianEntries::positive;
     using Foam::aeolianEntries::nonNegative;
 }
@@ -94,11 +132,9 @@ Foam::aeolianCloud::aeolianCloud
     alphaMin_(0.2),
     thickness_(0),
     zMid_(0),
-    Lx_(0),
-    Ly_(0),
+    L_(Zero),
+    origin_(Zero),
     width_(0),
-    x0_(0),
-    y0_(0),
     rangeEstimate_(0),
     alphac_
     (
@@ -296,18 +332,36 @@ void Foam::aeolianCloud::readSettings()
             << " finite (air: rho 1.2, nu 1.5e-05)." << exit(FatalError);
     }
 
-    // The scene must be 2D with z empty, one cell thick
-    if (mesh_.nSolutionD() != 2 || mesh_.solutionD()[vector::Z] != -1)
-    {
-        FatalErrorInFunction
-            << "aeolianCloud runs 2D cases in x-y: the mesh must be one cell"
-            << " thick in z with empty front and back patches."
-            << exit(FatalError);
-    }
+    // The dimension from the mesh: one cell thick in z between empty
+    // front and back patches (2D in x-y), or no empty patch (3D)
     const boundBox& bb = mesh_.bounds();
     thickness_ = bb.span().z();
     zMid_ = 0.5*(bb.min().z() + bb.max().z());
+    wordList emptyPatches;
+    for (const polyPatch& pp : mesh_.boundaryMesh())
     {
+        if (isA<emptyPolyPatch>(pp)) emptyPatches.append(pp.name());
+    }
+    if (mesh_.nSolutionD() == 3)
+    {
+        dim_ = 3;
+    }
+    else if (mesh_.nSolutionD() != 2 || mesh_.solutionD()[vector::Z] != -1)
+    {
+        FatalErrorInFunction
+            << "aeolianCloud runs 2D cases in x-y (a mesh one cell thick in"
+            << " z with empty front and back patches) and 3D cases (no empty"
+            << " patch), but the empty patch(es) " << flatOutput(emptyPatches)
+            << " of this mesh take direction(s) other than z out of the"
+            << " solution. For 2D, make the mesh one cell thick in z with the"
+            << " front and back faces in one empty patch; for 3D, make these"
+            << " patches cyclic, wall or patch (and list walls in"
+            << " 'walls' or 'reflectors' of " << dict_.name() << ")."
+            << exit(FatalError);
+    }
+    else
+    {
+        dim_ = 2;
         // (an empty patch also takes a mesh several cells thick out of
         // the solution directions: every point must lie on the front or
         // the back plane)
@@ -331,20 +385,23 @@ void Foam::aeolianCloud::readSettings()
                 << "aeolianCloud runs 2D cases in x-y: the mesh must be one"
                 << " cell thick in z, but it has points between its front"
                 << " and back planes (z = " << bb.min().z() << " and "
-                << bb.max().z() << " m). Make the mesh with one cell in z"
-                << " (blockMeshDict: (nx ny 1))." << exit(FatalError);
+                << bb.max().z() << " m) and its patch(es) "
+                << flatOutput(emptyPatches) << " are empty. Make the mesh"
+                << " with one cell in z (blockMeshDict: (nx ny 1)) for 2D, or"
+                << " make those patches cyclic (or walls) for a 3D scene."
+                << exit(FatalError);
         }
-    }
 
-    // Gravity must lie in the solution plane (the 2D engine drops z)
-    if (mag(g_.z()) > 1e-12*mag(g_))
-    {
-        FatalErrorInFunction
-            << "Gravity " << g_ << " m/s2 of "
-            << mesh_.time().constant()/"g" << " has a z component, but the"
-            << " 2D cloud moves in x-y (z is the empty direction): the grains"
-            << " would be weightless. Give it in the x-y plane, e.g. value"
-            << " (0 -9.81 0);" << exit(FatalError);
+        // Gravity must lie in the solution plane (the 2D engine drops z)
+        if (mag(g_.z()) > 1e-12*mag(g_))
+        {
+            FatalErrorInFunction
+                << "Gravity " << g_ << " m/s2 of "
+                << mesh_.time().constant()/"g" << " has a z component, but"
+                << " the 2D cloud moves in x-y (z is the empty direction): the"
+                << " grains would be weightless. Give it in the x-y plane,"
+                << " e.g. value (0 -9.81 0);" << exit(FatalError);
+        }
     }
 }
 
@@ -423,9 +480,45 @@ void Foam::aeolianCloud::checkStartState() const
 }
 
 
+template<>
+Foam::aeolianCloud::engineD<2>& Foam::aeolianCloud::eng<2>() const
+{
+    return const_cast<engineD<2>&>(engine2_());
+}
+
+
+template<>
+Foam::aeolianCloud::engineD<3>& Foam::aeolianCloud::eng<3>() const
+{
+    return const_cast<engineD<3>&>(engine3_());
+}
+
+
+template<>
+Foam::aeolianGhostExchange<2>* Foam::aeolianCloud::exch<2>() const
+{
+    return const_cast<aeolianGhostExchange<2>*>(exchange2_.get());
+}
+
+
+template<>
+Foam::aeolianGhostExchange<3>* Foam::aeolianCloud::exch<3>() const
+{
+    return const_cast<aeolianGhostExchange<3>*>(exchange3_.get());
+}
+
+
 void Foam::aeolianCloud::checkGrainsApart() const
 {
-    const engineType& e = engine_();
+    dim_ == 3 ? checkGrainsApartD<3>() : checkGrainsApartD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::checkGrainsApartD() const
+{
+    typedef dem::Vec<D> VecD;
+    const engineD<D>& e = eng<D>();
     const label n = e.nLocal();
 
     // Duplicate ids over all processors (the contact histories are keyed
@@ -470,38 +563,40 @@ void Foam::aeolianCloud::checkGrainsApart() const
     for (label i = 0; i < n; ++i) dMax = max(dMax, 2*e.radius(int(i)));
     const scalar h = dMax;
     std::unordered_map<long long, std::vector<int>> bins;
-    auto key = [&](const V2& x, int di, int dj)
+    auto key = [&](const VecD& x, int di, int dj, int dk)
     {
         const long long ix = static_cast<long long>(std::floor(x[0]/h)) + di;
         const long long iy = static_cast<long long>(std::floor(x[1]/h)) + dj;
-        return ix*2000003LL + iy;
+        const long long iz =
+            D == 3 ? static_cast<long long>(std::floor(x[D - 1]/h)) + dk : 0;
+        return (iz*2000003LL + ix)*2000003LL + iy;
     };
     for (label i = 0; i < n; ++i)
     {
-        bins[key(e.x(int(i)), 0, 0)].push_back(int(i));
+        bins[key(e.x(int(i)), 0, 0, 0)].push_back(int(i));
     }
     const scalar abortRatio = e.settings().overlapAbort;
     for (label i = 0; i < n; ++i)
     {
-        const V2& xi = e.x(int(i));
-        for (int di = -1; di <= 1; ++di)
+        const VecD& xi = e.x(int(i));
+        for (int dn = 0; dn < (D == 3 ? 27 : 9); ++dn)
         {
-            for (int dj = -1; dj <= 1; ++dj)
+            const int di = dn % 3 - 1, dj = (dn/3) % 3 - 1, dk = dn/9 - 1;
             {
-                const auto it = bins.find(key(xi, di, dj));
+                const auto it = bins.find(key(xi, di, dj, dk));
                 if (it == bins.end()) continue;
                 for (const int j : it->second)
                 {
                     if (j <= i) continue;
-                    const V2 dx = e.x(j) - xi;
+                    const VecD dx = e.x(j) - xi;
                     const scalar rs = e.radius(int(i)) + e.radius(j);
                     const scalar dist = std::sqrt(dem::magSqr(dx));
                     if ((rs - dist)/rs > abortRatio)
                     {
                         FatalErrorInFunction
-                            << "Particles " << label(e.id(int(i))) << " at " << xi[0]
-                            << " " << xi[1] << " and " << label(e.id(j)) << " at "
-                            << e.x(j)[0] << " " << e.x(j)[1] << " (time "
+                            << "Particles " << label(e.id(int(i))) << " at "
+                            << toVector(xi) << " and " << label(e.id(j))
+                            << " at " << toVector(e.x(j)) << " (time "
                             << mesh_.time().timeName() << ") overlap by "
                             << (rs - dist)/rs << " of their diameter, more"
                             << " than overlapAbort = " << abortRatio << " of "
@@ -520,15 +615,23 @@ void Foam::aeolianCloud::checkGrainsApart() const
 
 void Foam::aeolianCloud::buildEngine()
 {
+    dim_ == 3 ? buildEngineD<3>() : buildEngineD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::buildEngineD()
+{
+    typedef dem::Vec<D> VecD;
     const dictionary& d = dict_;
     // The DEM step: deltaT of the controlDict over nSubSteps (the gas step
     // of a restart may have been adjusted: adjustTimeStep in the solver)
     const scalar dtGas =
         mesh_.time().controlDict().get<scalar>("deltaT");
 
-    dem::Settings<2> s;
+    dem::Settings<D> s;
     s.dt = dtGas/nSubSteps_;
-    s.g = toV2(g_);
+    s.g = toVec<D>(g_);
     s.minStepsPerContact = positive(d, "minStepsPerContact", 5);
     s.dragTolerance = d.getOrDefault<scalar>("dragTolerance", 0.02);
     if (!(s.dragTolerance >= 0 && s.dragTolerance < 1))
@@ -560,7 +663,7 @@ void Foam::aeolianCloud::buildEngine()
     {
         dMax = max(dMax, c.first());
     }
-    if (dMax > thickness_*(1 + 1e-6))
+    if (D == 2 && dMax > thickness_*(1 + 1e-6))
     {
         FatalIOErrorInFunction(partDict)
             << "Entry 'd' in " << partDict.name() << " (or its largest"
@@ -591,7 +694,7 @@ void Foam::aeolianCloud::buildEngine()
     // Periodic directions from the cyclic patches (on a processor mesh a
     // cyclic split between processors becomes processorCyclic patches)
     const boundBox bb(mesh_.points(), true);   // the whole domain
-    bool periodic[2] = {false, false};
+    bool periodic[3] = {false, false, false};
     for (const polyPatch& pp : mesh_.boundaryMesh())
     {
         if
@@ -602,16 +705,19 @@ void Foam::aeolianCloud::buildEngine()
         {
             const vector n = pp.faceNormals()[0];
             const direction k = findMax(cmptMag(n));
-            if (k > 1)
+            if (k >= D || mag(n[k]) < 1 - 1e-6)
             {
                 FatalErrorInFunction
                     << "Cyclic patch " << pp.name() << " is not normal to x"
-                    << " or y." << exit(FatalError);
+                    << (D == 3 ? ", y or z" : " or y") << ": the periodic"
+                    << " directions of the cloud are the axes. Make its faces"
+                    << " normal to an axis (blockMesh: the box's faces)."
+                    << exit(FatalError);
             }
             periodic[k] = true;
         }
     }
-    for (direction k = 0; k < 2; ++k)
+    for (direction k = 0; k < D; ++k)
     {
         reduce(periodic[k], orOp<bool>());
         // In parallel the exchange makes the periodic images
@@ -619,7 +725,7 @@ void Foam::aeolianCloud::buildEngine()
         s.lo[k] = bb.min()[k];
         s.hi[k] = bb.max()[k];
     }
-    for (direction k = 0; k < 2; ++k)
+    for (direction k = 0; k < D; ++k)
     {
         // A grain must not meet its own periodic image: the box at least
         // twice the interaction range (the base skin; fast grains' wider
@@ -628,7 +734,7 @@ void Foam::aeolianCloud::buildEngine()
         if (periodic[k] && L < 2*(dMax + s.skin))
         {
             FatalIOErrorInFunction(d)
-                << "The periodic length in " << (k ? "y" : "x") << " is " << L
+                << "The periodic length in " << "xyz"[k] << " is " << L
                 << " m, less than twice the interaction range d + skin = "
                 << dMax + s.skin << " m (entries 'skin' of " << d.name()
                 << " and 'd' of its 'particle'): a grain would meet its own"
@@ -637,11 +743,43 @@ void Foam::aeolianCloud::buildEngine()
         }
     }
     width_ = bb.span().x();
-    Lx_ = periodic[0] ? bb.span().x() : 0;
-    Ly_ = periodic[1] ? bb.span().y() : 0;
-    x0_ = bb.min().x();
-    y0_ = bb.min().y();
+    for (direction k = 0; k < 3; ++k)
+    {
+        L_[k] = periodic[k] ? bb.span()[k] : 0;
+    }
+    origin_ = bb.min();
     rangeEstimate_ = 3*dMax + s.skin;
+
+    // A 3D scene's horizontal boundaries (normal to x or z): cyclic, or
+    // walls or reflectors, never open (the grains would leave through them)
+    if (D == 3)
+    {
+        const wordList walls(d.get<wordList>("walls"));
+        const wordList refl(d.getOrDefault<wordList>("reflectors", wordList()));
+        for (const polyPatch& pp : mesh_.boundaryMesh())
+        {
+            if (pp.coupled() || walls.found(pp.name()) || refl.found(pp.name()))
+            {
+                continue;
+            }
+            bool side = false;
+            for (const vector& n : pp.faceNormals())
+            {
+                if (mag(n.x()) > 0.5 || mag(n.z()) > 0.5) side = true;
+            }
+            if (returnReduce(side, orOp<bool>()))
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << pp.name() << "' (type " << pp.type()
+                    << ") bounds the 3D domain in x or z but is neither"
+                    << " cyclic nor listed in 'walls' or 'reflectors' of "
+                    << d.name() << ": grains would leave through it. Make it"
+                    << " cyclic with its opposite side (blockMeshDict: type"
+                    << " cyclic; neighbourPatch ...), or list it in 'walls'"
+                    << " (a side wall) or 'reflectors'." << exit(FatalIOError);
+            }
+        }
+    }
 
     contactModel_ = aeolianContactModel::New(d);
     const dem::Material& pair = contactModel_->pair();
@@ -649,7 +787,7 @@ void Foam::aeolianCloud::buildEngine()
 
     try
     {
-        engine_.reset(new engineType(s, pair, wall));
+        makeEngine(engine2_, engine3_, s, pair, wall);
     }
     catch (const std::exception& ex)
     {
@@ -657,7 +795,8 @@ void Foam::aeolianCloud::buildEngine()
             << "The DEM engine refuses the settings of " << d.name() << ": "
             << ex.what() << "." << exit(FatalIOError);
     }
-    engine_->setGuard(&guard_);
+    engineD<D>& e = eng<D>();
+    e.setGuard(&guard_);
     Info<< "Cloud: contactModel " << contactModel_->type() << ": "
         << contactModel_->summary().c_str() << endl;
 
@@ -672,12 +811,16 @@ void Foam::aeolianCloud::buildEngine()
         {
             const scalar range = dMax + s.maxSkin*s.skin;
             bool thin = false;
-            for (direction k = 0; k < 2; ++k)
+            scalar thinnest = GREAT;
+            for (direction k = 0; k < D; ++k)
             {
                 const scalar span = mine.span()[k];
                 if (span < range && span < bb.span()[k]*(1 - 1e-9)) thin = true;
+                if (span < bb.span()[k]*(1 - 1e-9))
+                {
+                    thinnest = min(thinnest, span);
+                }
             }
-            scalar thinnest = min(mine.span().x(), mine.span().y());
             reduce(thinnest, minOp<scalar>());
             if (returnReduce(thin, orOp<bool>()))
             {
@@ -694,15 +837,15 @@ void Foam::aeolianCloud::buildEngine()
         }
 
         // This processor's region; neighbours found once from all regions
-        exchange_.reset
+        makeExchange
         (
-            new aeolianGhostExchange(mine, Lx_, Ly_, rangeEstimate_)
+            exchange2_, exchange3_, mine, toVec<D>(L_), rangeEstimate_
         );
-        engine_->setExchange(exchange_.get());
+        e.setExchange(exch<D>());
     }
 
     // Walls and reflecting planes from named patches
-    auto planar = [&](const word& name, V2& p, V2& n, const word& what)
+    auto planar = [&](const word& name, VecD& p, VecD& n, const word& what)
     {
         const label patchi = mesh_.boundaryMesh().findPatchID(name);
         if (patchi < 0)
@@ -755,8 +898,15 @@ void Foam::aeolianCloud::buildEngine()
                 << d.name() << " is not planar: walls and reflectors are"
                 << " planes." << exit(FatalIOError);
         }
-        p = toV2(pSum/count);
-        n = toV2(-n0);
+        if (D == 2 && mag(n0.z()) > 1e-6)
+        {
+            FatalIOErrorInFunction(d)
+                << "Patch '" << name << "' in '" << what << "' of "
+                << d.name() << " is normal to z: in 2D the grains move in"
+                << " x-y and z is the empty direction." << exit(FatalIOError);
+        }
+        p = toVec<D>(pSum/count);
+        n = toVec<D>(-n0);
     };
 
     // No patch twice, none both wall and reflector
@@ -798,28 +948,35 @@ void Foam::aeolianCloud::buildEngine()
     }
     for (const word& name : walls)
     {
-        V2 p, n;
+        VecD p, n;
         planar(name, p, n, "walls");
-        engine_->addWall(p, n, name);
+        e.addWall(p, n, name);
     }
     for (const word& name : refl)
     {
-        V2 p, n;
+        VecD p, n;
         planar(name, p, n, "reflectors");
-        engine_->addReflector(p, n, name);
+        e.addReflector(p, n, name);
     }
 
     drag_ = aeolianDragModel::New
     (
         d.subDict("drag"), rhoc_.value(), muc_.value()
     );
-    engine_->setDrag(drag_.get());
+    e.setDrag(drag_.get());
 }
 
 
 void Foam::aeolianCloud::loadParcels()
 {
-    engineType& e = engine_();
+    dim_ == 3 ? loadParcelsD<3>() : loadParcelsD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::loadParcelsD()
+{
+    engineD<D>& e = eng<D>();
     e.clear();
 
     // Species from the distinct (d, rho) pairs of the parcels and of the
@@ -861,7 +1018,7 @@ void Foam::aeolianCloud::loadParcels()
         }
     }
 
-    std::vector<dem::HistoryEntry<2>> hist;
+    std::vector<dem::HistoryEntry<D>> hist;
     cellOf_.setSize(size());
     label i = 0;
     for (const aeolianParcel& p : *this)
@@ -894,10 +1051,10 @@ void Foam::aeolianCloud::loadParcels()
                 << exit(FatalError);
         }
         // A grain inside a wall would be shot out by the stored spring
-        for (const dem::Wall<2>& w : e.walls())
+        for (const dem::Wall<D>& w : e.walls())
         {
             const scalar ratio =
-                (0.5*p.d() - dem::dot(toV2(x) - w.p, w.n))/p.d();
+                (0.5*p.d() - dem::dot(toVec<D>(x) - w.p, w.n))/p.d();
             if (ratio > e.settings().overlapWarn)
             {
                 FatalIOErrorInFunction(dict_)
@@ -911,24 +1068,43 @@ void Foam::aeolianCloud::loadParcels()
             }
         }
         const label sp = speciesOf(p.d(), p.rho(), p.fixed());
-        const int k = e.add(p.id(), sp, toV2(x), toV2(p.U()), p.omega().z());
-        e.setAPrev(k, toV2(p.aPrev()));
+        const int k = e.add
+        (
+            p.id(), sp, toVec<D>(x), toVec<D>(p.U()),
+            aeolianDim::toSpin<D>(p.omega())
+        );
+        e.setAPrev(k, toVec<D>(p.aPrev()));
         const labelList& ids = p.contactIds();
         const scalarList& st = p.contactState();
+        // (per entry: the tangential displacement, the last normal force)
+        const label nS = aeolianDim::Sizes<D>::tangent + 1;
+        if (st.size() != nS*ids.size())
+        {
+            FatalErrorInFunction
+                << "Particle " << p.id() << " has " << ids.size()
+                << " contact histories (contactIds) but " << st.size()
+                << " values in contactState: a " << D << "D scene stores "
+                << nS << " per contact. The state of time "
+                << mesh_.time().timeName() << " was written by a "
+                << (D == 2 ? 3 : 2) << "D scene or is damaged: remake the bed"
+                << " (aeolianBedInit) or start from a time of this scene."
+                << exit(FatalError);
+        }
         forAll(ids, c)
         {
-            dem::HistoryEntry<2> h;
+            dem::HistoryEntry<D> h;
             h.a = p.id(); h.b = ids[c];
-            h.deltaT = st[2*c]; h.fnPrev = st[2*c + 1];
+            h.deltaT = aeolianDim::readTangent<D>(st.cdata() + nS*c);
+            h.fnPrev = st[nS*c + nS - 1];
             hist.push_back(h);
         }
         cellOf_[i++] = p.cell();
     }
-    if (exchange_.valid())
+    if (exch<D>())
     {
         // A pair across processors is stored once (with its lower id):
         // give the neighbours the entries, the build keeps those it needs
-        exchange_->shareHistory(hist);
+        exch<D>()->shareHistory(hist);
     }
     guarded(mesh_.time(), "history import", [&]{ e.importHistory(hist); });
 
@@ -950,29 +1126,43 @@ void Foam::aeolianCloud::loadParcels()
 }
 
 
-Foam::scalar Foam::aeolianCloud::wrapX(const scalar x) const
+Foam::point Foam::aeolianCloud::wrap(const point& x) const
 {
-    return Lx_ > 0 ? x - Lx_*std::floor((x - x0_)/Lx_) : x;
+    point r(x);
+    for (direction k = 0; k < vector::nComponents; ++k)
+    {
+        if (L_[k] > 0) r[k] = x[k] - L_[k]*std::floor((x[k] - origin_[k])/L_[k]);
+    }
+    return r;
 }
 
 
+template<int D>
 Foam::point Foam::aeolianCloud::meshPoint(const label i) const
 {
-    const V2& x = engine_->x(int(i));
-    return point(wrapX(x[0]), x[1], zMid_);
+    const dem::Vec<D>& x = eng<D>().x(int(i));
+    return wrap(point(x[0], x[1], D == 3 ? x[D - 1] : zMid_));
 }
 
 
 void Foam::aeolianCloud::locate()
 {
-    engineType& e = engine_();
+    dim_ == 3 ? locateD<3>() : locateD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::locateD()
+{
+    typedef dem::Vec<D> VecD;
+    engineD<D>& e = eng<D>();
     const label n = e.nLocal();
     cellOf_.setSize(n, -1);
 
     for (label i = 0; i < n; ++i)
     {
         // (the engine wraps periodic positions only at its rebuilds)
-        const point x(meshPoint(i));
+        const point x(meshPoint<D>(i));
         label c = cellOf_[i];
         if (c >= 0 && mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
         {
@@ -997,21 +1187,25 @@ void Foam::aeolianCloud::locate()
 
     // In parallel the engine does not wrap periodic positions: do it here
     // (a particle that stays on this processor across the boundary)
-    if (exchange_.valid() && Lx_ > 0)
+    if (exch<D>() && (L_.x() > 0 || L_.z() > 0))
     {
         for (label i = 0; i < n; ++i)
         {
-            V2 x = e.x(i);
-            const scalar xw = wrapX(x[0]);
-            if (xw != x[0] && cellOf_[i] >= 0)
+            VecD x = e.x(i);
+            const point xw(meshPoint<D>(i));
+            bool moved = false;
+            for (int k = 0; k < D; ++k)
             {
-                x[0] = xw;
+                if (xw[k] != x[k]) { x[k] = xw[k]; moved = true; }
+            }
+            if (moved && cellOf_[i] >= 0)
+            {
                 e.setState(int(i), x, e.v(i), e.w(i));
             }
         }
     }
 
-    if (exchange_.valid())
+    if (exch<D>())
     {
         // Particles that left this processor's cells move to a neighbour
         labelList leaving;
@@ -1022,12 +1216,14 @@ void Foam::aeolianCloud::locate()
         }
         const scalar z = zMid_;
         const fvMesh& mesh = mesh_;
-        const label lost = exchange_->migrate
+        const label lost = exch<D>()->migrate
         (
             e, leaving,
-            [&mesh, z](const aeolianGhostExchange::V2& x)
+            [&mesh, z](const VecD& x)
             {
-                return mesh.findCell(point(x[0], x[1], z)) >= 0;
+                return
+                    mesh.findCell(point(x[0], x[1], D == 3 ? x[D - 1] : z))
+                 >= 0;
             }
         );
         // Mirror the engine's removals (the last takes the index) and
@@ -1044,7 +1240,7 @@ void Foam::aeolianCloud::locate()
         cellOf_.setSize(e.nLocal(), -1);
         for (label i = n0; i < e.nLocal(); ++i)
         {
-            cellOf_[i] = mesh_.findCell(meshPoint(i));
+            cellOf_[i] = mesh_.findCell(meshPoint<D>(i));
         }
         if (lost)
         {
@@ -1063,8 +1259,8 @@ void Foam::aeolianCloud::locate()
         if (cellOf_[i] < 0)
         {
             WarningInFunction
-                << "Particle " << e.id(i) << " at (" << e.x(i)[0] << " "
-                << e.x(i)[1] << ") left the mesh at time "
+                << "Particle " << e.id(i) << " at " << toVector(e.x(i))
+                << " left the mesh at time "
                 << mesh_.time().timeName() << ": removed and counted."
                 << endl;
             e.remove(int(i));
@@ -1076,7 +1272,8 @@ void Foam::aeolianCloud::locate()
 }
 
 
-void Foam::aeolianCloud::sortGrains()
+template<int D>
+void Foam::aeolianCloud::sortGrainsD()
 {
     // The grains in columns of 4 diameters, upwards within a column: the
     // partners of a pair lie close in the engine's arrays. The order decays
@@ -1088,7 +1285,7 @@ void Foam::aeolianCloud::sortGrains()
     {
         return;
     }
-    engineType& e = engine_();
+    engineD<D>& e = eng<D>();
     scalar dMax = 0;
     for (const dem::Species& sp : e.species()) dMax = max(dMax, sp.d);
     if (e.nLocal() == 0) return;
@@ -1116,7 +1313,8 @@ namespace
 
 void Foam::aeolianCloud::setUpDivided()
 {
-    // Cells that are boxes aligned with x and y, at least one grain wide:
+    // Cells that are boxes aligned with the axes, at least one grain wide
+    // (in x and y, and z in 3D):
     // a grain then overlaps at most two cells in each direction, and its
     // share of a cell is the product of its shares of the cell's x and y
     // ranges (exact where it overlaps one face, the product where it
@@ -1137,6 +1335,7 @@ void Foam::aeolianCloud::setUpDivided()
         cellBox_[c] = b;
         const vector s = b.span();
         minW = min(minW, min(s.x(), s.y()));
+        if (dim_ == 3) minW = min(minW, s.z());
         minCellHeight_ = min(minCellHeight_, s.y());
         if (bad < 0 && mag(s.x()*s.y()*s.z() - mesh_.V()[c]) > 1e-6*mesh_.V()[c])
         {
@@ -1173,17 +1372,18 @@ void Foam::aeolianCloud::setUpDivided()
 }
 
 
+template<int D>
 void Foam::aeolianCloud::divideGrain
 (
     const label i, DynamicList<label>& cells, DynamicList<scalar>& w
 ) const
 {
-    const engineType& e = engine_();
+    const engineD<D>& e = eng<D>();
     const label c = cellOf_[i];
     const scalar R = e.radius(int(i));
     // (spread: half the segment's height in y)
     const scalar Hy = spreadHeight_ > 0 ? 0.5*spreadHeight_ : R;
-    const point x(meshPoint(i));
+    const point x(meshPoint<D>(i));
     cells.clear();
     w.clear();
     const boundBox& b = cellBox_[c];
@@ -1191,6 +1391,7 @@ void Foam::aeolianCloud::divideGrain
     (
         x.x() - R >= b.min().x() && x.x() + R <= b.max().x()
      && x.y() - Hy >= b.min().y() && x.y() + Hy <= b.max().y()
+     && (D == 2 || (x.z() - R >= b.min().z() && x.z() + R <= b.max().z()))
     )
     {
         cells.append(c);
@@ -1220,20 +1421,31 @@ void Foam::aeolianCloud::divideGrain
     // (points in y no farther apart than the least cell height: every
     // row of cells the segment or the sphere reaches)
     const label ny = max(1, label(std::ceil(Hy/(0.5*minCellHeight_))));
+    const int nz = D == 3 ? 1 : 0;
     for (int ix = -1; ix <= 1; ++ix)
     {
         for (label iy = -ny; iy <= ny; ++iy)
         {
-            if (!ix && !iy) continue;
-            const point p
-            (
-                wrapX(x.x() + ix*R*(1 - 1e-9)),
-                x.y() + scalar(iy)/ny*Hy*(1 - 1e-9), zMid_
-            );
-            // (outside the mesh, e.g. below the bottom wall: no cell)
-            if (!mesh_.bounds().contains(p)) continue;
-            const label k = cellOfPoint(p);
-            if (k >= 0 && !cells.found(k)) cells.append(k);
+            for (int iz = -nz; iz <= nz; ++iz)
+            {
+                if (!ix && !iy && !iz) continue;
+                const point p
+                (
+                    wrap
+                    (
+                        point
+                        (
+                            x.x() + ix*R*(1 - 1e-9),
+                            x.y() + scalar(iy)/ny*Hy*(1 - 1e-9),
+                            D == 3 ? x.z() + iz*R*(1 - 1e-9) : zMid_
+                        )
+                    )
+                );
+                // (outside the mesh, e.g. below the bottom wall: no cell)
+                if (!mesh_.bounds().contains(p)) continue;
+                const label k = cellOfPoint(p);
+                if (k >= 0 && !cells.found(k)) cells.append(k);
+            }
         }
     }
 
@@ -1244,15 +1456,21 @@ void Foam::aeolianCloud::divideGrain
     for (const label k : cells)
     {
         const boundBox& bk = cellBox_[k];
-        scalar dx0 = bk.min().x() - x.x(), dx1 = bk.max().x() - x.x();
-        if (Lx_ > 0)
+        // (the share of the box's range in direction j, the nearest
+        // periodic image)
+        auto share = [&](const direction j)
         {
-            const scalar mid = 0.5*(dx0 + dx1);
-            const scalar shift = Lx_*std::round(mid/Lx_);
-            dx0 -= shift;
-            dx1 -= shift;
-        }
-        const scalar fx = capFraction(dx1, R) - capFraction(dx0, R);
+            scalar d0 = bk.min()[j] - x[j], d1 = bk.max()[j] - x[j];
+            if (L_[j] > 0)
+            {
+                const scalar mid = 0.5*(d0 + d1);
+                const scalar shift = L_[j]*std::round(mid/L_[j]);
+                d0 -= shift;
+                d1 -= shift;
+            }
+            return capFraction(d1, R) - capFraction(d0, R);
+        };
+        const scalar fx = D == 3 ? share(0)*share(2) : share(0);
         const scalar fy =
             spreadHeight_ > 0
           ? max
@@ -1271,7 +1489,14 @@ void Foam::aeolianCloud::divideGrain
 
 void Foam::aeolianCloud::computeAlpha()
 {
-    const engineType& e = engine_();
+    dim_ == 3 ? computeAlphaD<3>() : computeAlphaD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::computeAlphaD()
+{
+    const engineD<D>& e = eng<D>();
     scalarField theta(mesh_.nCells(), 0);
     const scalar pi = constant::mathematical::pi;
     if (divided_)
@@ -1281,7 +1506,7 @@ void Foam::aeolianCloud::computeAlpha()
         for (label i = 0; i < e.nLocal(); ++i)
         {
             const scalar d = 2*e.radius(i);
-            divideGrain(i, cells, w);
+            divideGrain<D>(i, cells, w);
             forAll(cells, j) theta[cells[j]] += w[j]*pi*d*d*d/6;
         }
     }
@@ -1310,21 +1535,22 @@ void Foam::aeolianCloud::computeAlpha()
 }
 
 
-void Foam::aeolianCloud::storeParcels()
+template<int D>
+void Foam::aeolianCloud::storeParcelsD()
 {
     // Particles that crossed to another processor (or left the mesh)
     // during the sub-steps of this gas step move now, not at the next
     // step, so that every written parcel lies in a local cell (the same
     // migration the next step's locate() would do: results unchanged)
-    locate();
+    locateD<D>();
 
     // Rebuild the parcel list from the engine (particles may have been
     // removed, or have moved between processors, since the last write)
-    const engineType& e = engine_();
+    const engineD<D>& e = eng<D>();
     clear();
     for (label i = 0; i < e.nLocal(); ++i)
     {
-        const point x(meshPoint(i));
+        const point x(meshPoint<D>(i));
         label c = i < cellOf_.size() ? cellOf_[i] : -1;
         if (c < 0 || !mesh_.pointInCell(x, c, polyMesh::FACE_PLANES))
         {
@@ -1343,12 +1569,7 @@ void Foam::aeolianCloud::storeParcels()
     label i = 0;
     for (aeolianParcel& p : *this)
     {
-        p.setState
-        (
-            vector(e.v(i)[0], e.v(i)[1], 0),
-            vector(0, 0, e.w(i)),
-            vector(e.aPrev(i)[0], e.aPrev(i)[1], 0)
-        );
+        p.setState(toVector(e.v(i)), spinVector(e.w(i)), toVector(e.aPrev(i)));
         const auto& h = hist[i];
         DynamicList<label> ids;
         DynamicList<scalar> st;
@@ -1357,7 +1578,7 @@ void Foam::aeolianCloud::storeParcels()
             if (en.a == e.id(i))
             {
                 ids.append(label(en.b));
-                st.append(en.deltaT);
+                aeolianDim::append(st, en.deltaT);
                 st.append(en.fnPrev);
             }
         }
@@ -1369,20 +1590,21 @@ void Foam::aeolianCloud::storeParcels()
 
 // * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
 
-void Foam::aeolianCloud::seeGas()
+template<int D>
+void Foam::aeolianCloud::seeGasD()
 {
     // Cells, fluid fraction, and the gas each particle sees during the
     // sub-steps (the gas of its cell at the start of the gas step)
-    engineType& e = engine_();
+    engineD<D>& e = eng<D>();
     stepDragValid_ = false;
-    locate();
-    sortGrains();
-    computeAlpha();
+    locateD<D>();
+    sortGrainsD<D>();
+    computeAlphaD<D>();
     UcSeen_ = Uc_.primitiveField();
     for (label i = 0; i < e.nLocal(); ++i)
     {
         const label c = cellOf_[i];
-        e.setFluid(int(i), toV2(UcSeen_[c]), alphac_[c]);
+        e.setFluid(int(i), toVec<D>(UcSeen_[c]), alphac_[c]);
     }
     e.resetDragImpulse();
 }
@@ -1390,8 +1612,16 @@ void Foam::aeolianCloud::seeGas()
 
 void Foam::aeolianCloud::evolve()
 {
+    dim_ == 3 ? evolveD<3>() : evolveD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::evolveD()
+{
+    typedef dem::Vec<D> VecD;
     clockTime clock;
-    engineType& e = engine_();
+    engineD<D>& e = eng<D>();
     const scalar dtGas = mesh_.time().deltaTValue();
     const label nSub = label(std::round(dtGas/e.settings().dt));
     if (nSub < 1 || mag(e.settings().dt*nSub - dtGas) > 1e-9*dtGas)
@@ -1404,7 +1634,7 @@ void Foam::aeolianCloud::evolve()
             << exit(FatalError);
     }
 
-    seeGas();
+    seeGasD<D>();
     cpuCoupling_ += clock.timeIncrement();
 
     // Samplers active at this time
@@ -1464,9 +1694,9 @@ void Foam::aeolianCloud::evolve()
     for (label i = 0; i < e.nLocal(); ++i)
     {
         const label c = cellOf_[i];
-        const V2& I = e.dragImpulse(int(i));
-        UTrans_[c] += vector(I[0], I[1], 0);
-        const V2 ur = toV2(UcSeen_[c]) - e.v(i);
+        const VecD& I = e.dragImpulse(int(i));
+        UTrans_[c] += toVector(I);
+        const VecD ur = toVec<D>(UcSeen_[c]) - e.v(i);
         const scalar m = e.mass(i);
         // (beta from the engine's drag cache where it holds, as the last
         // sub-step used it: the law is evaluated only for the grains whose
@@ -1483,17 +1713,24 @@ void Foam::aeolianCloud::evolve()
     }
     cpuCoupling_ += clock.timeIncrement();
 
-    writeLogLine();
+    writeLogLineD<D>();
 }
 
 
 void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
 {
-    engineType& e = engine_();
-    seeGas();
+    dim_ == 3 ? sampleStateD<3>(sampler) : sampleStateD<2>(sampler);
+}
+
+
+template<int D>
+void Foam::aeolianCloud::sampleStateD(aeolianSampler& sampler)
+{
+    engineD<D>& e = eng<D>();
+    seeGasD<D>();
 
     sampler.beginSample(aeolianGrains(e));
-    e.setSampler(&sampler);
+    e.setSampler(static_cast<dem::ContactSampler<D>*>(&sampler));
     guarded(mesh_.time(), "step", [&]{ e.step(true); });
     e.setSampler(nullptr);
     sampler.endSample();
@@ -1506,15 +1743,21 @@ void Foam::aeolianCloud::sampleState(aeolianSampler& sampler)
     UCoeff_.field() = 0;
     for (label i = 0; i < e.nLocal(); ++i)
     {
-        const V2& I = e.dragImpulse(int(i));
-        UTrans_[cellOf_[i]] += scale*vector(I[0], I[1], 0);
+        UTrans_[cellOf_[i]] += scale*toVector(e.dragImpulse(int(i)));
     }
 }
 
 
 void Foam::aeolianCloud::settle(const scalar duration)
 {
-    engineType& e = engine_();
+    dim_ == 3 ? settleD<3>(duration) : settleD<2>(duration);
+}
+
+
+template<int D>
+void Foam::aeolianCloud::settleD(const scalar duration)
+{
+    engineD<D>& e = eng<D>();
     e.setDrag(nullptr);
     const label nSteps = label(std::ceil(duration/e.settings().dt));
     Info<< "Settling " << e.nLocal() << " particles for " << duration
@@ -1535,17 +1778,24 @@ void Foam::aeolianCloud::settle(const scalar duration)
         }
     }
     e.setDrag(drag_.get());
-    locate();
-    computeAlpha();
+    locateD<D>();
+    computeAlphaD<D>();
 }
 
 
 void Foam::aeolianCloud::correctCoupling()
 {
+    dim_ == 3 ? correctCouplingD<3>() : correctCouplingD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::correctCouplingD()
+{
     // The particles felt the gas velocity of the start of the step; the
     // gas solve used an implicit coefficient: give the particles the same
     // implicit part, so the exchange closes exactly
-    engineType& e = engine_();
+    engineD<D>& e = eng<D>();
     const scalar dtGas = mesh_.time().deltaTValue();
     vector toParticles(Zero);
     for (label i = 0; i < e.nLocal(); ++i)
@@ -1553,10 +1803,9 @@ void Foam::aeolianCloud::correctCoupling()
         const label c = cellOf_[i];
         const vector du = Uc_[c] - UcSeen_[c];
         const scalar f = betaEff_[i]*dtGas/e.mass(i);
-        e.kick(int(i), toV2(f*du));
+        e.kick(int(i), toVec<D>(f*du));
         // Momentum given to the grain by the gas over this gas step
-        const V2& I = e.dragImpulse(int(i));
-        toParticles += vector(I[0], I[1], 0) + e.mass(i)*f*du;
+        toParticles += toVector(e.dragImpulse(int(i))) + e.mass(i)*f*du;
     }
 
     // The same exchange seen by the gas: its momentum source with the
@@ -1580,20 +1829,23 @@ bool Foam::aeolianCloud::gasStepDrag
     const label i, label& cell, vector& force
 ) const
 {
-    const engineType& e = engine_();
+    const label n = dim_ == 3 ? engine3_->nLocal() : engine2_->nLocal();
     if
     (
-        !stepDragValid_ || betaEff_.size() != e.nLocal()
-     || cellOf_.size() < e.nLocal() || i < 0 || i >= e.nLocal()
+        !stepDragValid_ || betaEff_.size() != n
+     || cellOf_.size() < n || i < 0 || i >= n
     )
     {
         return false;
     }
     const scalar dtGas = mesh_.time().deltaTValue();
     cell = cellOf_[i];
-    const V2& I = e.dragImpulse(int(i));
+    const vector I =
+        dim_ == 3
+      ? toVector(engine3_->dragImpulse(int(i)))
+      : toVector(engine2_->dragImpulse(int(i)));
     const vector du = Uc_[cell] - UcSeen_[cell];
-    force = vector(I[0], I[1], 0)/dtGas + betaEff_[i]*du;
+    force = I/dtGas + betaEff_[i]*du;
     return true;
 }
 
@@ -1652,13 +1904,33 @@ Foam::aeolianCloud::SU(volVectorField& U) const
 
 Foam::label Foam::aeolianCloud::nParticles() const
 {
-    return returnReduce(label(engine_->nLocal()), sumOp<label>());
+    const label n = dim_ == 3 ? engine3_->nLocal() : engine2_->nLocal();
+    return returnReduce(n, sumOp<label>());
+}
+
+
+Foam::scalar Foam::aeolianCloud::demDeltaT() const
+{
+    return dim_ == 3 ? engine3_->settings().dt : engine2_->settings().dt;
+}
+
+
+Foam::aeolianGrains Foam::aeolianCloud::grains() const
+{
+    return dim_ == 3 ? aeolianGrains(engine3_()) : aeolianGrains(engine2_());
 }
 
 
 Foam::scalar Foam::aeolianCloud::bedSurface() const
 {
-    const engineType& e = engine_();
+    return dim_ == 3 ? bedSurfaceD<3>() : bedSurfaceD<2>();
+}
+
+
+template<int D>
+Foam::scalar Foam::aeolianCloud::bedSurfaceD() const
+{
+    const engineD<D>& e = eng<D>();
     const label n = e.nLocal();
     const scalar pi = constant::mathematical::pi;
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
@@ -1688,13 +1960,14 @@ Foam::scalar Foam::aeolianCloud::bedSurface() const
 }
 
 
-void Foam::aeolianCloud::writeLogLine()
+template<int D>
+void Foam::aeolianCloud::writeLogLineD()
 {
-    const engineType& e = engine_();
+    const engineD<D>& e = eng<D>();
     const label nLocal = e.nLocal();
 
     const scalar dRef = dict_.subDict("particle").get<scalar>("d");
-    const scalar surface = bedSurface();
+    const scalar surface = bedSurfaceD<D>();
     scalar Q = 0, vmax = 0, airborne = 0;
     // (and per size class, with several: species k < classes is class k)
     scalarList Qk(classes_.size() > 1 ? classes_.size() : 0, Zero);
@@ -1777,12 +2050,12 @@ void Foam::aeolianCloud::writeLogLine()
     const scalar t0 = t.startTime().value(), t1 = t.endTime().value();
     const scalar frac = t1 > t0 ? (t.value() - t0)/(t1 - t0) : 1;
     const scalar elapsed = t.elapsedClockTime();
-    const engineType::Stats& st = engine_->stats();
+    const typename engineD<D>::Stats& st = e.stats();
     Info<< nl << "Cloud CPU: DEM " << cpuDEM_ << " s  coupling "
         << cpuCoupling_ << " s  progress " << 100*frac << " %  ETA "
         << (frac > 0 ? elapsed*(1 - frac)/frac : 0) << " s  list builds "
         << st.nRebuilds << " in " << st.nSteps << " DEM steps  pairs listed "
-        << engine_->nPairCandidates() << " in contact " << st.nContacts
+        << e.nPairCandidates() << " in contact " << st.nContacts
         << endl;
 }
 
@@ -1795,7 +2068,8 @@ bool Foam::aeolianCloud::writeObject
     const bool valid
 ) const
 {
-    const_cast<aeolianCloud&>(*this).storeParcels();
+    aeolianCloud& c = const_cast<aeolianCloud&>(*this);
+    dim_ == 3 ? c.storeParcelsD<3>() : c.storeParcelsD<2>();
     return Cloud<aeolianParcel>::writeObject(fmt, ver, cmp, valid);
 }
 
@@ -1997,7 +2271,14 @@ void Foam::aeolianCloud::checkSettingsKeys() const
 
 void Foam::aeolianCloud::checkDamping() const
 {
-    const engineType& e = engine_();
+    dim_ == 3 ? checkDampingD<3>() : checkDampingD<2>();
+}
+
+
+template<int D>
+void Foam::aeolianCloud::checkDampingD() const
+{
+    const engineD<D>& e = eng<D>();
     if (e.species().empty()) return;
 
     // The lightest species gives the most damped contacts

@@ -9,6 +9,14 @@ Class
 Description
     The Lagrangian cloud of soft spheres coupled to the gas.
 
+    The scene's dimension comes from the mesh: one cell thick in z with
+    empty front and back patches is a 2D scene in x-y (the engine's Engine<2>:
+    spin about z, no z arithmetic); a mesh without empty patches is a 3D
+    scene (Engine<3>), its horizontal directions x and z cyclic or bounded
+    by walls or reflectors. The choice is made once, at construction; each
+    function that touches the engine is a template on the dimension (D),
+    called through the scene's.
+
     An OpenFOAM Cloud of aeolianParcel (so lagrangian files, foamToVTK,
     ParaView, decomposePar and reconstructPar see it) that owns the DEM
     engine (src/DEM). Per gas step (evolve()):
@@ -59,7 +67,7 @@ class aeolianCloud
 {
 public:
 
-    typedef aeolian::dem::Engine<2> engineType;
+    template<int D> using engineD = aeolian::dem::Engine<D>;
 
 private:
 
@@ -100,20 +108,28 @@ private:
         List<boundBox> cellBox_;
         scalar minCellHeight_ = 0;
 
-        //- Mesh extent in the empty direction: slab thickness, mid-plane
+        //- The scene's dimension: 2 (x-y, one cell thick in z) or 3
+        int dim_ = 2;
+
+        //- Mesh extent in z: the slab's thickness (2D) or the span (3D),
+        //  and its mid-plane
         scalar thickness_, zMid_;
 
         //- Periodic lengths (0: not periodic) and origin of the domain
-        scalar Lx_, Ly_, width_, x0_, y0_;
+        vector L_, origin_;
+        scalar width_;
 
         //- Interaction range used to find neighbouring processors
         scalar rangeEstimate_;
 
-        //- Ghosts and migration between processors (parallel runs)
-        autoPtr<aeolianGhostExchange> exchange_;
+        //- Ghosts and migration between processors (parallel runs), of
+        //  the scene's dimension
+        autoPtr<aeolianGhostExchange<2>> exchange2_;
+        autoPtr<aeolianGhostExchange<3>> exchange3_;
 
-        //- The engine and the parcel <-> engine index map
-        autoPtr<engineType> engine_;
+        //- The engine of the scene's dimension (the other is not made)
+        autoPtr<engineD<2>> engine2_;
+        autoPtr<engineD<3>> engine3_;
         autoPtr<aeolianDragModel> drag_;
 
         //- The contact law (contactModel) the engine is set up with
@@ -145,10 +161,15 @@ private:
         //- Forwards the contacts of a sampled step to several samplers
         struct MultiSampler
         :
-            public aeolian::dem::ContactSampler<2>
+            public aeolian::dem::ContactSampler<2>,
+            public aeolian::dem::ContactSampler<3>
         {
             DynamicList<aeolianSampler*> targets;
             virtual void contact(const aeolian::dem::ContactSample<2>& c)
+            {
+                for (aeolianSampler* t : targets) t->contact(c);
+            }
+            virtual void contact(const aeolian::dem::ContactSample<3>& c)
             {
                 for (aeolianSampler* t : targets) t->contact(c);
             }
@@ -207,8 +228,13 @@ private:
 
     // Private member functions
 
+        //- The engine and the exchange of dimension D (the scene's)
+        template<int D> engineD<D>& eng() const;
+        template<int D> aeolianGhostExchange<D>* exch() const;
+
         void readSettings();
         void buildEngine();
+        template<int D> void buildEngineD();
 
         //- The state read at the start against the count it was saved
         //  with (time/uniform/lagrangian/<cloud>/cloudState) and itself:
@@ -219,21 +245,29 @@ private:
         //  distance, and no duplicate ids (at a start and after the bed is
         //  made): such a state would blow up or divide by zero
         void checkGrainsApart() const;
+        template<int D> void checkGrainsApartD() const;
         void loadParcels();
-        //- x wrapped into the periodic domain (unchanged if not periodic)
-        scalar wrapX(const scalar x) const;
+        template<int D> void loadParcelsD();
 
-        //- Position of engine particle i in the mesh (wrapped, mid-plane)
-        point meshPoint(const label i) const;
+        //- x (and z in 3D) wrapped into the periodic domain (unchanged
+        //  where not periodic)
+        point wrap(const point& x) const;
+
+        //- Position of engine particle i in the mesh (wrapped; on the
+        //  mid-plane in 2D)
+        template<int D> point meshPoint(const label i) const;
 
         void locate();
+        template<int D> void locateD();
         //- Every sortInterval gas steps: the engine's grains (and cellOf_)
         //  in spatial order
-        void sortGrains();
+        template<int D> void sortGrainsD();
         void computeAlpha();
+        template<int D> void computeAlphaD();
 
         //- The volume of grain i over the cells its sphere overlaps:
         //  (cell, fraction) pairs, the fractions summing to 1
+        template<int D>
         void divideGrain
         (
             label i, DynamicList<label>& cells, DynamicList<scalar>& w
@@ -242,9 +276,15 @@ private:
         //- Cell boxes and the checks of the divided model
         void setUpDivided();
         //- locate, computeAlpha, and the gas each particle sees
-        void seeGas();
-        void storeParcels();
-        void writeLogLine();
+        template<int D> void seeGasD();
+        template<int D> void storeParcelsD();
+        template<int D> void evolveD();
+        template<int D> void sampleStateD(aeolianSampler& sampler);
+        template<int D> void settleD(const scalar duration);
+        template<int D> void correctCouplingD();
+        template<int D> scalar bedSurfaceD() const;
+        template<int D> void writeLogLineD();
+        template<int D> void checkDampingD() const;
 
         // Input and run-time checks (robustness)
 
@@ -313,6 +353,9 @@ public:
             loadParcels(); checkGrainsApart(); locate(); computeAlpha();
         }
 
+        //- The scene's dimension: 2 (x-y, one cell thick in z) or 3
+        int dim() const { return dim_; }
+
         //- DEM alone (wind off, no drag) for a given time
         void settle(const scalar duration);
 
@@ -345,14 +388,11 @@ public:
         void addSampler(aeolianSampler* s) { samplers_.append(s); }
         void removeSampler(aeolianSampler* s);
 
-        //- The engine (for samplers, tests)
-        const engineType& engine() const { return engine_(); }
-
         //- The size classes of 'particle' (diameter, mass fraction)
         const List<Pair<scalar>>& classes() const { return classes_; }
 
         //- The grains of this processor, as samplers see them
-        aeolianGrains grains() const { return aeolianGrains(engine_()); }
+        aeolianGrains grains() const;
 
         //- After correctCoupling, until the next evolve: the cell of grain
         //  i (as grains() orders them) and the gas's force on it over the
@@ -366,13 +406,12 @@ public:
 
         //- Gravity [m/s^2]
         const vector& g() const { return g_; }
-        engineType& engine() { return engine_(); }
 
         //- Number of particles (global)
         label nParticles() const;
 
         //- The DEM time step [s] (a gas step is a whole number of them)
-        scalar demDeltaT() const { return engine_->settings().dt; }
+        scalar demDeltaT() const;
 
         //- Bed surface height: where the horizontally averaged solid
         //  fraction (bins two diameters thick) falls below half of its
@@ -385,7 +424,8 @@ public:
         //- Particles lost (left the mesh) so far
         label nLost() const { return nLost_; }
 
-        //- Slab thickness (one particle diameter in the paper's case)
+        //- Extent in z: the slab thickness of a 2D scene (one particle
+        //  diameter in the paper's case), the span of a 3D one
         scalar thickness() const { return thickness_; }
 
         //- Write: parcels get the engine state first

@@ -12,62 +12,19 @@
 
 using namespace aeolian;
 
-namespace
-{
-    typedef Foam::aeolianGhostExchange::V2 V2;
-
-    V2 mk(Foam::scalar x, Foam::scalar y)
-    {
-        V2 r; r[0] = x; r[1] = y;
-        return r;
-    }
-
-    // Per-particle scalar record of a ghost: x - shift, v, w, aPrev
-    const int nGhostScalars = 7;
-
-    struct State { V2 x, v; Foam::scalar w; V2 a; };
-
-    //- Append the record of local particle i, seen through shift s
-    void packState
-    (
-        Foam::DynamicList<Foam::scalar>& S,
-        const aeolian::dem::Engine<2>& e, Foam::label i, const V2& s
-    )
-    {
-        const V2 x = e.x(i) - s;
-        S.append(x[0]); S.append(x[1]);
-        S.append(e.v(i)[0]); S.append(e.v(i)[1]);
-        S.append(e.w(i));
-        S.append(e.aPrev(i)[0]); S.append(e.aPrev(i)[1]);
-    }
-
-    //- Read the record at S[ps] and advance ps past it
-    State unpackState(const Foam::List<Foam::scalar>& S, Foam::label& ps)
-    {
-        State st;
-        st.x = mk(S[ps], S[ps + 1]);
-        st.v = mk(S[ps + 2], S[ps + 3]);
-        st.w = S[ps + 4];
-        st.a = mk(S[ps + 5], S[ps + 6]);
-        ps += nGhostScalars;
-        return st;
-    }
-}
-
 
 // * * * * * * * * * * * * * * * * Constructor  * * * * * * * * * * * * * * //
 
-Foam::aeolianGhostExchange::aeolianGhostExchange
+template<int D>
+Foam::aeolianGhostExchange<D>::aeolianGhostExchange
 (
     const boundBox& myBox,
-    scalar Lx,
-    scalar Ly,
+    const VecD& L,
     scalar range
 )
 :
     boxes_(Pstream::nProcs()),
-    Lx_(Lx),
-    Ly_(Ly),
+    L_(L),
     allNeighbours_(false),
     debugBuild_(std::getenv("AEOLIAN_DEBUG_EXCHANGE") != nullptr),
     nMsgBuild_(0),
@@ -92,31 +49,34 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
     {
         Link l;
         l.proc = proci;
-        DynamicList<V2> shifts;
-        for (int sx = -1; sx <= 1; ++sx)
+        DynamicList<VecD> shifts;
+        // (each periodic direction shifted by -1, 0 or +1 period; x the
+        // slowest, the last direction the fastest)
+        const int nS = D == 3 ? 27 : 9;
+        for (int si = 0; si < nS; ++si)
         {
-            if (sx && !(Lx_ > 0)) continue;
-            for (int sy = -1; sy <= 1; ++sy)
+            int sk[3];
+            for (int k = D - 1, r = si; k >= 0; --k, r /= 3) sk[k] = r % 3 - 1;
+            bool zero = true, fixedDir = false;
+            for (int k = 0; k < D; ++k)
             {
-                if (sy && !(Ly_ > 0)) continue;
-                if (proci == Pstream::myProcNo() && !sx && !sy) continue;
-                const V2 s = mk(sx*Lx_, sy*Ly_);
-                // Its region shifted by s, grown by the range, meets ours
-                boundBox b = boxes_[proci];
-                b.min() += vector(s[0], s[1], 0);
-                b.max() += vector(s[0], s[1], 0);
-                b.inflate(0);
-                b.min() -= vector(range, range, 0);
-                b.max() += vector(range, range, 0);
-                if
-                (
-                    b.min().x() <= mine.max().x() && b.max().x() >= mine.min().x()
-                 && b.min().y() <= mine.max().y() && b.max().y() >= mine.min().y()
-                )
-                {
-                    shifts.append(s);
-                }
+                zero = zero && !sk[k];
+                fixedDir = fixedDir || (sk[k] && !(L_[k] > 0));
             }
+            if (fixedDir || (proci == Pstream::myProcNo() && zero)) continue;
+            VecD s;
+            for (int k = 0; k < D; ++k) s[k] = sk[k]*L_[k];
+            // Its region shifted by s, grown by the range, meets ours
+            // (in 2D the boxes' z extents are those of the one-cell slab)
+            const boundBox& b = boxes_[proci];
+            bool meets = true;
+            for (int k = 0; k < D; ++k)
+            {
+                meets = meets
+                    && b.min()[k] + s[k] - range <= mine.max()[k]
+                    && b.max()[k] + s[k] + range >= mine.min()[k];
+            }
+            if (meets) shifts.append(s);
         }
         if (shifts.size())
         {
@@ -136,19 +96,53 @@ Foam::aeolianGhostExchange::aeolianGhostExchange
 
 // * * * * * * * * * * * * * * Private functions * * * * * * * * * * * * * * //
 
-bool Foam::aeolianGhostExchange::near
+template<int D>
+bool Foam::aeolianGhostExchange<D>::near
 (
-    const boundBox& b, const V2& x, scalar r
+    const boundBox& b, const VecD& x, scalar r
 )
 {
-    return
-        x[0] >= b.min().x() - r && x[0] <= b.max().x() + r
-     && x[1] >= b.min().y() - r && x[1] <= b.max().y() + r;
+    for (int k = 0; k < D; ++k)
+    {
+        if (!(x[k] >= b.min()[k] - r && x[k] <= b.max()[k] + r)) return false;
+    }
+    return true;
 }
 
 
+template<int D>
+void Foam::aeolianGhostExchange<D>::packState
+(
+    DynamicList<scalar>& S, const engineType& e, label i, const VecD& s
+)
+{
+    const VecD x = e.x(i) - s;
+    for (int k = 0; k < D; ++k) S.append(x[k]);
+    for (int k = 0; k < D; ++k) S.append(e.v(i)[k]);
+    aeolianDim::append(S, e.w(i));
+    for (int k = 0; k < D; ++k) S.append(e.aPrev(i)[k]);
+}
+
+
+template<int D>
+typename Foam::aeolianGhostExchange<D>::State
+Foam::aeolianGhostExchange<D>::unpackState(const List<scalar>& S, label& ps)
+{
+    State st;
+    const scalar* p = S.cdata() + ps;
+    for (int k = 0; k < D; ++k) st.x[k] = p[k];
+    for (int k = 0; k < D; ++k) st.v[k] = p[D + k];
+    st.w = aeolianDim::readTangent<D>(p + 2*D);
+    const int a = 2*D + aeolianDim::Sizes<D>::spin;
+    for (int k = 0; k < D; ++k) st.a[k] = p[a + k];
+    ps += nGhostScalars;
+    return st;
+}
+
+
+template<int D>
 template<class T>
-void Foam::aeolianGhostExchange::exchange
+void Foam::aeolianGhostExchange<D>::exchange
 (
     const List<DynamicList<T>>& send,
     List<List<T>>& recv,
@@ -230,7 +224,8 @@ void Foam::aeolianGhostExchange::exchange
 
 // * * * * * * * * * * * * * * * Member functions  * * * * * * * * * * * * * //
 
-Foam::aeolianGhostExchange::~aeolianGhostExchange()
+template<int D>
+Foam::aeolianGhostExchange<D>::~aeolianGhostExchange()
 {
     const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
     if (steps)
@@ -245,19 +240,22 @@ Foam::aeolianGhostExchange::~aeolianGhostExchange()
 }
 
 
-bool Foam::aeolianGhostExchange::reduceOr(bool b)
+template<int D>
+bool Foam::aeolianGhostExchange<D>::reduceOr(bool b)
 {
     return returnReduce(b, orOp<bool>());
 }
 
 
-double Foam::aeolianGhostExchange::reduceMax(double x)
+template<int D>
+double Foam::aeolianGhostExchange<D>::reduceMax(double x)
 {
     return returnReduce(x, maxOp<scalar>());
 }
 
 
-void Foam::aeolianGhostExchange::build(engineType& e, double range)
+template<int D>
+void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
 {
     nMsgBuild_ = nBytesBuild_ = 0;
     const label n = e.nLocal();
@@ -273,7 +271,7 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
         {
             DynamicList<label>& idx = l.sendIdx[si];
             idx.clear();
-            const V2& s = l.shifts[si];
+            const VecD& s = l.shifts[si];
             for (label i = 0; i < n; ++i)
             {
                 if (near(b, e.x(i) - s, range)) idx.append(i);
@@ -338,23 +336,26 @@ void Foam::aeolianGhostExchange::build(engineType& e, double range)
 }
 
 
-void Foam::aeolianGhostExchange::forward(engineType& e)
+template<int D>
+void Foam::aeolianGhostExchange<D>::forward(engineType& e)
 {
     refresh(e, nullptr);
 }
 
 
-bool Foam::aeolianGhostExchange::forwardOr(engineType& e, bool rebuild)
+template<int D>
+bool Foam::aeolianGhostExchange<D>::forwardOr(engineType& e, bool rebuild)
 {
     if (!allNeighbours_)
     {
-        return aeolian::dem::GhostExchange<2>::forwardOr(e, rebuild);
+        return aeolian::dem::GhostExchange<D>::forwardOr(e, rebuild);
     }
     return refresh(e, &rebuild);
 }
 
 
-bool Foam::aeolianGhostExchange::refresh(engineType& e, const bool* flag)
+template<int D>
+bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
 {
     // With a flag, each message leads with the sender's flag (0 or 1) and
     // the ghosts are set only when no processor asked for a build
@@ -367,7 +368,7 @@ bool Foam::aeolianGhostExchange::refresh(engineType& e, const bool* flag)
         if (flag) sendS[k].append(*flag ? 1 : 0);
         forAll(l.shifts, si)
         {
-            const V2& s = l.shifts[si];
+            const VecD& s = l.shifts[si];
             for (const label i : l.sendIdx[si])
             {
                 packState(sendS[k], e, i, s);
@@ -409,11 +410,12 @@ bool Foam::aeolianGhostExchange::refresh(engineType& e, const bool* flag)
 }
 
 
-Foam::label Foam::aeolianGhostExchange::migrate
+template<int D>
+Foam::label Foam::aeolianGhostExchange<D>::migrate
 (
     engineType& e,
     const labelList& leaving,
-    const std::function<bool(const V2&)>& accept
+    const std::function<bool(const VecD&)>& accept
 )
 {
     label nMsg = 0, nBytes = 0;
@@ -428,7 +430,7 @@ Foam::label Foam::aeolianGhostExchange::migrate
             const Link& l = links_[k];
             forAll(l.shifts, si)
             {
-                const V2 x = e.x(i) - l.shifts[si];
+                const VecD x = e.x(i) - l.shifts[si];
                 if (!near(boxes_[l.proc], x, 0)) continue;
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
@@ -437,7 +439,8 @@ Foam::label Foam::aeolianGhostExchange::migrate
                 for (const auto& h : hist)
                 {
                     sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
-                    sendS[k].append(h.deltaT); sendS[k].append(h.fnPrev);
+                    aeolianDim::append(sendS[k], h.deltaT);
+                    sendS[k].append(h.fnPrev);
                 }
             }
         }
@@ -457,7 +460,7 @@ Foam::label Foam::aeolianGhostExchange::migrate
     exchange(sendS, recvS, false, nMsg, nBytes);
 
     label kept = 0;
-    std::vector<dem::HistoryEntry<2>> hist;
+    std::vector<historyEntry> hist;
     forAll(links_, k)
     {
         const List<label>& L = recvL[k];
@@ -476,9 +479,11 @@ Foam::label Foam::aeolianGhostExchange::migrate
             }
             for (label h = 0; h < nh; ++h)
             {
-                dem::HistoryEntry<2> en;
+                historyEntry en;
                 en.a = L[pl++]; en.b = L[pl++];
-                en.deltaT = S[ps++]; en.fnPrev = S[ps++];
+                en.deltaT = aeolianDim::readTangent<D>(S.cdata() + ps);
+                ps += aeolianDim::Sizes<D>::tangent;
+                en.fnPrev = S[ps++];
                 if (mine) hist.push_back(en);
             }
         }
@@ -491,9 +496,10 @@ Foam::label Foam::aeolianGhostExchange::migrate
 }
 
 
-void Foam::aeolianGhostExchange::shareHistory
+template<int D>
+void Foam::aeolianGhostExchange<D>::shareHistory
 (
-    std::vector<dem::HistoryEntry<2>>& h
+    std::vector<historyEntry>& h
 ) const
 {
     label nMsg = 0, nBytes = 0;
@@ -505,7 +511,8 @@ void Foam::aeolianGhostExchange::shareHistory
         for (const auto& en : h)
         {
             sendL[k].append(label(en.a)); sendL[k].append(label(en.b));
-            sendS[k].append(en.deltaT); sendS[k].append(en.fnPrev);
+            aeolianDim::append(sendS[k], en.deltaT);
+            sendS[k].append(en.fnPrev);
         }
     }
     List<List<label>> recvL;
@@ -516,10 +523,43 @@ void Foam::aeolianGhostExchange::shareHistory
     {
         for (label j = 0; 2*j < recvL[k].size(); ++j)
         {
-            dem::HistoryEntry<2> en;
+            historyEntry en;
             en.a = recvL[k][2*j]; en.b = recvL[k][2*j + 1];
-            en.deltaT = recvS[k][2*j]; en.fnPrev = recvS[k][2*j + 1];
+            const label nS = aeolianDim::Sizes<D>::tangent + 1;
+            en.deltaT = aeolianDim::readTangent<D>(recvS[k].cdata() + nS*j);
+            en.fnPrev = recvS[k][nS*j + nS - 1];
             h.push_back(en);
         }
     }
 }
+
+
+template<int D>
+Foam::scalar Foam::aeolianGhostExchange<D>::messagesPerStep() const
+{
+    const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
+    return steps ? totMsg_/steps : 0;
+}
+
+
+template<int D>
+Foam::scalar Foam::aeolianGhostExchange<D>::bytesPerStep() const
+{
+    const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
+    return steps ? totBytes_/steps : 0;
+}
+
+
+template<int D>
+Foam::label Foam::aeolianGhostExchange<D>::nNeighbours() const
+{
+    label nbr = 0;
+    for (const Link& l : links_) if (l.proc != Pstream::myProcNo()) ++nbr;
+    return nbr;
+}
+
+
+// * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * //
+
+template class Foam::aeolianGhostExchange<2>;
+template class Foam::aeolianGhostExchange<3>;

@@ -9,14 +9,16 @@ Class
 Description
     Ghosts and migration between processors for the DEM engine.
 
-    Each processor's region is its bounding box in x-y. Two processors are
+    Each processor's region is its bounding box (in x-y in 2D; D is the
+    engine's dimension, taken from the mesh). Two processors are
     neighbours (for a periodic shift s, 0 included) when one's box shifted
     by s comes within the interaction range of the other's; a processor can
     be its own neighbour across a periodic boundary. The neighbour set is
     fixed at set-up (one gather of the boxes); afterwards messages go only
     to neighbours:
       - at each neighbour-list build, every local particle within range of a
-        neighbour's shifted box is sent to it as plain data (id, species,
+        neighbour's shifted box is sent to it (to each such neighbour: near
+        the corner of four processors in 3D, to all three) as plain data (id, species,
         position in the receiver's frame, velocity, spin, last acceleration)
         and becomes a ghost there;
       - at every other DEM step the same ghosts are refreshed, in the same
@@ -44,21 +46,26 @@ Description
 #include "boundBox.H"
 #include "DynamicList.H"
 #include "labelList.H"
-#include "vector2D.H"
+#include "aeolianDim.H"
 #include <functional>
 #include <vector>
 
 namespace Foam
 {
 
+template<int D>
 class aeolianGhostExchange
 :
-    public aeolian::dem::GhostExchange<2>
+    public aeolian::dem::GhostExchange<D>
 {
 public:
 
-    typedef aeolian::dem::Engine<2> engineType;
-    typedef aeolian::dem::Vec<2> V2;
+    typedef aeolian::dem::Engine<D> engineType;
+    typedef aeolian::dem::Vec<D> VecD;
+    typedef aeolian::dem::HistoryEntry<D> historyEntry;
+
+    //- Scalars of a ghost's record: x - shift, v, w, aPrev
+    static const int nGhostScalars = 3*D + aeolianDim::Sizes<D>::spin;
 
     //- A neighbouring processor (possibly this one, across a periodic
     //  boundary) and the shifts that bring its region next to ours: a
@@ -66,7 +73,7 @@ public:
     struct Link
     {
         label proc;
-        List<V2> shifts;
+        List<VecD> shifts;
         //- Local indices sent at the last build, per shift
         List<DynamicList<label>> sendIdx;
         //- Ghost indices received at the last build, in received order
@@ -75,11 +82,11 @@ public:
 
 private:
 
-        //- Per-processor regions in x-y
+        //- Per-processor regions
         List<boundBox> boxes_;
 
         //- Periodic lengths (0: not periodic)
-        scalar Lx_, Ly_;
+        VecD L_;
 
         List<Link> links_;
 
@@ -115,17 +122,26 @@ private:
         bool refresh(engineType&, const bool* flag);
 
         //- Whether point x lies within r of box b
-        static bool near(const boundBox& b, const V2& x, scalar r);
+        static bool near(const boundBox& b, const VecD& x, scalar r);
+
+        //- Append the record of local particle i, seen through shift s
+        static void packState
+        (
+            DynamicList<scalar>& S, const engineType& e, label i, const VecD& s
+        );
+
+        struct State { VecD x, v; typename engineType::Spin w; VecD a; };
+
+        //- Read the record at S[ps] and advance ps past it
+        static State unpackState(const List<scalar>& S, label& ps);
 
 
 public:
 
-    //- Set up from this processor's region and the periodic lengths;
-    //  range: the largest interaction range the engine will use
-    aeolianGhostExchange
-    (
-        const boundBox& myBox, scalar Lx, scalar Ly, scalar range
-    );
+    //- Set up from this processor's region and the periodic lengths
+    //  (0: not periodic); range: the largest interaction range the engine
+    //  will use
+    aeolianGhostExchange(const boundBox& myBox, const VecD& L, scalar range);
 
     //- Prints this rank's traffic per DEM step (messages, bytes, links)
     virtual ~aeolianGhostExchange();
@@ -147,11 +163,17 @@ public:
     (
         engineType& e,
         const labelList& leaving,
-        const std::function<bool(const V2&)>& accept
+        const std::function<bool(const VecD&)>& accept
     );
 
     //- Append the neighbours' contact history entries to h
-    void shareHistory(std::vector<aeolian::dem::HistoryEntry<2>>& h) const;
+    void shareHistory(std::vector<historyEntry>& h) const;
+
+    //- Messages and bytes this rank sends per DEM step, averaged over the
+    //  run so far (builds and refreshes), and its neighbour processors
+    scalar messagesPerStep() const;
+    scalar bytesPerStep() const;
+    label nNeighbours() const;
 
 };
 

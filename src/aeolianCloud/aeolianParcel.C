@@ -127,7 +127,7 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
     }
 
     // The contact histories: both files or none, one entry per particle and
-    // two state values per contact. (Existence only: in ASCII the compact
+    // two (2D) or four (3D) state values per contact. (Existence only: in ASCII the compact
     // field's header names the plain field-of-fields class.)
     IOobject ciIO(c.fieldIOobject("contactIds", IOobject::READ_IF_PRESENT));
     IOobject csIO(c.fieldIOobject("contactState", IOobject::READ_IF_PRESENT));
@@ -160,9 +160,25 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         label bad = -1;
         if (cIds.size() == c.size() && cState.size() == c.size())
         {
+            // (per contact: the tangential displacement, one value in 2D
+            // and three in 3D, and the last normal force; one layout for
+            // all; the cloud checks it against the scene's dimension)
+            label stride = 0;
             forAll(cIds, i)
             {
-                if (cState[i].size() != 2*cIds[i].size()) { bad = i; break; }
+                const label n = cIds[i].size(), m = cState[i].size();
+                if (!n && !m) continue;
+                const label si = n ? m/n : 0;
+                if
+                (
+                    !n || si*n != m || (si != 2 && si != 4)
+                 || (stride && si != stride)
+                )
+                {
+                    bad = i;
+                    break;
+                }
+                stride = si;
             }
         }
         else

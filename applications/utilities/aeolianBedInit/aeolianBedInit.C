@@ -9,7 +9,9 @@ Application
 Description
     Creates the initial sand bed: N grains on a loose lattice above the
     bottom wall, settled under gravity with the wind off (DEM alone), and
-    written as the cloud of the start time.
+    written as the cloud of the start time. In 2D the lattice's rows run
+    along x on the slab's mid-plane; in 3D each row is a layer of sites in
+    x and z (the span), filled along x first.
 
     Reads the sub-dictionary 'bedInit' of constant/cloudProperties:
         bedInit
@@ -17,7 +19,7 @@ Description
             nParticles  7000;    // grains
             spacing     1.2;     // lattice spacing / d
             firstRow    0.5e-3;  // gap below the lowest row [m]
-            jitter      0.05;    // random x offset / d
+            jitter      0.05;    // random x (and z in 3D) offset / d
             seed        1;
             settleTime  0.1;     // [s]
 
@@ -25,7 +27,9 @@ Description
             // lie on the soft-sphere wall. regular: a row of glued grains
             // on the wall, touching (evenly spread over the width), of the
             // bed's own sizes; random: the same at random gaps (their sum
-            // a fifth of the width). The loose lattice starts a largest
+            // a fifth of the width). In 3D such rows along x lie side by
+            // side across the span, a largest diameter or a little more
+            // apart. The loose lattice starts a largest
             // diameter higher. Glued grains never move; their contacts
             // with the others are those of a body of infinite mass.
             fixedLayer  none;
@@ -299,14 +303,21 @@ int main(int argc, char *argv[])
     }
 
     const boundBox& bb = mesh.bounds();
+    const bool threeD = cloud.dim() == 3;
     const scalar Lx = bb.span().x();
-    const label perRow = max(label(1), label(Lx/(spacing*dMax)));
-    const scalar dx = Lx/perRow;
+    const scalar Lz = bb.span().z();
+    const label perX = max(label(1), label(Lx/(spacing*dMax)));
+    const label perZ = threeD ? max(label(1), label(Lz/(spacing*dMax))) : 1;
+    const label perRow = perX*perZ;
+    const scalar dx = Lx/perX;
+    const scalar dz = Lz/perZ;
     const scalar zMid = 0.5*(bb.min().z() + bb.max().z());
+    // (3D: the rows of the fixed layer across the span)
+    const label nFixedRows = threeD ? max(label(1), label(Lz/dMax)) : 1;
 
     // The fixed layer: a row of glued grains on the wall
     const word& layer = cloud.fixedLayer();
-    DynamicList<scalar> fixedX, fixedD;
+    DynamicList<scalar> fixedX, fixedZ, fixedD;
     if (layer != "none")
     {
         if (N < perRow)
@@ -325,43 +336,60 @@ int main(int argc, char *argv[])
         forAll(cls, k) nf[k] = cls[k].second()/pow3(cls[k].first());
         nf /= sum(nf);
         const scalar fill = layer == "regular" ? 1.0 : 0.8;
-        scalar width = 0;
-        while (true)
+        for (label row = 0; row < nFixedRows; ++row)
         {
-            scalar u = rnd.sample01<scalar>();
-            label k = 0;
-            while (k < cls.size() - 1 && u > nf[k]) { u -= nf[k]; ++k; }
-            const scalar dk = cls[k].first();
-            if (width + dk > fill*Lx) break;
-            fixedD.append(dk);
-            width += dk;
-        }
-        // The gaps: equal (regular) or random (random), summing to the rest
-        // of the width (the last gap wraps to the first grain)
-        const label M = fixedD.size();
-        scalarField gap(M, 1.0);
-        if (layer == "random")
-        {
-            forAll(gap, k) gap[k] = rnd.sample01<scalar>();
-        }
-        gap *= (Lx - width)/max(sum(gap), VSMALL);
-        scalar xk = bb.min().x();
-        forAll(fixedD, k)
-        {
-            fixedX.append(xk + 0.5*fixedD[k]);
-            xk += fixedD[k] + gap[k];
+            DynamicList<scalar> rowD;
+            scalar width = 0;
+            while (true)
+            {
+                scalar u = rnd.sample01<scalar>();
+                label k = 0;
+                while (k < cls.size() - 1 && u > nf[k]) { u -= nf[k]; ++k; }
+                const scalar dk = cls[k].first();
+                if (width + dk > fill*Lx) break;
+                rowD.append(dk);
+                width += dk;
+            }
+            // The gaps: equal (regular) or random (random), summing to the
+            // rest of the width (the last gap wraps to the first grain)
+            const label M = rowD.size();
+            scalarField gap(M, 1.0);
+            if (layer == "random")
+            {
+                forAll(gap, k) gap[k] = rnd.sample01<scalar>();
+            }
+            gap *= (Lx - width)/max(sum(gap), VSMALL);
+            scalar xk = bb.min().x();
+            forAll(rowD, k)
+            {
+                fixedX.append(xk + 0.5*rowD[k]);
+                fixedZ.append
+                (
+                    threeD ? bb.min().z() + (row + 0.5)*Lz/nFixedRows : zMid
+                );
+                fixedD.append(rowD[k]);
+                xk += rowD[k] + gap[k];
+            }
         }
     }
     const scalar lift = layer != "none" ? dMax : 0;
 
     for (label i = 0; i < N; ++i)
     {
-        const label row = i/perRow, col = i % perRow;
+        const label row = i/perRow, col = i % perX, colZ = (i % perRow)/perX;
+        const scalar xi =
+            bb.min().x() + (col + 0.5)*dx
+          + jitter*dMax*(2*rnd.sample01<scalar>() - 1);
+        const scalar zi =
+            threeD
+          ? bb.min().z() + (colZ + 0.5)*dz
+          + jitter*dMax*(2*rnd.sample01<scalar>() - 1)
+          : zMid;
         const point x
         (
-            bb.min().x() + (col + 0.5)*dx + jitter*dMax*(2*rnd.sample01<scalar>() - 1),
+            xi,
             bb.min().y() + lift + firstRow + 0.5*dMax + row*spacing*dMax,
-            zMid
+            zi
         );
         const label celli = mesh.findCell(x);
         if (celli < 0)
@@ -379,7 +407,10 @@ int main(int argc, char *argv[])
     forAll(fixedX, k)
     {
         // (on the wall: the centre a radius above it, by a hair)
-        const point x(fixedX[k], bb.min().y() + 0.5*fixedD[k]*(1 + 1e-9), zMid);
+        const point x
+        (
+            fixedX[k], bb.min().y() + 0.5*fixedD[k]*(1 + 1e-9), fixedZ[k]
+        );
         const label celli = mesh.findCell(x);
         aeolianParcel* p =
             new aeolianParcel(mesh, x, celli, fixedD[k], rho, N + k + 1);
@@ -388,6 +419,7 @@ int main(int argc, char *argv[])
     }
     Info<< "Created " << N << " grains in " << (N + perRow - 1)/perRow
         << " rows of " << perRow;
+    if (threeD) Info<< " (" << perX << " in x by " << perZ << " in z)";
     if (fixedX.size())
     {
         Info<< ", above a fixed layer (" << layer << ") of " << fixedX.size()

@@ -154,6 +154,8 @@ void Foam::functionObjects::stressProfiles::readBins(const dictionary& dict)
             << " mesh, y in [" << bb.min().y() << ", " << bb.max().y()
             << "] m, with at least one bin." << exit(FatalIOError);
     }
+    // (the horizontal area: Lx times the slab's thickness in 2D, times
+    // the span Lz in 3D)
     const scalar thickness = bb.span().z();
     const scalar area = bb.span().x()*thickness;
     try
@@ -730,7 +732,8 @@ void Foam::functionObjects::stressProfiles::writeProfiles()
         os  << "# gas samples weighted by their step: " << Gw*gasDeltaT_
             << " s of gas time (reference step " << gasDeltaT_ << " s)" << nl;
     }
-    os  << "# area Lx*thickness " << tot.area() << " m2, topStress "
+    os  << "# area Lx*" << (cloud_ && cloud_->dim() == 3 ? "Lz " : "thickness ")
+        << tot.area() << " m2, topStress "
         << topStress_ << " Pa" << nl
         << "# each quantity: value, its standard error (batch means), its"
         << " sample count (_n)" << nl
@@ -1231,12 +1234,15 @@ void Foam::functionObjects::stressProfiles::afterStep
 }
 
 
-void Foam::functionObjects::stressProfiles::contact
+template<int D>
+void Foam::functionObjects::stressProfiles::contactD
 (
-    const aeolian::dem::ContactSample<2>& c
+    const aeolian::dem::ContactSample<D>& c
 )
 {
-    const aeolian::dem::Vec<2> F = c.fn + c.ft;
+    // (the x and y components: sigma_xy and sigma_yy act on horizontal
+    // planes, of area Lx*thickness in 2D and Lx*Lz in 3D)
+    const aeolian::dem::Vec<D> F = c.fn + c.ft;
     if (c.b < 0)
     {
         bins_->wallContact(c.xa[1], c.xb[1], F[0], F[1]);
@@ -1260,6 +1266,24 @@ void Foam::functionObjects::stressProfiles::contact
             c.xa[1], c.xb[1], 0.5*(c.xa[1] + c.xb[1]), F[0], F[1], w
         );
     }
+}
+
+
+void Foam::functionObjects::stressProfiles::contact
+(
+    const aeolian::dem::ContactSample<2>& c
+)
+{
+    contactD(c);
+}
+
+
+void Foam::functionObjects::stressProfiles::contact
+(
+    const aeolian::dem::ContactSample<3>& c
+)
+{
+    contactD(c);
 }
 
 

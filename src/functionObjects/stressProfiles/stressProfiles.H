@@ -220,6 +220,11 @@ class stressProfiles
     // Private member functions
 
         void readBins(const dictionary&);
+
+        //- One contact of a 2D or a 3D scene
+        template<int D>
+        void contactD(const aeolian::dem::ContactSample<D>&);
+
         bool findCloud();
         //- -postProcess: FatalError if this saved time has no grains while
         //  its cloud folder, or that of another saved time, has them, or
@@ -281,6 +286,7 @@ public:
         }
         virtual void beginSample(const aeolianGrains&);
         virtual void contact(const aeolian::dem::ContactSample<2>&);
+        virtual void contact(const aeolian::dem::ContactSample<3>&);
         virtual void endSample() {}
         virtual bool everyStep() const
         {
