@@ -1030,7 +1030,12 @@ void Foam::aeolianCloud::loadParcelsD()
                 << " and density " << p.rho() << ": both must be positive."
                 << exit(FatalError);
         }
-        const vector x = p.position();
+        // (the engine's centre, where its periodic image is the parcel's
+        // position: one moved by a tool is not used)
+        const vector x =
+            mag(wrap(p.centre()) - wrap(p.position()))
+         <= 1e-9*mag(mesh_.bounds().span())
+          ? p.centre() : p.position();
         // Component by component: mag() of a huge value would overflow
         // and trap (FOAM_SIGFPE) before any check
         bool finite = true;
@@ -1562,6 +1567,10 @@ void Foam::aeolianCloud::storeParcelsD()
             e.id(i)
         );
         p->setFixed(e.isFixed(int(i)));
+        p->setCentre
+        (
+            D == 3 ? toVector(e.x(i)) : vector(e.x(i)[0], e.x(i)[1], zMid_)
+        );
         addParticle(p);
     }
 

@@ -36,7 +36,8 @@ Foam::aeolianParcel::aeolianParcel
     omega_(Zero),
     id_(id),
     aPrev_(Zero),
-    fixed_(0)
+    fixed_(0),
+    centre_(position)
 {}
 
 
@@ -55,14 +56,15 @@ Foam::aeolianParcel::aeolianParcel
     omega_(Zero),
     id_(-1),
     aPrev_(Zero),
-    fixed_(0)
+    fixed_(0),
+    centre_(position())
 {
     if (readFields)
     {
         // Field by field, in ASCII and binary alike (the contact lists
         // have a variable length)
         is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_ >> fixed_
-            >> contactIds_ >> contactState_;
+            >> contactIds_ >> contactState_ >> centre_;
     }
     is.check(FUNCTION_NAME);
 }
@@ -203,9 +205,17 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         }
     }
 
+    // Optional: the engine's centres (absent: position(); the cloud
+    // checks each against position())
+    IOobject xIO(c.fieldIOobject("centre", IOobject::READ_IF_PRESENT));
+    const bool hasCentre = valid && xIO.typeHeaderOk<IOField<vector>>(true);
+    IOField<vector> centre(xIO, hasCentre);
+    if (hasCentre) checkSize(centre, centre.size(), "");
+
     label i = 0;
     for (aeolianParcel& p : c)
     {
+        p.centre_ = hasCentre ? centre[i] : p.position();
         p.d_ = d[i];
         p.rho_ = rho[i];
         p.U_ = U[i];
@@ -236,6 +246,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     IOField<label> id(c.fieldIOobject("id", IOobject::NO_READ), np);
     IOField<vector> aPrev(c.fieldIOobject("aPrev", IOobject::NO_READ), np);
     IOField<label> fixed(c.fieldIOobject("fixed", IOobject::NO_READ), np);
+    IOField<vector> centre(c.fieldIOobject("centre", IOobject::NO_READ), np);
     CompactIOField<Field<label>, label> cIds
     (
         c.fieldIOobject("contactIds", IOobject::NO_READ), np
@@ -255,6 +266,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
         id[i] = p.id_;
         aPrev[i] = p.aPrev_;
         fixed[i] = p.fixed_;
+        centre[i] = p.centre_;
         cIds[i] = p.contactIds_;
         cState[i] = p.contactState_;
         ++i;
@@ -266,6 +278,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     omega.write(np > 0);
     id.write(np > 0);
     aPrev.write(np > 0);
+    centre.write(np > 0);
     // (only a cloud with fixed grains on some processor has the file)
     label nFixed = 0;
     forAll(fixed, j) nFixed += fixed[j] != 0;
@@ -317,7 +330,8 @@ Foam::Ostream& Foam::operator<<(Ostream& os, const aeolianParcel& p)
         << token::SPACE << p.aPrev_
         << token::SPACE << p.fixed_
         << token::SPACE << p.contactIds_
-        << token::SPACE << p.contactState_;
+        << token::SPACE << p.contactState_
+        << token::SPACE << p.centre_;
 
     os.check(FUNCTION_NAME);
     return os;

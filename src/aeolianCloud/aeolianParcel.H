@@ -53,6 +53,14 @@ class aeolianParcel
         labelList contactIds_;
         scalarList contactState_;
 
+        //- The centre as the engine holds it, to the last bit (the
+        //  barycentric coordinates of OpenFOAM's particle round it, and
+        //  between its neighbour-list builds the engine keeps a grain that
+        //  crossed a periodic boundary on the far side): the field
+        //  'centre'; the cloud uses it where its periodic image is
+        //  position()
+        vector centre_;
+
 
 public:
 
@@ -112,6 +120,11 @@ public:
         const vector& omega() const { return omega_; }
         label id() const { return id_; }
         const vector& aPrev() const { return aPrev_; }
+
+        //- The centre [m]: the engine's, to the last bit, when it was
+        //  written with the parcel (position() otherwise)
+        const vector& centre() const { return centre_; }
+        void setCentre(const vector& x) { centre_ = x; }
         bool fixed() const { return fixed_ != 0; }
         void setFixed(const bool f) { fixed_ = f; }
         const labelList& contactIds() const { return contactIds_; }
