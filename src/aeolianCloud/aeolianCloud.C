@@ -600,8 +600,8 @@ void Foam::aeolianCloud::checkGrainsApartD() const
                             << mesh_.time().timeName() << ") overlap by "
                             << (rs - dist)/rs << " of their diameter, more"
                             << " than overlapAbort = " << abortRatio << " of "
-                            << dict_.name() << (dist > 0 ? "" : " (they lie at"
-                            " the same point)") << ": the contact would shoot"
+                            << dict_.name() << (dist > 1e-6*rs ? "" : " (they lie at"
+                            " the same point, to 1e-6 of their diameter)") << ": the contact would shoot"
                             << " them apart. Correct the state (or the bed"
                             << " settings: bedInit spacing, jitter)."
                             << exit(FatalError);
