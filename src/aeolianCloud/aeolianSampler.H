@@ -13,7 +13,8 @@ Description
     at the start of a step (beginSample, through aeolianGrains: position,
     velocity, mass and diameter of each grain of this processor) and then
     every active contact of that step (contact, with the step-mean forces;
-    aeolian::dem::ContactSample<2> or <3>, as the scene's dimension), then endSample. A sampler that asks for
+    aeolian::dem::ContactSample<2> or <3>, as the scene's dimension), then
+    endSample. A sampler that asks for
     every step (everyStep) also sees the grains at the start of each gas
     step (beginGasStep) and after each of its DEM steps (afterStep): the
     grains keep their order and number between the two (crossings of
