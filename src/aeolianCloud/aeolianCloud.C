@@ -750,37 +750,6 @@ void Foam::aeolianCloud::buildEngineD()
     origin_ = bb.min();
     rangeEstimate_ = 3*dMax + s.skin;
 
-    // A 3D scene's horizontal boundaries (normal to x or z): cyclic, or
-    // walls or reflectors, never open (the grains would leave through them)
-    if (D == 3)
-    {
-        const wordList walls(d.get<wordList>("walls"));
-        const wordList refl(d.getOrDefault<wordList>("reflectors", wordList()));
-        for (const polyPatch& pp : mesh_.boundaryMesh())
-        {
-            if (pp.coupled() || walls.found(pp.name()) || refl.found(pp.name()))
-            {
-                continue;
-            }
-            bool side = false;
-            for (const vector& n : pp.faceNormals())
-            {
-                if (mag(n.x()) > 0.5 || mag(n.z()) > 0.5) side = true;
-            }
-            if (returnReduce(side, orOp<bool>()))
-            {
-                FatalIOErrorInFunction(d)
-                    << "Patch '" << pp.name() << "' (type " << pp.type()
-                    << ") bounds the 3D domain in x or z but is neither"
-                    << " cyclic nor listed in 'walls' or 'reflectors' of "
-                    << d.name() << ": grains would leave through it. Make it"
-                    << " cyclic with its opposite side (blockMeshDict: type"
-                    << " cyclic; neighbourPatch ...), or list it in 'walls'"
-                    << " (a side wall) or 'reflectors'." << exit(FatalIOError);
-            }
-        }
-    }
-
     contactModel_ = aeolianContactModel::New(d);
     const dem::Material& pair = contactModel_->pair();
     const dem::Material& wall = contactModel_->wall();
@@ -946,6 +915,35 @@ void Foam::aeolianCloud::buildEngineD()
             }
         }
     }
+    // A 3D scene's horizontal boundaries (normal to x or z): cyclic, or
+    // walls or reflectors, never open (the grains would leave through them)
+    if (D == 3)
+    {
+        for (const polyPatch& pp : mesh_.boundaryMesh())
+        {
+            if (pp.coupled() || walls.found(pp.name()) || refl.found(pp.name()))
+            {
+                continue;
+            }
+            bool side = false;
+            for (const vector& n : pp.faceNormals())
+            {
+                if (mag(n.x()) > 0.5 || mag(n.z()) > 0.5) side = true;
+            }
+            if (returnReduce(side, orOp<bool>()))
+            {
+                FatalIOErrorInFunction(d)
+                    << "Patch '" << pp.name() << "' (type " << pp.type()
+                    << ") bounds the 3D domain in x or z but is neither"
+                    << " cyclic nor listed in 'walls' or 'reflectors' of "
+                    << d.name() << ": grains would leave through it. Make it"
+                    << " cyclic with its opposite side (blockMeshDict: type"
+                    << " cyclic; neighbourPatch ...), or list it in 'walls'"
+                    << " (a side wall) or 'reflectors'." << exit(FatalIOError);
+            }
+        }
+    }
+
     for (const word& name : walls)
     {
         VecD p, n;
@@ -1019,6 +1017,7 @@ void Foam::aeolianCloud::loadParcelsD()
     }
 
     std::vector<dem::HistoryEntry<D>> hist;
+    const scalar centreTol = 1e-9*mag(mesh_.bounds().span());
     cellOf_.setSize(size());
     label i = 0;
     for (const aeolianParcel& p : *this)
@@ -1033,8 +1032,7 @@ void Foam::aeolianCloud::loadParcelsD()
         // (the engine's centre, where its periodic image is the parcel's
         // position: one moved by a tool is not used)
         const vector x =
-            mag(wrap(p.centre()) - wrap(p.position()))
-         <= 1e-9*mag(mesh_.bounds().span())
+            mag(wrap(p.centre()) - wrap(p.position())) <= centreTol
           ? p.centre() : p.position();
         // Component by component: mag() of a huge value would overflow
         // and trap (FOAM_SIGFPE) before any check
@@ -1143,10 +1141,17 @@ Foam::point Foam::aeolianCloud::wrap(const point& x) const
 
 
 template<int D>
-Foam::point Foam::aeolianCloud::meshPoint(const label i) const
+Foam::point Foam::aeolianCloud::enginePoint(const label i) const
 {
     const dem::Vec<D>& x = eng<D>().x(int(i));
-    return wrap(point(x[0], x[1], D == 3 ? x[D - 1] : zMid_));
+    return point(x[0], x[1], D == 3 ? x[D - 1] : zMid_);
+}
+
+
+template<int D>
+Foam::point Foam::aeolianCloud::meshPoint(const label i) const
+{
+    return wrap(enginePoint<D>(i));
 }
 
 
@@ -1567,10 +1572,7 @@ void Foam::aeolianCloud::storeParcelsD()
             e.id(i)
         );
         p->setFixed(e.isFixed(int(i)));
-        p->setCentre
-        (
-            D == 3 ? toVector(e.x(i)) : vector(e.x(i)[0], e.x(i)[1], zMid_)
-        );
+        p->setCentre(enginePoint<D>(i));
         addParticle(p);
     }
 

@@ -253,8 +253,10 @@ private:
         //  where not periodic)
         point wrap(const point& x) const;
 
-        //- Position of engine particle i in the mesh (wrapped; on the
-        //  mid-plane in 2D)
+        //- Position of engine particle i as the engine holds it (on the
+        //  mid-plane in 2D; outside the periodic box between the engine's
+        //  neighbour-list builds), and wrapped into the mesh
+        template<int D> point enginePoint(const label i) const;
         template<int D> point meshPoint(const label i) const;
 
         void locate();

@@ -534,31 +534,6 @@ void Foam::aeolianGhostExchange<D>::shareHistory
 }
 
 
-template<int D>
-Foam::scalar Foam::aeolianGhostExchange<D>::messagesPerStep() const
-{
-    const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
-    return steps ? totMsg_/steps : 0;
-}
-
-
-template<int D>
-Foam::scalar Foam::aeolianGhostExchange<D>::bytesPerStep() const
-{
-    const label steps = nBuilds_ + nForwards_ - nForwardsBuilt_;
-    return steps ? totBytes_/steps : 0;
-}
-
-
-template<int D>
-Foam::label Foam::aeolianGhostExchange<D>::nNeighbours() const
-{
-    label nbr = 0;
-    for (const Link& l : links_) if (l.proc != Pstream::myProcNo()) ++nbr;
-    return nbr;
-}
-
-
 // * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * //
 
 template class Foam::aeolianGhostExchange<2>;

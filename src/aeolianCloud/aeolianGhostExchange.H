@@ -169,12 +169,6 @@ public:
     //- Append the neighbours' contact history entries to h
     void shareHistory(std::vector<historyEntry>& h) const;
 
-    //- Messages and bytes this rank sends per DEM step, averaged over the
-    //  run so far (builds and refreshes), and its neighbour processors
-    scalar messagesPerStep() const;
-    scalar bytesPerStep() const;
-    label nNeighbours() const;
-
 };
 
 } // End namespace Foam
