@@ -13,6 +13,10 @@ Description
     along x on the slab's mid-plane; in 3D each row is a layer of sites in
     x and z (the span), filled along x first.
 
+    With -glueBottomRow the start time's bed instead gets its bottom row
+    glued where it lies; with -windOnly it keeps its bed and gets the
+    initial wind below over its bed surface (the two may be combined).
+
     Reads the sub-dictionary 'bedInit' of constant/cloudProperties:
         bedInit
         {
@@ -70,6 +74,119 @@ static void patchValues(FieldType& fld)
 }
 
 
+//- bedInit's initialWind: the log law of the top's shear stress above a bed
+//  surface. Its entries are read and checked at construction, before
+//  anything is written
+class logLawWind
+{
+    const fvMesh& mesh_;
+    const word phase_;
+    autoPtr<volVectorField> U_;
+    scalar uStar_, z0_, kappa_, Cmu_;
+
+    IOobject io(const word& name) const
+    {
+        return IOobject
+        (
+            IOobject::groupName(name, phase_), mesh_.time().timeName(), mesh_,
+            IOobject::MUST_READ, IOobject::NO_WRITE
+        );
+    }
+
+public:
+
+    logLawWind
+    (
+        const fvMesh& mesh, const word& phase, const dictionary& wd,
+        const scalar d
+    )
+    :
+        mesh_(mesh),
+        phase_(phase),
+        U_(new volVectorField(io("U"), mesh)),
+        uStar_(0),
+        z0_(wd.getOrDefault<scalar>("z0", d/30)),
+        kappa_(wd.getOrDefault<scalar>("kappa", 0.41)),
+        Cmu_(wd.getOrDefault<scalar>("Cmu", 0.09))
+    {
+        // The wind's one parameter: the top's shear stress u*^2 (0/U),
+        // unless uStar is given (then the two must agree)
+        const scalar tauTop = aeolianTopShear(U_());
+        if (wd.found("uStar"))
+        {
+            uStar_ = wd.get<scalar>("uStar");
+            if
+            (
+                tauTop >= 0 && std::isfinite(uStar_)
+             && mag(sqr(uStar_) - tauTop) > 1e-9*max(sqr(uStar_), tauTop)
+            )
+            {
+                FatalIOErrorInFunction(wd)
+                    << "Entry 'uStar' " << uStar_ << " m/s of " << wd.name()
+                    << " disagrees with the shear stress " << tauTop
+                    << " m2/s2 (u* = " << std::sqrt(tauTop) << " m/s) that "
+                    << U_().objectPath() << " prescribes at its"
+                    << " fixedShearStress patch: the initial wind would not"
+                    << " be the one the run drives. Remove uStar (it then"
+                    << " follows the patch) or make the two agree."
+                    << exit(FatalIOError);
+            }
+        }
+        else if (tauTop >= 0)
+        {
+            uStar_ = std::sqrt(tauTop);
+        }
+        else
+        {
+            FatalIOErrorInFunction(wd)
+                << "initialWind of " << wd.name() << " needs 'uStar' [m/s]:"
+                << " no patch of " << U_().objectPath() << " is"
+                << " fixedShearStress to take it from." << exit(FatalIOError);
+        }
+        auto check = [&](const char* key, scalar v, bool ok, const char* range)
+        {
+            if (ok && std::isfinite(v)) return;
+            FatalIOErrorInFunction(wd)
+                << "Entry '" << key << "' in " << wd.name() << " is " << v
+                << "; it must be " << range << "." << exit(FatalIOError);
+        };
+        check("uStar", uStar_, uStar_ >= 0, "zero or positive [m/s]");
+        check("z0", z0_, z0_ > 0, "positive [m] (default d/30)");
+        check("kappa", kappa_, kappa_ > 0, "positive (von Karman, default 0.41)");
+        check("Cmu", Cmu_, Cmu_ > 0, "positive (k-epsilon, default 0.09)");
+    }
+
+    //- Write U, k, epsilon and nut of the log law above the bed surface ys
+    void write(const scalar ys)
+    {
+        volVectorField& U = U_();
+        volScalarField k(io("k"), mesh_);
+        volScalarField epsilon(io("epsilon"), mesh_);
+        volScalarField nut(io("nut"), mesh_);
+
+        const vectorField& C = mesh_.C().primitiveField();
+        forAll(C, celli)
+        {
+            const scalar eta = max(C[celli].y() - ys, 0.0) + z0_;
+            U[celli] = vector
+            (
+                C[celli].y() > ys ? uStar_/kappa_*std::log(eta/z0_) : 0, 0, 0
+            );
+            k[celli] = sqr(uStar_)/std::sqrt(Cmu_);
+            epsilon[celli] = pow3(uStar_)/(kappa_*eta);
+            nut[celli] = kappa_*uStar_*eta;
+        }
+        // The boundary conditions need the turbulence model (the solver
+        // evaluates them); their stored values are set from the adjacent
+        // cells, so that e.g. fixedShearStress starts from the right nu_t
+        patchValues(U); patchValues(k); patchValues(epsilon); patchValues(nut);
+        U.write(); k.write(); epsilon.write(); nut.write();
+        Info<< "Initial wind: log law with u* " << uStar_ << " m/s, z0 " << z0_
+            << " m above y_s = " << ys << " m" << nl << endl;
+    }
+};
+
+
 int main(int argc, char *argv[])
 {
     argList::addNote("Create and settle the initial sand bed");
@@ -85,6 +202,13 @@ int main(int argc, char *argv[])
         "Glue the bottom row of the start time's bed instead of making a"
         " bed: the grains whose centres lie within a largest diameter of"
         " the bottom become fixed (at rest), the start time is rewritten"
+    );
+    argList::addBoolOption
+    (
+        "windOnly",
+        "Keep the start time's bed and set bedInit's initialWind (the log"
+        " law of the top's shear stress) over its bed surface: a new wind"
+        " over a developed bed (with -glueBottomRow: after the glueing)"
     );
     #include "setRootCase.H"
     #include "createTime.H"
@@ -116,37 +240,69 @@ int main(int argc, char *argv[])
         IOobject("g", runTime.constant(), mesh, IOobject::MUST_READ)
     );
 
-    if (args.found("glueBottomRow"))
+    if (args.found("glueBottomRow") || args.found("windOnly"))
     {
-        // A bed of the start time with its bottom row glued: a rough fixed
-        // bottom of the bed's own grains, where they lie
+        // The start time's bed as it is: a rough fixed bottom of the bed's
+        // own grains glued where they lie, and/or a new wind over it
         aeolianCloud bed
         (
             args.getOrDefault<word>("cloudName", "cloud"),
             Uc, rhoc, rhoc*nuc, dimensionedVector(g), true
         );
-        scalar dMax = 0;
-        for (const Pair<scalar>& c : bed.classes()) dMax = max(dMax, c.first());
-        const scalar y0 = mesh.bounds().min().y();
-        label n = 0, nBefore = 0;
-        for (aeolianParcel& p : bed)
+        autoPtr<logLawWind> wind;
+        if (args.found("windOnly"))
         {
-            nBefore += p.fixed();
-            if (!p.fixed() && p.position().y() - y0 < dMax)
+            const dictionary& bd = bed.dict().subDict("bedInit");
+            const dictionary* wdPtr = bd.findDict("initialWind");
+            if (!wdPtr)
             {
-                p.setFixed(true);
-                p.setState(Zero, Zero, Zero);
-                ++n;
+                FatalIOErrorInFunction(bd)
+                    << "aeolianBedInit -windOnly sets the wind of the"
+                    << " sub-dictionary 'initialWind' of " << bd.name()
+                    << ", which it lacks. Add 'initialWind { }' (u* then"
+                    << " follows the top's fixedShearStress)."
+                    << exit(FatalIOError);
             }
+            wind.reset
+            (
+                new logLawWind
+                (
+                    mesh, phase, *wdPtr,
+                    bed.dict().subDict("particle").get<scalar>("d")
+                )
+            );
         }
-        reduce(n, sumOp<label>());
-        reduce(nBefore, sumOp<label>());
-        bed.reload();
-        bed.write();
-        Info<< "Glued " << n << " grains (centres below " << y0 + dMax
-            << " m) of time " << runTime.timeName() << " to the bottom";
-        if (nBefore) Info<< " (" << nBefore << " were glued already)";
-        Info<< nl << "End\n" << endl;
+        if (args.found("glueBottomRow"))
+        {
+            scalar dMax = 0;
+            for (const Pair<scalar>& c : bed.classes()) dMax = max(dMax, c.first());
+            const scalar y0 = mesh.bounds().min().y();
+            label n = 0, nBefore = 0;
+            for (aeolianParcel& p : bed)
+            {
+                nBefore += p.fixed();
+                if (!p.fixed() && p.position().y() - y0 < dMax)
+                {
+                    p.setFixed(true);
+                    p.setState(Zero, Zero, Zero);
+                    ++n;
+                }
+            }
+            reduce(n, sumOp<label>());
+            reduce(nBefore, sumOp<label>());
+            bed.reload();
+            bed.write();
+            Info<< "Glued " << n << " grains (centres below " << y0 + dMax
+                << " m) of time " << runTime.timeName() << " to the bottom";
+            if (nBefore) Info<< " (" << nBefore << " were glued already)";
+            Info<< nl << endl;
+        }
+        if (wind)
+        {
+            bed.reload();
+            wind->write(bed.bedSurface());
+        }
+        Info<< "End\n" << endl;
         return 0;
     }
 
@@ -194,69 +350,10 @@ int main(int argc, char *argv[])
     }
 
     // The initial wind's entries, checked before anything is written
-    const dictionary* wdPtr = bd.findDict("initialWind");
-    scalar uStar = 0, z0 = d/30, kappa = 0.41, Cmu = 0.09;
-    auto readField = [&](const word& name)
+    autoPtr<logLawWind> wind;
+    if (const dictionary* wdPtr = bd.findDict("initialWind"))
     {
-        return IOobject
-        (
-            IOobject::groupName(name, phase), runTime.timeName(), mesh,
-            IOobject::MUST_READ, IOobject::NO_WRITE
-        );
-    };
-    autoPtr<volVectorField> UPtr;
-    if (wdPtr)
-    {
-        const dictionary& wd = *wdPtr;
-        // The wind's one parameter: the top's shear stress u*^2 (0/U),
-        // unless uStar is given (then the two must agree)
-        UPtr.reset(new volVectorField(readField("U"), mesh));
-        const scalar tauTop = aeolianTopShear(UPtr());
-        if (wd.found("uStar"))
-        {
-            uStar = wd.get<scalar>("uStar");
-            if
-            (
-                tauTop >= 0 && std::isfinite(uStar)
-             && mag(sqr(uStar) - tauTop) > 1e-9*max(sqr(uStar), tauTop)
-            )
-            {
-                FatalIOErrorInFunction(wd)
-                    << "Entry 'uStar' " << uStar << " m/s of " << wd.name()
-                    << " disagrees with the shear stress " << tauTop
-                    << " m2/s2 (u* = " << std::sqrt(tauTop) << " m/s) that "
-                    << UPtr().objectPath() << " prescribes at its"
-                    << " fixedShearStress patch: the initial wind would not"
-                    << " be the one the run drives. Remove uStar (it then"
-                    << " follows the patch) or make the two agree."
-                    << exit(FatalIOError);
-            }
-        }
-        else if (tauTop >= 0)
-        {
-            uStar = std::sqrt(tauTop);
-        }
-        else
-        {
-            FatalIOErrorInFunction(wd)
-                << "initialWind of " << wd.name() << " needs 'uStar' [m/s]:"
-                << " no patch of " << UPtr().objectPath() << " is"
-                << " fixedShearStress to take it from." << exit(FatalIOError);
-        }
-        z0 = wd.getOrDefault<scalar>("z0", d/30);
-        kappa = wd.getOrDefault<scalar>("kappa", 0.41);
-        Cmu = wd.getOrDefault<scalar>("Cmu", 0.09);
-        auto check = [&](const char* key, scalar v, bool ok, const char* range)
-        {
-            if (ok && std::isfinite(v)) return;
-            FatalIOErrorInFunction(wd)
-                << "Entry '" << key << "' in " << wd.name() << " is " << v
-                << "; it must be " << range << "." << exit(FatalIOError);
-        };
-        check("uStar", uStar, uStar >= 0, "zero or positive [m/s]");
-        check("z0", z0, z0 > 0, "positive [m] (default d/30)");
-        check("kappa", kappa, kappa > 0, "positive (von Karman, default 0.41)");
-        check("Cmu", Cmu, Cmu > 0, "positive (k-epsilon, default 0.09)");
+        wind.reset(new logLawWind(mesh, phase, *wdPtr, d));
     }
 
     // The size classes: counts from the mass fractions (number fraction
@@ -434,30 +531,9 @@ int main(int argc, char *argv[])
     const scalar ys = cloud.bedSurface();
     Info<< "Bed surface after settling: " << ys << " m" << nl << endl;
 
-    if (wdPtr)
+    if (wind)
     {
-        volVectorField& U = UPtr();
-        volScalarField k(readField("k"), mesh);
-        volScalarField epsilon(readField("epsilon"), mesh);
-        volScalarField nut(readField("nut"), mesh);
-
-        const vectorField& C = mesh.C().primitiveField();
-        forAll(C, celli)
-        {
-            const scalar eta = max(C[celli].y() - ys, 0.0) + z0;
-            U[celli] =
-                vector(C[celli].y() > ys ? uStar/kappa*std::log(eta/z0) : 0, 0, 0);
-            k[celli] = sqr(uStar)/std::sqrt(Cmu);
-            epsilon[celli] = pow3(uStar)/(kappa*eta);
-            nut[celli] = kappa*uStar*eta;
-        }
-        // The boundary conditions need the turbulence model (the solver
-        // evaluates them); their stored values are set from the adjacent
-        // cells, so that e.g. fixedShearStress starts from the right nu_t
-        patchValues(U); patchValues(k); patchValues(epsilon); patchValues(nut);
-        U.write(); k.write(); epsilon.write(); nut.write();
-        Info<< "Initial wind: log law with u* " << uStar << " m/s, z0 " << z0
-            << " m above y_s = " << ys << " m" << nl << endl;
+        wind->write(ys);
     }
 
     Info<< "End\n" << endl;

@@ -1,0 +1,229 @@
+# aeolianDPMFoam: the transport-law sweep's table and plots (bench/transportLaw/run)
+# Copyright (C) 2026 aeolianDPMFoam developers
+# License: GPL-3.0-or-later
+"""analyse.py OUT RELAX WINDOW bottom:u* ...
+
+Reads OUT/runs/<bottom>_<u*>/{cloudLog.dat,profiles.dat} and writes
+OUT/results.md, OUT/Q.png and OUT/profiles.png.
+
+Over the statistics window [6 + RELAX, 6 + RELAX + WINDOW] s:
+- Q, the airborne mass and the bed surface: time means of the cloud log;
+  standard errors from 10 consecutive batches of the window;
+- steady: Q over the window's two halves (5 batches each) differs by less
+  than 2 combined standard errors;
+- the e-folding height of q_x(y): a weighted least-squares fit of
+  ln q_x = a - (y - y_s)/lambda over the bins from the peak of q_x up to
+  where q_x falls below 1 % of the peak (weights (q_x/q_x_se)^2), its
+  standard error from the fit;
+- the grains' mean speed at the bed surface: the bins' u interpolated
+  linearly at y_s, with its standard error;
+- the transport law: Q = A (u*^2 - u*t^2) fitted by least squares to the
+  steady runs of each bottom with Q above 2 % of the largest.
+"""
+import math
+import os
+import subprocess
+import sys
+
+import aeolianData as ad
+
+out, relax, window = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+runs = [a.split(':') for a in sys.argv[4:]]
+t0, t1 = 6 + relax, 6 + relax + window
+NB = 10
+
+
+def batches(log, name, a, b, n):
+    """Time means of a column over n equal batches of [a, b]"""
+    h = (b - a)/n
+    out = []
+    for k in range(n):
+        m = log.timeMeans([name], a + k*h + 1e-12, a + (k + 1)*h + 1e-12)
+        if m is None:
+            return None
+        out.append(m[0][0])
+    return out
+
+
+def meanSe(xs):
+    n = len(xs)
+    m = sum(xs)/n
+    var = sum((x - m)**2 for x in xs)/(n - 1) if n > 1 else 0.0
+    return m, math.sqrt(var/n)
+
+
+def efolding(bins, ys):
+    """lambda and its standard error from the bins above the flux peak"""
+    rows = [r for r in bins if r['count'] > 0]
+    if not rows:
+        return math.nan, math.nan, 0
+    qmax = max(r['q_x'] for r in rows)
+    if qmax <= 0:
+        return math.nan, math.nan, 0
+    ipk = max(range(len(rows)), key=lambda i: rows[i]['q_x'])
+    sel = []
+    for r in rows[ipk:]:
+        if r['q_x'] < 0.01*qmax:
+            break
+        sel.append(r)
+    if len(sel) < 3:
+        return math.nan, math.nan, len(sel)
+    X = [r['y'] - ys for r in sel]
+    Y = [math.log(r['q_x']) for r in sel]
+    W = [(r['q_x']/max(r['q_x_se'], 1e-12*r['q_x']))**2 for r in sel]
+    Sw = sum(W)
+    Sx = sum(w*x for w, x in zip(W, X))
+    Sy = sum(w*y for w, y in zip(W, Y))
+    Sxx = sum(w*x*x for w, x in zip(W, X))
+    Sxy = sum(w*x*y for w, x, y in zip(W, X, Y))
+    den = Sw*Sxx - Sx*Sx
+    slope = (Sw*Sxy - Sx*Sy)/den
+    icpt = (Sy - slope*Sx)/Sw
+    # the slope's standard error from the residuals (the bins' standard
+    # errors are correlated in height, so the scatter about the fit is used)
+    n = len(sel)
+    chi2 = sum(w*(y - icpt - slope*x)**2 for w, x, y in zip(W, X, Y))
+    sSlope = math.sqrt(Sw/den*chi2/(n - 2)) if n > 2 else math.nan
+    lam = -1/slope if slope < 0 else math.nan
+    return lam, (sSlope/slope**2 if slope < 0 else math.nan), n
+
+
+def atHeight(bins, name, ys):
+    rows = [r for r in bins if r['count'] > 0]
+    for a, b in zip(rows, rows[1:]):
+        if a['y'] <= ys <= b['y']:
+            w = (ys - a['y'])/(b['y'] - a['y'])
+            v = (1 - w)*a[name] + w*b[name]
+            s = math.hypot((1 - w)*a[name + '_se'], w*b[name + '_se'])
+            return v, s
+    return math.nan, math.nan
+
+
+res = []
+for bottom, us in runs:
+    d = os.path.join(out, 'runs', '%s_%s' % (bottom, us))
+    logf = os.path.join(d, 'cloudLog.dat')
+    prof = os.path.join(d, 'profiles.dat')
+    if not (os.path.exists(logf) and os.path.exists(prof)):
+        print('%s u* %s: no results in %s' % (bottom, us, d), file=sys.stderr)
+        continue
+    log = ad.CloudLog(logf)
+    r = {'bottom': bottom, 'us': float(us), 'name': '%s_%s' % (bottom, us)}
+    last = log.rows[max(log.rows)]
+    r['lost'] = last[log.columns.index('nLost')] if 'nLost' in log.columns else 0
+    r['tEnd'] = max(log.rows)
+    for name in ('Q', 'airborneMass', 'bedSurface'):
+        b = batches(log, name, t0, t1, NB)
+        r[name] = meanSe(b) if b else (math.nan, math.nan)
+    b = batches(log, 'Q', t0, t1, NB)
+    if b:
+        q1, s1 = meanSe(b[:NB//2])
+        q2, s2 = meanSe(b[NB//2:])
+        sc = math.hypot(s1, s2)
+        r['drift'] = (q2 - q1, sc)
+        r['steady'] = abs(q2 - q1) < 2*sc
+    else:
+        r['drift'] = (math.nan, math.nan)
+        r['steady'] = False
+    p = ad.Profiles(prof)
+    bins = p.table('bins')
+    ys = r['bedSurface'][0]
+    r['lambda'] = efolding(bins, ys)
+    r['uSurf'] = atHeight(bins, 'u', ys)
+    res.append(r)
+
+
+def fitLaw(rs):
+    """Q = A (u*^2 - u*t^2): least squares in u*^2 over the given runs"""
+    if len(rs) < 2:
+        return math.nan, math.nan
+    X = [r['us']**2 for r in rs]
+    Y = [r['Q'][0] for r in rs]
+    n = len(X)
+    mx, my = sum(X)/n, sum(Y)/n
+    sxx = sum((x - mx)**2 for x in X)
+    A = sum((x - mx)*(y - my) for x, y in zip(X, Y))/sxx
+    x0 = mx - my/A
+    return A, (math.sqrt(x0) if x0 > 0 else 0.0)
+
+
+laws = {}
+for bottom in sorted(set(r['bottom'] for r in res)):
+    rs = [r for r in res if r['bottom'] == bottom]
+    qmax = max(r['Q'][0] for r in rs)
+    laws[bottom] = fitLaw([r for r in rs if r['steady'] and r['Q'][0] > 0.02*qmax])
+
+with open(os.path.join(out, 'results.md'), 'w') as f:
+    f.write('Window %g-%g s after %g s of adjustment; standard errors from %d batches.\n\n'
+            % (t0, t1, relax, NB))
+    f.write('| bottom | u* [m/s] | Q [kg/m/s] | airborne mass [kg/m2] | bed surface [mm] '
+            '| e-folding height of q_x [mm] (bins) | mean u at the bed surface [m/s] '
+            '| Q, 2nd - 1st half [kg/m/s] | steady | grains lost |\n')
+    f.write('|---|---|---|---|---|---|---|---|---|---|\n')
+    for r in res:
+        lam, slam, nl = r['lambda']
+        f.write('| %s | %g | %.4g ± %.2g | %.4g ± %.2g | %.3f ± %.3f | %s | %.3f ± %.2g | %+.3g ± %.2g | %s | %d |\n' % (
+            r['bottom'], r['us'], r['Q'][0], r['Q'][1],
+            r['airborneMass'][0], r['airborneMass'][1],
+            1e3*r['bedSurface'][0], 1e3*r['bedSurface'][1],
+            ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else 'n/a (%d)' % nl,
+            r['uSurf'][0], r['uSurf'][1],
+            r['drift'][0], r['drift'][1], 'yes' if r['steady'] else 'no', r['lost']))
+    f.write('\nThe fit Q = A (u*^2 - u*t^2) over the steady runs with Q above 2 % of the largest:\n\n')
+    f.write('| bottom | A [kg s/m3] | u*t [m/s] |\n|---|---|---|\n')
+    for b, (A, ut) in laws.items():
+        f.write('| %s | %.4g | %.3g |\n' % (b, A, ut))
+print(open(os.path.join(out, 'results.md')).read())
+
+# Plots (gnuplot)
+dat = os.path.join(out, 'Q.txt')
+with open(dat, 'w') as f:
+    for bottom in sorted(set(r['bottom'] for r in res)):
+        f.write('# %s: u* Q Q_se\n' % bottom)
+        for r in sorted((r for r in res if r['bottom'] == bottom), key=lambda r: r['us']):
+            f.write('%g %g %g\n' % (r['us'], r['Q'][0], r['Q'][1]))
+        f.write('\n\n')
+bottoms = sorted(set(r['bottom'] for r in res))
+plots = []
+for k, b in enumerate(bottoms):
+    A, ut = laws[b]
+    plots.append("'%s' index %d using 1:2:3 with yerrorbars pt 7 title '%s'" % (dat, k, b))
+    if A == A:
+        plots.append("(x > %g ? %g*(x*x - %g) : 1/0) with lines dt 2 title '%s: %.3g (u*^2 - %.2f^2)'"
+                     % (ut, A, ut*ut, b, A, ut))
+g = """set terminal pngcairo size 800,560
+set output '%s'
+set xlabel 'u* [m/s]'
+set ylabel 'Q [kg/m/s]'
+set key top left
+set grid
+set xrange [0:*]
+set yrange [0:*]
+set samples 400
+plot %s
+""" % (os.path.join(out, 'Q.png'), ', '.join(plots))
+prof = []
+for k, b in enumerate(bottoms):
+    for r in sorted((r for r in res if r['bottom'] == b), key=lambda r: r['us']):
+        p = ad.Profiles(os.path.join(out, 'runs', r['name'], 'profiles.dat'))
+        fn = os.path.join(out, 'runs', r['name'], 'qx.txt')
+        with open(fn, 'w') as f:
+            for row in p.table('bins'):
+                h = row['y'] - r['bedSurface'][0]
+                if h > 0 and row['q_x'] > 0:
+                    f.write('%g %g\n' % (1e3*h, row['q_x']))
+        prof.append((k, "'%s' using 1:2 with linespoints title 'u* %g'" % (fn, r['us'])))
+g += """set terminal pngcairo size %d,520
+set output '%s'
+set multiplot layout 1,%d
+set xlabel 'height above the bed surface [mm]'
+set ylabel 'q_x [kg/m2/s]'
+set logscale y
+set xrange [0:60]
+set yrange [*:*]
+set key top right
+""" % (600*len(bottoms), os.path.join(out, 'profiles.png'), len(bottoms))
+for k, b in enumerate(bottoms):
+    g += "set title '%s'\nplot %s\n" % (b, ', '.join(s for kk, s in prof if kk == k))
+g += 'unset multiplot\n'
+subprocess.run(['gnuplot'], input=g.encode(), check=True)
