@@ -2269,7 +2269,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         wordList
         ({
             "nParticles", "spacing", "firstRow", "jitter", "seed",
-            "settleTime", "initialWind", "fixedLayer"
+            "settleTime", "initialWind", "fixedLayer", "fixedRows"
         })
     );
     if (d.findDict("bedInit"))

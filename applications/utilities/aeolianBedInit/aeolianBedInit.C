@@ -33,10 +33,16 @@ Description
             // bed's own sizes; random: the same at random gaps (their sum
             // a fifth of the width). In 3D such rows along x lie side by
             // side across the span, a largest diameter or a little more
-            // apart. The loose lattice starts a largest
-            // diameter higher. Glued grains never move; their contacts
-            // with the others are those of a body of infinite mass.
+            // apart. The loose lattice starts above the layer's top.
+            // Glued grains never move; their contacts with the others are
+            // those of a body of infinite mass.
             fixedLayer  none;
+            // Optional, with fixedLayer regular or random: the layer's
+            // rows one above the other (default 1). Regular rows nest in
+            // the hollows of the row below (every second row shifted by
+            // half a spacing); random rows lie a largest diameter apart.
+            // No more rows than the moving bed fills above them.
+            fixedRows   1;
 
             // Optional: start the wind from the log law above the settled
             // bed surface y_s instead of from rest (the gas needs ~20 s to
@@ -412,64 +418,108 @@ int main(int argc, char *argv[])
     // (3D: the rows of the fixed layer across the span)
     const label nFixedRows = threeD ? max(label(1), label(Lz/dMax)) : 1;
 
-    // The fixed layer: a row of glued grains on the wall
+    // The fixed layer: fixedRows rows of glued grains on the wall
     const word& layer = cloud.fixedLayer();
-    DynamicList<scalar> fixedX, fixedZ, fixedD;
+    const label fixedRows = bd.getOrDefault<label>("fixedRows", 1);
+    if (bd.found("fixedRows") && layer == "none")
+    {
+        FatalIOErrorInFunction(bd)
+            << "Entry 'fixedRows' in " << bd.name() << " is the thickness of"
+            << " the fixed layer, but 'fixedLayer' is none (the wall alone)."
+            << " Remove fixedRows or choose fixedLayer regular or random."
+            << exit(FatalIOError);
+    }
+    // (the moving bed's full rows of perRow lattice sites)
+    const label movingRows = N/perRow;
+    if (layer != "none" && (fixedRows < 1 || movingRows < fixedRows))
+    {
+        FatalIOErrorInFunction(bd)
+            << "Entry 'fixedRows' " << fixedRows << " in " << bd.name()
+            << " (rows of glued grains, fixedLayer " << layer << "): it must"
+            << " be at least 1, and the fixed layer no thicker than the bed"
+            << " above it, whose nParticles " << N << " grains fill "
+            << movingRows << " full rows of " << perRow
+            << (movingRows < 1 ? " (less than one row)" : "")
+            << ". Fewer fixed rows, more grains, or fixedLayer none."
+            << exit(FatalIOError);
+    }
+    DynamicList<scalar> fixedX, fixedY, fixedZ, fixedD;
+    scalar layerTop = 0;
     if (layer != "none")
     {
-        if (N < perRow)
-        {
-            FatalIOErrorInFunction(bd)
-                << "Entry 'fixedLayer' " << layer << " in " << bd.name()
-                << ": the bed of nParticles " << N << " grains fills less"
-                << " than one row (" << perRow << " grains) above its fixed"
-                << " layer of one row: the moving bed would be thinner than"
-                << " its bottom. More grains, or fixedLayer none."
-                << exit(FatalIOError);
-        }
         // Sizes by the number fractions of the classes, until they fill
         // the width (regular) or four fifths of it (random)
         scalarField nf(cls.size());
         forAll(cls, k) nf[k] = cls[k].second()/pow3(cls[k].first());
         nf /= sum(nf);
         const scalar fill = layer == "regular" ? 1.0 : 0.8;
-        for (label row = 0; row < nFixedRows; ++row)
+        // Vertically: level 0 lies on the wall; a regular level nests in
+        // the hollows of the one below (shifted by half the first row's
+        // mean spacing s, its centres sqrt(dMax^2 - s^2/4) higher); a
+        // random level lies a largest diameter higher
+        scalar rise = dMax;
+        for (label level = 0; level < fixedRows; ++level)
         {
-            DynamicList<scalar> rowD;
-            scalar width = 0;
-            while (true)
+            for (label row = 0; row < nFixedRows; ++row)
             {
-                scalar u = rnd.sample01<scalar>();
-                label k = 0;
-                while (k < cls.size() - 1 && u > nf[k]) { u -= nf[k]; ++k; }
-                const scalar dk = cls[k].first();
-                if (width + dk > fill*Lx) break;
-                rowD.append(dk);
-                width += dk;
-            }
-            // The gaps: equal (regular) or random (random), summing to the
-            // rest of the width (the last gap wraps to the first grain)
-            const label M = rowD.size();
-            scalarField gap(M, 1.0);
-            if (layer == "random")
-            {
-                forAll(gap, k) gap[k] = rnd.sample01<scalar>();
-            }
-            gap *= (Lx - width)/max(sum(gap), VSMALL);
-            scalar xk = bb.min().x();
-            forAll(rowD, k)
-            {
-                fixedX.append(xk + 0.5*rowD[k]);
-                fixedZ.append
-                (
-                    threeD ? bb.min().z() + (row + 0.5)*Lz/nFixedRows : zMid
-                );
-                fixedD.append(rowD[k]);
-                xk += rowD[k] + gap[k];
+                DynamicList<scalar> rowD;
+                scalar width = 0;
+                while (true)
+                {
+                    scalar u = rnd.sample01<scalar>();
+                    label k = 0;
+                    while (k < cls.size() - 1 && u > nf[k]) { u -= nf[k]; ++k; }
+                    const scalar dk = cls[k].first();
+                    if (width + dk > fill*Lx) break;
+                    rowD.append(dk);
+                    width += dk;
+                }
+                // The gaps: equal (regular) or random (random), summing to
+                // the rest of the width (the last gap wraps to the first)
+                const label M = rowD.size();
+                scalarField gap(M, 1.0);
+                if (layer == "random")
+                {
+                    forAll(gap, k) gap[k] = rnd.sample01<scalar>();
+                }
+                gap *= (Lx - width)/max(sum(gap), VSMALL);
+                if (level == 0 && row == 0 && layer == "regular")
+                {
+                    const scalar sp = Lx/max(M, label(1));
+                    rise = std::sqrt(max(sqr(dMax) - 0.25*sqr(sp), 0.0));
+                }
+                const scalar shift =
+                    layer == "regular" && level % 2
+                  ? 0.5*Lx/max(M, label(1)) : 0;
+                scalar xk = bb.min().x() + shift;
+                forAll(rowD, k)
+                {
+                    scalar xc = xk + 0.5*rowD[k];
+                    if (xc >= bb.max().x()) xc -= Lx;
+                    fixedX.append(xc);
+                    // (on the wall: the centre a radius above it, by a
+                    // hair; above it the levels' centres rise by 'rise')
+                    fixedY.append
+                    (
+                        bb.min().y()
+                      + (
+                            level == 0
+                          ? 0.5*rowD[k]
+                          : 0.5*dMax + level*rise
+                        )*(1 + 1e-9)
+                    );
+                    fixedZ.append
+                    (
+                        threeD ? bb.min().z() + (row + 0.5)*Lz/nFixedRows : zMid
+                    );
+                    fixedD.append(rowD[k]);
+                    xk += rowD[k] + gap[k];
+                }
             }
         }
+        layerTop = dMax + (fixedRows - 1)*rise;
     }
-    const scalar lift = layer != "none" ? dMax : 0;
+    const scalar lift = layer != "none" ? layerTop : 0;
 
     for (label i = 0; i < N; ++i)
     {
@@ -503,11 +553,7 @@ int main(int argc, char *argv[])
     }
     forAll(fixedX, k)
     {
-        // (on the wall: the centre a radius above it, by a hair)
-        const point x
-        (
-            fixedX[k], bb.min().y() + 0.5*fixedD[k]*(1 + 1e-9), fixedZ[k]
-        );
+        const point x(fixedX[k], fixedY[k], fixedZ[k]);
         const label celli = mesh.findCell(x);
         aeolianParcel* p =
             new aeolianParcel(mesh, x, celli, fixedD[k], rho, N + k + 1);
@@ -520,7 +566,8 @@ int main(int argc, char *argv[])
     if (fixedX.size())
     {
         Info<< ", above a fixed layer (" << layer << ") of " << fixedX.size()
-            << " glued grains";
+            << " glued grains in " << fixedRows << " row(s), its top "
+            << layerTop << " m above the bottom";
     }
     Info<< nl << endl;
 
