@@ -6,8 +6,9 @@
 Description
     Tests of the bandedCholesky preconditioner on pressure-like matrices
     fvm::laplacian(gamma, p) with a varying gamma, a reference cell and a
-    random source, on the tutorial's mesh (30 x 60, graded, cyclic in x)
-    and on a one-column mesh whose cyclic couples each cell with itself:
+    random source, on the tutorial's mesh (30 x 60, graded, cyclic in x),
+    on a one-column mesh whose cyclic couples each cell with itself, and on
+    a 3D box cyclic in x and z (4 x 12 x 3 cells, the 3D tutorial's kind):
     - PCG with it converges in one iteration, and OpenFOAM's own residual
       b - A x (fvMatrix::residual, its Amul with the cyclic interfaces) is
       at round-off: the factor is the exact inverse;
@@ -48,9 +49,11 @@ const char* header(const char* cls, const char* loc, const char* obj)
     return s.c_str();
 }
 
-// A case directory with a mesh: the tutorial's blockMeshDict, or a
-// one-column box with nY cells
-std::string makeCase(bool tutorialMesh, int nY)
+enum class MeshKind { tutorial, oneColumn, box3D };
+
+// A case directory with a mesh: the tutorial's blockMeshDict, a one-column
+// box with nY cells, or a 3D box (4 x nY x 3) cyclic in x and z
+std::string makeCase(MeshKind kind, int nY)
 {
     char tmpl[] = "/tmp/aeolianTestBandedCholesky.XXXXXX";
     const char* dir = mkdtemp(tmpl);
@@ -73,7 +76,7 @@ std::string makeCase(bool tutorialMesh, int nY)
     // ~1e-9, whose explicit correction fvc would apply and fvm not)
     std::ofstream(d + "/system/fvSolution")
         << header("dictionary", "system", "fvSolution") << "solvers {}\n";
-    if (tutorialMesh)
+    if (kind == MeshKind::tutorial)
     {
         const char* top = std::getenv("AEOLIAN_PROJECT_DIR");
         if (!top) throw std::runtime_error("AEOLIAN_PROJECT_DIR not set");
@@ -83,6 +86,22 @@ std::string makeCase(bool tutorialMesh, int nY)
            + "/tutorials/aeolianBed/system/blockMeshDict " + d
            + "/system/").c_str()
         );
+    }
+    else if (kind == MeshKind::box3D)
+    {
+        std::ofstream(d + "/system/blockMeshDict")
+            << header("dictionary", "system", "blockMeshDict")
+            << "convertToMeters 1; vertices ((0 0 0) (0.01 0 0) (0.01 0.1 0)"
+               " (0 0.1 0) (0 0 0.006) (0.01 0 0.006) (0.01 0.1 0.006)"
+               " (0 0.1 0.006));\n"
+               "blocks (hex (0 1 2 3 4 5 6 7) (4 " << nY << " 3)"
+               " simpleGrading (1 5 1));\n"
+               "boundary ( bottom { type wall; faces ((0 1 5 4)); }"
+               " top { type patch; faces ((3 7 6 2)); }"
+               " left { type cyclic; neighbourPatch right; faces ((0 4 7 3)); }"
+               " right { type cyclic; neighbourPatch left; faces ((1 2 6 5)); }"
+               " back { type cyclic; neighbourPatch front; faces ((0 3 2 1)); }"
+               " front { type cyclic; neighbourPatch back; faces ((4 5 6 7)); } );\n";
     }
     else
     {
@@ -368,12 +387,19 @@ int main(int argc, char* argv[])
         " maxIter 10000;"
     ));
 
-    for (const bool tutorialMesh : {true, false})
+    for
+    (
+        const MeshKind kind
+      : {MeshKind::tutorial, MeshKind::oneColumn, MeshKind::box3D}
+    )
     {
-        const std::string dir = makeCase(tutorialMesh, 40);
+        const bool tutorialMesh = kind == MeshKind::tutorial;
+        const std::string dir = makeCase(kind, kind == MeshKind::box3D ? 12 : 40);
         Problem P(dir);
         const label n = P.mesh->nCells();
-        const std::string tag = tutorialMesh ? "tutorial mesh" : "one column";
+        const std::string tag =
+            tutorialMesh ? "tutorial mesh"
+          : kind == MeshKind::oneColumn ? "one column" : "3D box cyclic in x and z";
 
         aeolianTest::run(("exactInverse, " + tag).c_str(), [&]
         {
