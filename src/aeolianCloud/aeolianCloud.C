@@ -1197,7 +1197,7 @@ void Foam::aeolianCloud::locateD()
 
     // In parallel the engine does not wrap periodic positions: do it here
     // (a particle that stays on this processor across the boundary)
-    if (exch<D>() && (L_.x() > 0 || L_.z() > 0))
+    if (exch<D>() && cmptMax(L_) > 0)
     {
         for (label i = 0; i < n; ++i)
         {
