@@ -312,10 +312,25 @@ int main(int argc, char *argv[])
         return 0;
     }
 
+    // A new bed replaces the start time's cloud: its files are removed
+    // first (they may be of another mesh, and fields such as the contact
+    // histories or 'fixed' of another bed would outlive it)
+    const word cloudName(args.getOrDefault<word>("cloudName", "cloud"));
+    {
+        const fileName old(runTime.timePath()/cloud::prefix/cloudName);
+        bool found = isDir(old);
+        reduce(found, orOp<bool>());
+        if (found)
+        {
+            Info<< "Replacing the cloud of time " << runTime.timeName()
+                << " (" << cloud::prefix/cloudName << ") with a new bed"
+                << nl << endl;
+            rmDir(old);
+        }
+    }
     aeolianCloud cloud
     (
-        args.getOrDefault<word>("cloudName", "cloud"),
-        Uc, rhoc, rhoc*nuc, dimensionedVector(g), false
+        cloudName, Uc, rhoc, rhoc*nuc, dimensionedVector(g), false
     );
 
     const dictionary& bd = cloud.dict().subDict("bedInit");
