@@ -19,6 +19,11 @@
                                # log repeats none: the first row of a time wins)
     log.timeMeans(['Q', 'bedSurface'], t0, t1)   # step-weighted means
 
+    ad.lagrangianField(case, '6', 'U')   # a cloud's ascii field: one string
+                                         # per grain (None if absent)
+    ad.vector('(1 2 3) 17')              # (1.0, 2.0, 3.0)
+    ad.setLagrangianField(path, values)  # rewrite a field's values
+
 A profiles.dat holds blocks, each announced by '# block K: name' (or, in
 files without that line, by its column line alone) and a column line
 '# 1:name[unit] 2:...'; a quantity's standard error and sample count
@@ -131,3 +136,49 @@ class CloudLog:
         if w <= 0:
             return None
         return [s/w for s in sums], n
+
+
+def _lagrangianList(text):
+    """(start, end, values) of the list in an ascii lagrangian field file:
+    'N\n(\nv\n...\n)' or a uniform 'N{v}'"""
+    import re
+    u = re.search(r'\n(\d+)\{([^}]*)\}', text)
+    m = re.search(r'\n(\d+)\s*\n\(\n?', text)
+    if u and (not m or u.start() < m.start()):
+        return u.start(1), u.end(), [u.group(2).strip()]*int(u.group(1))
+    if not m:
+        raise ValueError('no list in the field file')
+    n = int(m.group(1))
+    body = text[m.end():]
+    vals = [l.strip() for l in body.split('\n')[:n]]
+    end = m.end() + len('\n'.join(body.split('\n')[:n]))
+    close = text.index(')', end if n else m.end() - 1)
+    return m.start(1), close + 1, vals
+
+
+def lagrangianField(case, time=None, name=None, cloud='cloud'):
+    """The values of an ascii field file of a cloud, one string per grain
+    (a uniform list N{v} expanded): <case>/<time>/lagrangian/<cloud>/<name>,
+    or the file's path alone. None if the file is absent."""
+    path = case if time is None else os.path.join(
+        case, str(time), 'lagrangian', cloud, name)
+    if not os.path.exists(path):
+        return None
+    return _lagrangianList(open(path).read())[2]
+
+
+def vector(value):
+    """The components of the first '(x y z)' of a value (a 'positions'
+    line keeps its cell label after it)"""
+    return tuple(float(x) for x in value.split(')')[0].strip().strip('(').split())
+
+
+def setLagrangianField(path, values):
+    """Rewrite the list of an ascii lagrangian field file with the given
+    value strings (as many as it holds)"""
+    text = open(path).read()
+    a, b, old = _lagrangianList(text)
+    if len(values) != len(old):
+        raise ValueError('%s holds %d values, not %d' % (path, len(old), len(values)))
+    open(path, 'w').write(
+        text[:a] + '%d\n(\n%s\n)' % (len(values), '\n'.join(values)) + text[b:])
