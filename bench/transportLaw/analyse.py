@@ -1,16 +1,17 @@
 # aeolianDPMFoam: the transport-law sweep's table and plots (bench/transportLaw/run)
 # Copyright (C) 2026 aeolianDPMFoam developers
 # License: GPL-3.0-or-later
-"""analyse.py OUT RELAX WINDOW bottom:u* ...
+"""analyse.py OUT bottom:u* ...
+   analyse.py --steady CASE W
 
-Reads OUT/runs/<bottom>_<u*>/{cloudLog.dat,profiles.dat} and writes
+Reads OUT/runs/<bottom>_<u*>/{cloudLog*.dat,profiles.dat} and writes
 OUT/results.md, OUT/Q.png and OUT/profiles.png.
 
-Over the statistics window [6 + RELAX, 6 + RELAX + WINDOW] s:
+Over each run's statistics window [a, b] (its profiles.dat):
 - Q, the airborne mass and the bed surface: time means of the cloud log;
   standard errors from 10 consecutive batches of the window;
-- steady: Q over the window's two halves (5 batches each) differs by less
-  than 2 combined standard errors;
+- steady: Q over the window and over the as long window before it (10
+  batches each) differ by less than 2 combined standard errors;
 - the e-folding height of q_x(y): a weighted least-squares fit of
   ln q_x = a - (y - y_s)/lambda over the bins from the peak of q_x up to
   where q_x falls below 1 % of the peak (weights (q_x/q_x_se)^2), its
@@ -27,9 +28,6 @@ import sys
 
 import aeolianData as ad
 
-out, relax, window = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
-runs = [a.split(':') for a in sys.argv[4:]]
-t0, t1 = 6 + relax, 6 + relax + window
 NB = 10
 
 
@@ -50,6 +48,34 @@ def meanSe(xs):
     m = sum(xs)/n
     var = sum((x - m)**2 for x in xs)/(n - 1) if n > 1 else 0.0
     return m, math.sqrt(var/n)
+
+
+def steadiness(log, a, b):
+    """(Q over [a, b] - Q over the window before, their combined standard
+    error, steady)"""
+    w = b - a
+    cur = batches(log, 'Q', a, b, NB)
+    prev = batches(log, 'Q', a - w, a, NB) if a - w >= min(log.rows) - 0.01*w else None
+    if not cur or not prev:
+        return math.nan, math.nan, False
+    q2, s2 = meanSe(cur)
+    q1, s1 = meanSe(prev)
+    sc = math.hypot(s1, s2)
+    return q2 - q1, sc, abs(q2 - q1) < 2*sc
+
+
+if sys.argv[1] == '--steady':
+    import glob
+    case, w = sys.argv[2], float(sys.argv[3])
+    log = ad.CloudLog.ofCase(case)
+    b = max(log.rows)
+    dq, sc, ok = steadiness(log, b - w, b)
+    print('Q over %g-%g s minus the %g s before: %+.3g +- %.2g kg/m/s: %s'
+          % (b - w, b, w, dq, sc, 'steady' if ok else 'not steady'))
+    sys.exit(0 if ok else 1)
+
+out = sys.argv[1]
+runs = [a.split(':') for a in sys.argv[2:]]
 
 
 def efolding(bins, ys):
@@ -102,29 +128,25 @@ def atHeight(bins, name, ys):
 res = []
 for bottom, us in runs:
     d = os.path.join(out, 'runs', '%s_%s' % (bottom, us))
-    logf = os.path.join(d, 'cloudLog.dat')
+    import glob
+    logf = sorted(glob.glob(os.path.join(d, 'cloudLog*.dat')))
     prof = os.path.join(d, 'profiles.dat')
-    if not (os.path.exists(logf) and os.path.exists(prof)):
+    if not (logf and os.path.exists(prof)):
         print('%s u* %s: no results in %s' % (bottom, us, d), file=sys.stderr)
         continue
     log = ad.CloudLog(logf)
+    win = open(prof).read(3000).split('window [', 1)[1].split(']', 1)[0]
+    t0, t1 = (float(x) for x in win.split(','))
     r = {'bottom': bottom, 'us': float(us), 'name': '%s_%s' % (bottom, us)}
     last = log.rows[max(log.rows)]
     r['lost'] = last[log.columns.index('nLost')] if 'nLost' in log.columns else 0
     r['tEnd'] = max(log.rows)
+    r['window'] = (t0, t1)
     for name in ('Q', 'airborneMass', 'bedSurface'):
         b = batches(log, name, t0, t1, NB)
         r[name] = meanSe(b) if b else (math.nan, math.nan)
-    b = batches(log, 'Q', t0, t1, NB)
-    if b:
-        q1, s1 = meanSe(b[:NB//2])
-        q2, s2 = meanSe(b[NB//2:])
-        sc = math.hypot(s1, s2)
-        r['drift'] = (q2 - q1, sc)
-        r['steady'] = abs(q2 - q1) < 2*sc
-    else:
-        r['drift'] = (math.nan, math.nan)
-        r['steady'] = False
+    dq, sc, r['steady'] = steadiness(log, t0, t1)
+    r['drift'] = (dq, sc)
     p = ad.Profiles(prof)
     bins = p.table('bins')
     ys = r['bedSurface'][0]
@@ -154,16 +176,16 @@ for bottom in sorted(set(r['bottom'] for r in res)):
     laws[bottom] = fitLaw([r for r in rs if r['steady'] and r['Q'][0] > 0.02*qmax])
 
 with open(os.path.join(out, 'results.md'), 'w') as f:
-    f.write('Window %g-%g s after %g s of adjustment; standard errors from %d batches.\n\n'
-            % (t0, t1, relax, NB))
-    f.write('| bottom | u* [m/s] | Q [kg/m/s] | airborne mass [kg/m2] | bed surface [mm] '
+    f.write('Each run from the developed state at t = 6 s; its statistics window [s]; '
+            'standard errors from %d batches.\n\n' % NB)
+    f.write('| bottom | u* [m/s] | window [s] | Q [kg/m/s] | airborne mass [kg/m2] | bed surface [mm] '
             '| e-folding height of q_x [mm] (bins) | mean u at the bed surface [m/s] '
-            '| Q, 2nd - 1st half [kg/m/s] | steady | grains lost |\n')
-    f.write('|---|---|---|---|---|---|---|---|---|---|\n')
+            '| Q, window - the one before [kg/m/s] | steady | grains lost |\n')
+    f.write('|---|---|---|---|---|---|---|---|---|---|---|\n')
     for r in res:
         lam, slam, nl = r['lambda']
-        f.write('| %s | %g | %.4g ± %.2g | %.4g ± %.2g | %.3f ± %.3f | %s | %.3f ± %.2g | %+.3g ± %.2g | %s | %d |\n' % (
-            r['bottom'], r['us'], r['Q'][0], r['Q'][1],
+        f.write('| %s | %g | %g-%g | %.4g ± %.2g | %.4g ± %.2g | %.3f ± %.3f | %s | %.3f ± %.2g | %+.3g ± %.2g | %s | %d |\n' % (
+            r['bottom'], r['us'], r['window'][0], r['window'][1], r['Q'][0], r['Q'][1],
             r['airborneMass'][0], r['airborneMass'][1],
             1e3*r['bedSurface'][0], 1e3*r['bedSurface'][1],
             ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else 'n/a (%d)' % nl,
