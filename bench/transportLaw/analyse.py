@@ -4,8 +4,9 @@
 """analyse.py OUT bottom:u* ...
    analyse.py --steady CASE W
 
-Reads OUT/runs/<bottom>_<u*>/{cloudLog*.dat,profiles.dat} and writes
-OUT/results.md, OUT/Q.png and OUT/profiles.png.
+Reads OUT/runs/<bottom>_<u*>/{cloudLog*.dat,profiles.dat,windStart} and
+writes OUT/results.md, OUT/Q.png (Q against u*), OUT/profiles.png (the
+flux profiles) and OUT/Qt.png (Q against time, every run).
 
 Over each run's statistics window [a, b] (its profiles.dat):
 - Q, the airborne mass and the bed surface: time means of the cloud log;
@@ -21,6 +22,7 @@ Over each run's statistics window [a, b] (its profiles.dat):
 - the transport law: Q = A (u*^2 - u*t^2) fitted by least squares to the
   steady runs of each bottom with Q above 2 % of the largest.
 """
+import glob
 import math
 import os
 import subprocess
@@ -142,6 +144,8 @@ for bottom, us in runs:
     r['lost'] = last[log.columns.index('nLost')] if 'nLost' in log.columns else 0
     r['tEnd'] = max(log.rows)
     r['window'] = (t0, t1)
+    wf = os.path.join(d, 'windStart')
+    r['wind'] = open(wf).read().strip() if os.path.exists(wf) else 'reset'
     for name in ('Q', 'airborneMass', 'bedSurface'):
         b = batches(log, name, t0, t1, NB)
         r[name] = meanSe(b) if b else (math.nan, math.nan)
@@ -180,17 +184,18 @@ with open(os.path.join(out, 'results.md'), 'w') as f:
             'standard errors from %d batches.\n\n' % NB)
     f.write('| bottom | u* [m/s] | window [s] | Q [kg/m/s] | airborne mass [kg/m2] | bed surface [mm] '
             '| e-folding height of q_x [mm] (bins) | mean u at the bed surface [m/s] '
-            '| Q, window - the one before [kg/m/s] | steady | grains lost |\n')
-    f.write('|---|---|---|---|---|---|---|---|---|---|---|\n')
+            '| Q, window - the one before [kg/m/s] | steady | gas at the start | grains lost |\n')
+    f.write('|---|---|---|---|---|---|---|---|---|---|---|---|\n')
     for r in res:
         lam, slam, nl = r['lambda']
-        f.write('| %s | %g | %g-%g | %.4g ± %.2g | %.4g ± %.2g | %.3f ± %.3f | %s | %.3f ± %.2g | %+.3g ± %.2g | %s | %d |\n' % (
+        f.write('| %s | %g | %g-%g | %.4g ± %.2g | %.4g ± %.2g | %.3f ± %.3f | %s | %.3f ± %.2g | %+.3g ± %.2g | %s | %s | %d |\n' % (
             r['bottom'], r['us'], r['window'][0], r['window'][1], r['Q'][0], r['Q'][1],
             r['airborneMass'][0], r['airborneMass'][1],
             1e3*r['bedSurface'][0], 1e3*r['bedSurface'][1],
             ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else 'n/a (%d)' % nl,
             r['uSurf'][0], r['uSurf'][1],
-            r['drift'][0], r['drift'][1], 'yes' if r['steady'] else 'no', r['lost']))
+            r['drift'][0], r['drift'][1], 'yes' if r['steady'] else 'no',
+            'the state\'s' if r['wind'] == 'keep' else 'log law', r['lost']))
     f.write('\nThe fit Q = A (u*^2 - u*t^2) over the steady runs with Q above 2 % of the largest:\n\n')
     f.write('| bottom | A [kg s/m3] | u*t [m/s] |\n|---|---|---|\n')
     for b, (A, ut) in laws.items():
@@ -220,7 +225,7 @@ set ylabel 'Q [kg/m/s]'
 set key top left
 set grid
 set xrange [0:*]
-set yrange [0:*]
+set yrange [*:*]
 set samples 400
 plot %s
 """ % (os.path.join(out, 'Q.png'), ', '.join(plots))
@@ -234,7 +239,8 @@ for k, b in enumerate(bottoms):
                 h = row['y'] - r['bedSurface'][0]
                 if h > 0 and row['q_x'] > 0:
                     f.write('%g %g\n' % (1e3*h, row['q_x']))
-        prof.append((k, "'%s' using 1:2 with linespoints title 'u* %g'" % (fn, r['us'])))
+        if sum(1 for _ in open(fn)) >= 2:
+            prof.append((k, "'%s' using 1:2 with linespoints title 'u* %g'" % (fn, r['us'])))
 g += """set terminal pngcairo size %d,520
 set output '%s'
 set multiplot layout 1,%d
@@ -246,6 +252,36 @@ set yrange [*:*]
 set key top right
 """ % (600*len(bottoms), os.path.join(out, 'profiles.png'), len(bottoms))
 for k, b in enumerate(bottoms):
-    g += "set title '%s'\nplot %s\n" % (b, ', '.join(s for kk, s in prof if kk == k))
+    curves = [s for kk, s in prof if kk == k]
+    g += ("set title '%s'\nplot %s\n" % (b, ', '.join(curves)) if curves else
+          "set title '%s: no flux'\nunset logscale y\nplot [0:1][0:1] 1/0 notitle\nset logscale y\n" % b)
 g += 'unset multiplot\n'
-subprocess.run(['gnuplot'], input=g.encode(), check=True)
+# Q against time of every run, its window marked: the adjustment and the
+# steady-state test at a glance
+ts = []
+for r in sorted(res, key=lambda r: (r['bottom'], r['us'])):
+    fn = os.path.join(out, 'runs', r['name'], 'Qt.txt')
+    log = ad.CloudLog(sorted(glob.glob(os.path.join(out, 'runs', r['name'], 'cloudLog*.dat'))))
+    k = log.columns.index('Q')
+    with open(fn, 'w') as f:
+        tPrint = -1
+        for t in sorted(log.rows):
+            if t - tPrint >= 0.01:
+                f.write('%g %g\n' % (t, log.rows[t][k]))
+                tPrint = t
+    ts.append("'%s' using 1:2 with lines lw 2 title '%s u* %g (%s, window %g-%g s)'" % (
+        fn, r['bottom'], r['us'], "the state's gas" if r['wind'] == 'keep' else 'log-law gas',
+        r['window'][0], r['window'][1]))
+g += """set terminal pngcairo size 1000,600
+set output '%s'
+unset logscale
+set xlabel 't [s]'
+set ylabel 'Q [kg/m/s]'
+set xrange [6:*]
+set yrange [0:*]
+set key outside right top
+unset title
+plot %s
+""" % (os.path.join(out, 'Qt.png'), ', '.join(ts))
+if subprocess.run(['gnuplot'], input=g.encode()).returncode != 0:
+    print('analyse.py: gnuplot failed: the plots may be incomplete', file=sys.stderr)
