@@ -104,8 +104,12 @@ class CloudLog:
                     if self.columns is None:
                         self.columns = [c.split('[')[0] for c in line[1:].split()]
                     continue
-                c = [float(x) for x in line.split()]
-                if c:
+                try:
+                    c = [float(x) for x in line.split()]
+                except ValueError:
+                    continue
+                # (a row of a log being written may be cut short)
+                if c and (self.columns is None or len(c) >= len(self.columns)):
                     self.rows.setdefault(c[0], c)
 
     @staticmethod

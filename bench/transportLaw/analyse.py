@@ -12,7 +12,11 @@ Over each run's statistics window [a, b] (its profiles.dat):
 - Q, the airborne mass and the bed surface: time means of the cloud log;
   standard errors from 10 consecutive batches of the window;
 - steady: Q over the window and over the as long window before it (10
-  batches each) differ by less than 2 combined standard errors;
+  batches each) differ by less than 2 combined standard errors, or by
+  less than 5 % of their mean or 0.01 kg/m/s (batches of a tenth of a
+  window are correlated in time, so that their standard errors alone
+  understate the scatter of a window's mean; 0.01 kg/m/s counts a run
+  whose transport has stopped as steady);
 - the e-folding height of q_x(y): a weighted least-squares fit of
   ln q_x = a - (y - y_s)/lambda over the bins from the peak of q_x up to
   where q_x falls below 1 % of the peak (weights (q_x/q_x_se)^2), its
@@ -63,7 +67,7 @@ def steadiness(log, a, b):
     q2, s2 = meanSe(cur)
     q1, s1 = meanSe(prev)
     sc = math.hypot(s1, s2)
-    return q2 - q1, sc, abs(q2 - q1) < 2*sc
+    return q2 - q1, sc, abs(q2 - q1) < max(2*sc, 0.05*abs(0.5*(q1 + q2)), 0.01)
 
 
 if sys.argv[1] == '--steady':
