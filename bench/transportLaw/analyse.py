@@ -199,11 +199,14 @@ with open(os.path.join(out, 'results.md'), 'w') as f:
             ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else 'n/a (%d)' % nl,
             r['uSurf'][0], r['uSurf'][1],
             r['drift'][0], r['drift'][1], 'yes' if r['steady'] else 'no',
-            'the state\'s' if r['wind'] == 'keep' else 'log law', r['lost']))
+            'kept' if r['wind'] == 'keep' else 'log law', r['lost']))
     f.write('\nThe fit Q = A (u*^2 - u*t^2) over the steady runs with Q above 2 % of the largest:\n\n')
     f.write('| bottom | A [kg s/m3] | u*t [m/s] |\n|---|---|---|\n')
     for b, (A, ut) in laws.items():
-        f.write('| %s | %.4g | %.3g |\n' % (b, A, ut))
+        if A == A:
+            f.write('| %s | %.4g | %.3g |\n' % (b, A, ut))
+        else:
+            f.write('| %s | (fewer than two steady runs with flux) | |\n' % b)
 print(open(os.path.join(out, 'results.md')).read())
 
 # Plots (gnuplot)
@@ -274,7 +277,7 @@ for r in sorted(res, key=lambda r: (r['bottom'], r['us'])):
                 f.write('%g %g\n' % (t, log.rows[t][k]))
                 tPrint = t
     ts.append("'%s' using 1:2 with lines lw 2 title '%s u* %g (%s, window %g-%g s)'" % (
-        fn, r['bottom'], r['us'], "the state's gas" if r['wind'] == 'keep' else 'log-law gas',
+        fn, r['bottom'], r['us'], "gas kept" if r['wind'] == 'keep' else 'log-law gas',
         r['window'][0], r['window'][1]))
 g += """set terminal pngcairo size 1000,600
 set output '%s'
