@@ -538,6 +538,10 @@ void Foam::functionObjects::stressProfiles::storeState()
         return scalarList(v.begin(), v.end());
     };
     setProperty("edges", L(bins_->edges()));
+    // (the window the sums belong to: a restart with another window
+    // starts new averages)
+    setProperty("timeStart", timeStart_);
+    setProperty("timeEnd", timeEnd_);
     setProperty("binSums", b);
     setProperty("edgeSums", e);
     setProperty("nSamples", L(bins_->sampleCounts()));
@@ -594,6 +598,21 @@ void Foam::functionObjects::stressProfiles::restoreState()
         if (i + 1 < ne) w = min(w, edges[i+1] - edges[i]);
         maxDiff = max(maxDiff, mag(e[i] - edges[i]));
         same = mag(e[i] - edges[i]) <= 1e-3*w;
+    }
+    // The window: its batches divide it, so sums of another window do not
+    // belong to this one (state written before the window was stored:
+    // taken as this window)
+    scalar ts = timeStart_, te = timeEnd_;
+    getProperty("timeStart", ts);
+    getProperty("timeEnd", te);
+    const scalar tol = 1e-9*max(mag(timeEnd_ - timeStart_), SMALL);
+    if (same && (mag(ts - timeStart_) > tol || mag(te - timeEnd_) > tol))
+    {
+        WarningInFunction
+            << name() << ": stored averages are of the window [" << ts
+            << ", " << te << "] s, the dictionary's is [" << timeStart_
+            << ", " << timeEnd_ << "] s; starting new averages" << endl;
+        return;
     }
     if (!same)
     {
