@@ -158,8 +158,18 @@ for bottom, us in runs:
     p = ad.Profiles(prof)
     bins = p.table('bins')
     ys = r['bedSurface'][0]
-    r['lambda'] = efolding(bins, ys)
-    r['uSurf'] = atHeight(bins, 'u', ys)
+    # (statistics that hold more gas time than their window continued an
+    # earlier window's sums, as stressProfiles did before it stored its
+    # window: their profiles are not this window's)
+    head = open(prof).read(3000)
+    gasTime = float(head.split(' s of gas time')[0].split()[-1]) if ' s of gas time' in head else t1 - t0
+    r['mixed'] = gasTime > 1.01*(t1 - t0)
+    if r['mixed']:
+        r['lambda'] = (math.nan, math.nan, -1)
+        r['uSurf'] = (math.nan, math.nan)
+    else:
+        r['lambda'] = efolding(bins, ys)
+        r['uSurf'] = atHeight(bins, 'u', ys)
     res.append(r)
 
 
@@ -196,7 +206,8 @@ with open(os.path.join(out, 'results.md'), 'w') as f:
             r['bottom'], r['us'], r['window'][0], r['window'][1], r['Q'][0], r['Q'][1],
             r['airborneMass'][0], r['airborneMass'][1],
             1e3*r['bedSurface'][0], 1e3*r['bedSurface'][1],
-            ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else 'n/a (%d)' % nl,
+            ('%.2f ± %.2f (%d)' % (1e3*lam, 1e3*slam, nl)) if lam == lam else
+            ('n/a (statistics of several windows)' if r['mixed'] else 'n/a (%d)' % nl),
             r['uSurf'][0], r['uSurf'][1],
             r['drift'][0], r['drift'][1], 'yes' if r['steady'] else 'no',
             'kept' if r['wind'] == 'keep' else 'log law', r['lost']))
@@ -238,7 +249,7 @@ plot %s
 """ % (os.path.join(out, 'Q.png'), ', '.join(plots))
 prof = []
 for k, b in enumerate(bottoms):
-    for r in sorted((r for r in res if r['bottom'] == b), key=lambda r: r['us']):
+    for r in sorted((r for r in res if r['bottom'] == b and not r['mixed']), key=lambda r: r['us']):
         p = ad.Profiles(os.path.join(out, 'runs', r['name'], 'profiles.dat'))
         fn = os.path.join(out, 'runs', r['name'], 'qx.txt')
         with open(fn, 'w') as f:
