@@ -3,7 +3,7 @@
     Copyright (C) 2026 aeolianDPMFoam developers
     License: GPL-3.0-or-later
 
-    demOblique [nPhases]
+    demOblique [nPhases] [exact|explicit]
     Oblique collisions of paper grains (d 0.33 mm, rho 2650, k_n = k_t =
     1500 N/m, eta_n = eta_t = 0.002 N s/m, mu 0.4) through the project's DEM
     engine: a pair (relative velocity 1 m/s) and a grain on the wall (1 m/s),
@@ -17,16 +17,21 @@
       slip     : max |u - u_ref|/V, u the tangential velocity of the contact
                  point after the collision, V the impact speed
       e_n      : max |e_n - e_ref|/e_ref, the normal restitution
+    The tangential scheme (default exact): the engine's exact tangential
+    contact, or the explicit spring with the spin implicit in its own
+    dashpots (Settings::exactTangential false).
     Prints one line per case, angle and resolution.
 \*---------------------------------------------------------------------------*/
 #include "demEngine.H"
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 using namespace aeolian::dem;
 
 static const double PI = 3.14159265358979323846;
+static bool exactT = true;
 static const double d0 = 0.33e-3, rho0 = 2650, k0 = 1500, eta0 = 0.002, V0 = 1.0;
 
 struct Out { double w, slip, en; bool ok; };
@@ -43,12 +48,15 @@ static Material law()
 static Out pair(double dt, double gapSteps, double th)
 {
     Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+    s.exactTangential = exactT;
     Engine<2> e(s, law(), law());
     const int sp = e.addSpecies(d0, rho0);
     const double c = std::cos(th), sn = std::sin(th);
     const double gap = gapSteps*dt*V0*c;
+    // (b placed so that the pair touches with its line of centres along
+    // x: the impact angle th whatever the step and phase)
     e.add(1, sp, v2(0, 0), v2(0.5*V0*c, 0.5*V0*sn), 0);
-    e.add(2, sp, v2(d0 + gap, 0), v2(-0.5*V0*c, -0.5*V0*sn), 0);
+    e.add(2, sp, v2(d0 + gap, gap*sn/c), v2(-0.5*V0*c, -0.5*V0*sn), 0);
     bool touched = false;
     for (long n = 0; n < 2000000; ++n)
     {
@@ -58,8 +66,15 @@ static Out pair(double dt, double gapSteps, double th)
         if (dist < d0) touched = true;
         if (touched && e.stats().nContacts == 0 && dist > d0)
         {
-            const Vec<2> nh = (1.0/dist)*dx, t = v2(-nh[1], nh[0]);
+            // The outcome at the separation: the line of centres when the
+            // grains were last touching (free flight back from now: the
+            // line keeps turning after the contact, and the step leaves
+            // it some time after the separation)
             const Vec<2> dv = e.v(0) - e.v(1);
+            const double A = dot(dv, dv), B = dot(dx, dv), C = dist*dist - d0*d0;
+            const double tau = (-B - std::sqrt(std::max(B*B - A*C, 0.0)))/A;
+            const Vec<2> xs = dx + tau*dv;
+            const Vec<2> nh = (1.0/std::sqrt(dot(xs, xs)))*xs, t = v2(-nh[1], nh[0]);
             const double r = 0.5*d0;
             // the contact points' tangential relative velocity
             const double u = dot(dv, t) + (e.w(0) + e.w(1))*r;
@@ -74,6 +89,7 @@ static Out pair(double dt, double gapSteps, double th)
 static Out wall(double dt, double gapSteps, double th)
 {
     Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+    s.exactTangential = exactT;
     Engine<2> e(s, law(), law());
     const int sp = e.addSpecies(d0, rho0);
     e.addWall(v2(0, 0), v2(0, 1), "bottom");
@@ -97,6 +113,7 @@ static Out wall(double dt, double gapSteps, double th)
 int main(int argc, char* argv[])
 {
     const int nPh = argc > 1 ? std::atoi(argv[1]) : 32;
+    if (argc > 2) exactT = std::string(argv[2]) != "explicit";
     // contact time of the pair (m* = m/2) and of the wall (m* = m)
     const double m0 = rho0*PI*d0*d0*d0/6;
     auto tc = [](double meff)
@@ -105,7 +122,8 @@ int main(int argc, char* argv[])
         return PI/std::sqrt(w0*w0 - g*g);
     };
     std::printf("# oblique collisions, engine against its converged outcome (400 steps"
-                " per contact); %d onset phases\n", nPh);
+                " per contact); %d onset phases; scheme %s\n", nPh,
+                exactT ? "exact" : "explicit");
     std::printf("# case angle_deg stepsPerContact spin_ref_rad/s maxRelErr_spin"
                 " slip_ref/V maxErr_slip/V maxRelErr_en\n");
     const double angles[] = {10, 30, 45, 60, 75};

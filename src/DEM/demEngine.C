@@ -137,6 +137,25 @@ void Engine<D>::buildLaws()
     const bool hertz = pairMat_.law == ContactLaw::hertzMindlin;
     pairHertz_.assign(hertz ? ns*ns : 0, HertzMindlin());
     wallHertz_.assign(hertz ? ns : 0, HertzMindlin());
+    exactTangential_ =
+        set_.exactTangential && !hertz && pairMat_.kt > 0 && wallMat_.kt > 0;
+    pairTan_.assign(exactTangential_ ? ns*ns : 0, TangentialOscillator());
+    wallTan_.assign(exactTangential_ ? ns : 0, TangentialOscillator());
+    pairTanShared_.assign
+    (
+        exactTangential_ ? ns*ns*nShare2 : 0, TangentialOscillator()
+    );
+    wallTanShared_.assign
+    (
+        exactTangential_ ? ns*nShare : 0, TangentialOscillator()
+    );
+    // (the inverse of a class's mass and moment of inertia: 0 if fixed)
+    const auto invMI = [&](int s, double& im, double& iI)
+    {
+        const Species& sp = species_[s];
+        im = sp.fixed ? 0 : 1.0/sp.mass();
+        iI = sp.fixed ? 0 : 1.0/sp.inertia();
+    };
     for (int i = 0; i < ns; ++i)
     {
         const double mi = species_[i].mass();
@@ -159,6 +178,37 @@ void Engine<D>::buildLaws()
                 pairMat_.kn, pairMat_.etan, meff, set_.dt,
                 pairMat_.clampNormal
             );
+            if (exactTangential_ && pairMat_.kt > 0 && !(fi && fj))
+            {
+                // 1/m_t = 1/m_a + 1/m_b + r_a^2/I_a + r_b^2/I_b
+                double ima, iIa, imb, iIb;
+                invMI(i, ima, iIa);
+                invMI(j, imb, iIb);
+                const double ra = 0.5*species_[i].d, rb = 0.5*species_[j].d;
+                pairTan_[i*ns + j] = TangentialOscillator
+                (
+                    pairMat_.kt, pairMat_.etat,
+                    1.0/(ima + imb + ra*ra*iIa + rb*rb*iIb), set_.dt
+                );
+                for (int na = 1; na <= nShare; ++na)
+                {
+                    for (int nb = 1; nb <= nShare; ++nb)
+                    {
+                        pairTanShared_
+                        [
+                            (i*ns + j)*nShare2 + (na - 1)*nShare + nb - 1
+                        ] = TangentialOscillator
+                        (
+                            pairMat_.kt, pairMat_.etat,
+                            1.0
+                           /(
+                                na*(ima + ra*ra*iIa) + nb*(imb + rb*rb*iIb)
+                            ),
+                            set_.dt
+                        );
+                    }
+                }
+            }
         }
         if (hertz)
         {
@@ -169,6 +219,23 @@ void Engine<D>::buildLaws()
         (
             wallMat_.kn, wallMat_.etan, mi, set_.dt, wallMat_.clampNormal
         );
+        if (exactTangential_ && wallMat_.kt > 0 && !species_[i].fixed)
+        {
+            const double r = 0.5*species_[i].d;
+            wallTan_[i] = TangentialOscillator
+            (
+                wallMat_.kt, wallMat_.etat,
+                1.0/(1.0/mi + r*r/species_[i].inertia()), set_.dt
+            );
+            for (int na = 1; na <= nShare; ++na)
+            {
+                wallTanShared_[i*nShare + na - 1] = TangentialOscillator
+                (
+                    wallMat_.kt, wallMat_.etat,
+                    1.0/(na*(1.0/mi + r*r/species_[i].inertia())), set_.dt
+                );
+            }
+        }
     }
     lawsValid_ = true;
 }

@@ -61,6 +61,7 @@ Description
 
 #include "demVector.H"
 #include "demNormalOscillator.H"
+#include "demTangentialOscillator.H"
 #include "demHertzMindlin.H"
 #include "demMaterial.H"
 #include "demSettings.H"
@@ -125,6 +126,19 @@ private:
     // Contact laws per species pair / species-wall
     std::vector<NormalOscillator> pairOsc_, wallOsc_;
     std::vector<HertzMindlin> pairHertz_, wallHertz_;
+    // The exact tangential contact per species pair / species-wall (the
+    // linear law with exactTangential)
+    std::vector<TangentialOscillator> pairTan_, wallTan_;
+    bool exactTangential_ = false;
+    // and with the grains' inertia shared among their contacts of the last
+    // step: per species pair and contacts (1..nShare) of each grain
+    static const int nShare = 8, nShare2 = 64;
+    static int shareIndex(const int n)
+    {
+        return (n < 1 ? 1 : (n > nShare ? nShare : n)) - 1;
+    }
+    std::vector<TangentialOscillator> pairTanShared_, wallTanShared_;
+    std::vector<int> coordination_;     // contacts of each grain, last step
     std::vector<double> pairInvDsum_;   // 1/(r_a + r_b) per species pair
     bool lawsValid_ = false;
 
@@ -134,6 +148,7 @@ private:
     std::vector<int> spc_;
     std::vector<Vec<D>> x_, v_, aPrev_;
     std::vector<Spin> w_;
+    std::vector<Spin> wdotPrev_;        // mean spin rate of the last step
     std::vector<double> r_, invM_;
 
     // Ghost bookkeeping: root local index of a periodic image (-1: remote)
@@ -172,17 +187,22 @@ private:
     std::vector<GlobalId> hGid_;
     std::vector<Tangent> hDt_;
     std::vector<double> hFn_;
+    std::vector<Tangent> hGt_;
+    std::vector<Vec<D>> hNp_;
     bool hValid_ = false;
 
     // Local indices unchanged since the last build (no add/remove)
     bool indicesStable_ = false;
     std::vector<Tangent> pDt_;
     std::vector<double> pFn_;
+    std::vector<Tangent> pGt_;      // mean tangential force of the last step
+    std::vector<Vec<D>> pNp_;       // and the line of centres it acted along
 
     // Wall candidate list with history
     std::vector<int> wp_, ww_;
     std::vector<Tangent> wDt_;
     std::vector<double> wFn_;
+    std::vector<Tangent> wGt_;
 
     // Histories waiting for the next build (imports, removed entries)
     std::unordered_map<std::uint64_t, HistoryEntry<D>> pending_;
@@ -204,7 +224,7 @@ private:
         std::vector<int> ints;
         std::vector<double> doubles;
         std::vector<Tangent> tangents;
-        std::vector<Vec<D>> bx;
+        std::vector<Vec<D>> bx, vecs;
         std::vector<double> br, bs;
         std::vector<char> fast;
         std::vector<std::size_t> permutation;
@@ -349,7 +369,8 @@ public:
         int addGhost
         (
             GlobalId id, int species, const Vec<D>& x, const Vec<D>& v,
-            const Spin& w, const Vec<D>& aPrev, double skin = -1
+            const Spin& w, const Vec<D>& aPrev, const Spin& wdotPrev,
+            double skin = -1
         );
 
         //- Skin of local particle i since the last build (send it with
@@ -358,9 +379,10 @@ public:
 
         //- Update ghost g (index >= nLocal)
         void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,
-            const Vec<D>& aPrev)
+            const Vec<D>& aPrev, const Spin& wdotPrev)
         {
             x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
+            wdotPrev_[g] = wdotPrev;
         }
 
         //- The locals in spatial order, as a list of their indices: by
@@ -438,6 +460,7 @@ public:
         const Vec<D>& v(int i) const { return v_[i]; }
         const Spin& w(int i) const { return w_[i]; }
         const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
+        const Spin& wdotPrev(int i) const { return wdotPrev_[i]; }
         double radius(int i) const { return r_[i]; }
         double mass(int i) const { return species_[spc_[i]].mass(); }
 
@@ -448,6 +471,7 @@ public:
             mom_[i] = Vec<D>::zero();
             v_[i] = Vec<D>::zero();
             aPrev_[i] = Vec<D>::zero();
+            wdotPrev_[i] = Rot<D>::zero();
             w_[i] = Rot<D>::zero();
             timp_[i] = Rot<D>::zero();
             tdamp_[i] = 0;
@@ -479,6 +503,10 @@ public:
         //- Mean acceleration of the previous step (part of the exact
         //  restart state: the contact predictor uses it)
         void setAPrev(int i, const Vec<D>& a) { aPrev_[i] = a; }
+
+        //- Mean spin rate of the previous step (part of the exact restart
+        //  state: the exact tangential contact's predictor uses it)
+        void setWdotPrev(int i, const Spin& a) { wdotPrev_[i] = a; }
 };
 
 } // End namespace dem

@@ -204,6 +204,106 @@ namespace
 
 namespace
 {
+    //- The slip velocity of a's contact point relative to b's with the
+    //  lever arms la, lb, as a tangent (2D: along z x n; 3D: in the
+    //  tangent plane)
+    inline double tangentSlip
+    (
+        const Vec<2>& dv, const Vec<2>& n, const double wa, const double la,
+        const double wb, const double lb
+    )
+    {
+        return Kinematics<2>::slip(dv, n, wa, la, wb, lb);
+    }
+
+    inline Vec<3> tangentSlip
+    (
+        const Vec<3>& dv, const Vec<3>& n, const Vec<3>& wa, const double la,
+        const Vec<3>& wb, const double lb
+    )
+    {
+        const Vec<3> vc = dv + Kinematics<3>::cross(la*wa + lb*wb, n);
+        return vc - dot(vc, n)*n;
+    }
+
+    //- The slip's rate from the turning of the line of centres (n' =
+    //  -dv_t/dist): dv_n dv_t/dist and, in 3D, the levers' turning
+    //  -(l_a w_a + l_b w_b) x dv_t/dist, on the tangent plane
+    inline double turningSlip
+    (
+        const Vec<2>& dvt, const double dvn, const Vec<2>& n, double,
+        double, double, double, const double dist
+    )
+    {
+        return dvn*dot(dvt, Kinematics<2>::tangentDir(n))/dist;
+    }
+
+    inline Vec<3> turningSlip
+    (
+        const Vec<3>& dvt, const double dvn, const Vec<3>& n,
+        const Vec<3>& wa, const double la, const Vec<3>& wb, const double lb,
+        const double dist
+    )
+    {
+        const Vec<3> r =
+            (dvn/dist)*dvt - (1.0/dist)*Kinematics<3>::cross(la*wa + lb*wb, dvt);
+        return r - dot(r, n)*n;
+    }
+
+    //- A tangent of the plane normal to n turned to the plane normal to
+    //  m by the least rotation (2D: the scalar along z x n is that along
+    //  z x m)
+    inline double turnedTo(const double t, const Vec<2>&, const Vec<2>&)
+    {
+        return t;
+    }
+
+    inline Vec<3> turnedTo(const Vec<3>& t, const Vec<3>& n, const Vec<3>& m)
+    {
+        return t - (dot(t, m)/(1 + dot(n, m)))*(n + m);
+    }
+
+    //- A stored tangent on the current tangent plane: 2D as it is; 3D its
+    //  in-plane part, with its magnitude kept (keep) or not
+    inline double onPlane(const double t, const Vec<2>&, bool)
+    {
+        return t;
+    }
+
+    inline Vec<3> onPlane(const Vec<3>& t, const Vec<3>& n, bool keep)
+    {
+        const Vec<3> p = t - dot(t, n)*n;
+        if (!keep) return p;
+        const double m0 = magSqr(t), m1 = magSqr(p);
+        return m1 > 0 ? std::sqrt(m0/m1)*p : p;
+    }
+
+    //- The exact tangential step of the linear law (TangentialOscillator);
+    //  none for a law without a closed form (never called: the engine
+    //  steps those explicitly)
+    template<class T>
+    inline void exactTangent
+    (
+        const TangentialOscillator& to, const NormalOscillator& no,
+        const NormalOscillator::Result& r, const double Fen,
+        const double mu, T& s, const T& u0, const T& Fe, T& J, T& P
+    )
+    {
+        to.step(no, r, Fen, mu, s, u0, Fe, J, P);
+    }
+
+    template<class T>
+    inline void exactTangent
+    (
+        const TangentialOscillator&, const HertzMindlin&,
+        const HertzMindlin::Result&, const double, const double, T&,
+        const T&, const T&, T& J, T& P
+    )
+    {
+        J = tangentZero<T>();
+        P = tangentZero<T>();
+    }
+
     //- Rolling friction of a contact over its time in it: the angular
     //  impulse on the first body, a constant torque muR R_eff |f_n| against
     //  the relative rolling spin wr (its part about the contact's tangent
@@ -848,6 +948,35 @@ void Engine<D>::computeContacts()
     const double* __restrict invM = invM_.data();
     double* __restrict pFn = pFn_.data();
     Tangent* __restrict pDt = pDt_.data();
+    Tangent* __restrict pGt = pGt_.data();
+    Vec<D>* __restrict pNp = pNp_.data();
+    const Spin* __restrict wd = wdotPrev_.data();
+    const bool exactT = exactTangential_;
+    // The exact contact: each grain's contacts of the last step (the
+    // contact oscillators of a grain share its inertia; see pair())
+    std::vector<int>& cnt = coordination_;
+    if (exactT)
+    {
+        if (exchange_)
+        {
+            throw std::invalid_argument
+            (
+                "the exact tangential contact does not run with another"
+                " processor's ghosts (their contacts are not exchanged)"
+            );
+        }
+        cnt.assign(nLocal_ + 1, 0);
+        for (std::size_t c = 0; c < pa_.size(); ++c)
+        {
+            if (pFn_[c] != 0) { ++cnt[pta_[c]]; ++cnt[ptb_[c]]; }
+        }
+        for (std::size_t c = 0; c < wp_.size(); ++c)
+        {
+            if (wFn_[c] != 0) ++cnt[wp_[c]];
+        }
+    }
+    const TangentialOscillator tan0 =
+        (exactT && ns && !pairTan_.empty()) ? pairTan_[0] : TangentialOscillator();
     Vec<D>* __restrict imp = imp_.data();
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
@@ -872,7 +1001,11 @@ void Engine<D>::computeContacts()
         if (dist2 > rr*rr)
         {
             pFn[c] = 0;
-            if (Friction) pDt[c] = Rot<D>::zero();
+            if (Friction)
+            {
+                pDt[c] = Rot<D>::zero(); pGt[c] = Rot<D>::zero();
+                pNp[c] = Vec<D>::zero();
+            }
             return;
         }
 
@@ -884,14 +1017,38 @@ void Engine<D>::computeContacts()
         const double meff = osc.meff();
 
         // Other forces on the pair, predicted from the previous step
-        const double ao = dot(da, n) + pFn[c]*invMab;
+        double ao = dot(da, n) + pFn[c]*invMab;
+
+        // The exact contact: the other forces are the grains' last
+        // accelerations less this contact's own last mean force and
+        // torques, as vectors (along the line of centres they acted
+        // along: the line turns from step to step), and the turning of
+        // the line within the step (the overlap's centripetal
+        // acceleration -|dv_t|^2/dist; the slip's in tangentSlip below)
+        Vec<D> dvt = Vec<D>::zero(), dao = Vec<D>::zero();
+        Spin wda = Rot<D>::zero(), wdb = Rot<D>::zero();
+        if (Friction && exactT)
+        {
+            const double la = Mono ? r0 : r[a], lb = Mono ? r0 : r[b];
+            const Vec<D> np = magSqr(pNp[c]) > 0 ? pNp[c] : n;
+            const Vec<D> Fown = (-pFn[c])*np + K::vector(-pGt[c], np);
+            dao = da - (invM[a] + invM[b])*Fown;
+            wda = wd[a] - (2.5*invM[a]/(la*la))*K::torque(la, np, -pGt[c]);
+            wdb = wd[b] - (2.5*invM[b]/(lb*lb))*K::torque(lb, np, -pGt[c]);
+            dvt = dv - ddelta*n;
+            ao = dot(dao, n) - magSqr(dvt)/dist;
+        }
 
         const typename Law::Result res = osc.step(delta, ddelta, meff*ao);
 
         if (res.J == 0 && !res.active)
         {
             pFn[c] = 0;
-            if (Friction) pDt[c] = Rot<D>::zero();
+            if (Friction)
+            {
+                pDt[c] = Rot<D>::zero(); pGt[c] = Rot<D>::zero();
+                pNp[c] = Vec<D>::zero();
+            }
             return;
         }
 
@@ -905,14 +1062,65 @@ void Engine<D>::computeContacts()
         );
         ++nContacts;
 
+        // The direction the step's impulses act along: the exact contact
+        // takes the line of centres of the middle of the step (predicted
+        // from the velocities: it turns as the grains pass each other)
+        Vec<D> nA = n;
+        if (Friction && exactT)
+        {
+            const Vec<D> dxm = dx - (0.5*dt)*dv;
+            nA = (1.0/std::sqrt(magSqr(dxm)))*dxm;
+        }
+
         // Impulse and position moment on a (b gets the opposite)
-        Vec<D> I = (-res.J)*n, M = (-res.P)*n;
+        Vec<D> I = (-res.J)*nA, M = (-res.P)*nA;
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
+            Tangent& dT = pDt[c];
+            Vec<D> Ft;
+            if (exactT)
+            {
+                // The exact step: the lever arms the radii, the other
+                // forces and torques on the contact point predicted from
+                // the last step (the accelerations of both grains, less
+                // this contact's own mean force)
+                const double la = Mono ? r0 : r[a], lb = Mono ? r0 : r[b];
+                // (the grains' inertia shared among their contacts of the
+                // last step: a grain of N contacts gives each 1/N of its
+                // mass and moment of inertia; exact for a contact of its
+                // own, and stable in a packing where the contacts'
+                // oscillators, each with the others frozen over the
+                // step, would excite each other)
+                const TangentialOscillator& to0 =
+                    Mono ? tan0 : pairTan_[spc[a]*ns + spc[b]];
+                const TangentialOscillator& to = pairTanShared_
+                [
+                    (spc[a]*ns + spc[b])*nShare2
+                  + shareIndex(cnt[ta])*nShare + shareIndex(cnt[tb])
+                ];
+                dT = onPlane(dT, n, true);
+                const Tangent u0 = tangentSlip(dv, n, w[a], la, w[b], lb);
+                const Tangent aT =
+                    tangentSlip(dao, n, wda, la, wdb, lb)
+                  + turningSlip(dvt, ddelta, n, w[a], la, w[b], lb, dist);
+                const Tangent Fe =
+                    to.mt()*aT + (1 - to.mt()/to0.mt())*onPlane(pGt[c], n, false);
+                Tangent Jt, Pt;
+                exactTangent(to, osc, res, meff*ao, pm.mu, dT, u0, Fe, Jt, Pt);
+                const Tangent JtA = turnedTo(Jt, n, nA);
+                Ft = K::vector(-JtA, nA);
+                I += Ft;
+                M += K::vector(-turnedTo(Pt, n, nA), nA);
+                timp[ta] += K::torque(la, nA, -JtA);
+                timp[tb] += K::torque(lb, nA, -JtA);
+                pGt[c] = res.active ? invDt*JtA : Rot<D>::zero();
+                pNp[c] = res.active ? nA : Vec<D>::zero();
+            }
+            else
+            {
             const double la = (Mono ? r0 : r[a]) - 0.5*std::max(delta, 0.0);
             const double lb = (Mono ? r0 : r[b]) - 0.5*std::max(delta, 0.0);
-            Tangent& dT = pDt[c];
             const double tIn = res.tIn;
             bool slide;
             const TangentCoeffs tc = tangentCoeffs(res, pm, invKtPair);
@@ -921,7 +1129,7 @@ void Engine<D>::computeContacts()
                 tc, pm.mu, dT, n, dv, w[a], la, w[b], lb, tIn,
                 std::abs(tIn == dt ? fn : res.J/tIn), slide
             );
-            const Vec<D> Ft = tIn*K::vector(ft, n);
+            Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
             timp[ta] += tIn*K::torque(la, n, ft);
@@ -935,6 +1143,7 @@ void Engine<D>::computeContacts()
             {
                 tdamp[ta] += tIn*tc.etat*la*la;
                 tdamp[tb] += tIn*tc.etat*lb*lb;
+            }
             }
             if (pm.muR > 0)
             {
@@ -969,7 +1178,7 @@ void Engine<D>::computeContacts()
             ContactSample<D> s;
             s.a = gid_[a]; s.b = gid_[b];
             s.xa = x[a]; s.xb = x[b];
-            s.fn = -fn*n; s.ft = ftVec;
+            s.fn = -fn*nA; s.ft = ftVec;
             // (a partner is another processor's ghost: no local target)
             s.shared = target(a) < 0 || target(b) < 0;
             s.fixedA = invM_[a] == 0;
@@ -1014,7 +1223,7 @@ void Engine<D>::computeContacts()
     if
     (
         D == 2 && Mono && set_.vectorisePairs && !osc0.clamp()
-     && !(pairMat_.muR > 0)
+     && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
         pairWork_.resize(np/2 + 1);
@@ -1038,7 +1247,7 @@ void Engine<D>::computeContacts()
     if
     (
         D == 3 && Mono && set_.vectorisePairs && !osc0.clamp()
-     && !(pairMat_.muR > 0)
+     && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
         pairWork_.resize(np/2 + 1);
@@ -1074,7 +1283,7 @@ void Engine<D>::computeContacts()
         if (delta < -stepTravel(i, dt))
         {
             wFn_[c] = 0;
-            if (Friction) wDt_[c] = Rot<D>::zero();
+            if (Friction) { wDt_[c] = Rot<D>::zero(); wGt_[c] = Rot<D>::zero(); }
             continue;
         }
         const Vec<D> n = -wl.n;
@@ -1085,7 +1294,7 @@ void Engine<D>::computeContacts()
         if (res.J == 0 && !res.active)
         {
             wFn_[c] = 0;
-            if (Friction) wDt_[c] = Rot<D>::zero();
+            if (Friction) { wDt_[c] = Rot<D>::zero(); wGt_[c] = Rot<D>::zero(); }
             continue;
         }
         const double fn = res.J*invDt;
@@ -1096,8 +1305,34 @@ void Engine<D>::computeContacts()
         Vec<D> ftVec = Vec<D>::zero();
         if (Friction)
         {
-            const double l = r_[i] - std::max(delta, 0.0);
             Tangent& dT = wDt_[c];
+            Vec<D> Ft;
+            if (exactT)
+            {
+                // (as a pair's, the wall at rest)
+                const double l = r_[i];
+                const TangentialOscillator& to =
+                    wallTanShared_[spc_[i]*nShare + shareIndex(cnt[i])];
+                dT = onPlane(dT, n, true);
+                const Spin w0 = Rot<D>::zero();
+                const Tangent u0 = tangentSlip(v_[i], n, w_[i], l, w0, 0);
+                const Tangent aT =
+                    tangentSlip(aPrev_[i], n, wdotPrev_[i], l, w0, 0);
+                const Tangent Fe = to.mt()*aT + onPlane(wGt_[c], n, false);
+                Tangent Jt, Pt;
+                exactTangent
+                (
+                    to, osc, res, osc.meff()*ao, wm.mu, dT, u0, Fe, Jt, Pt
+                );
+                Ft = K::vector(-Jt, n);
+                I += Ft;
+                M += K::vector(-Pt, n);
+                timp_[i] += K::torque(l, n, -Jt);
+                wGt_[c] = res.active ? invDt*Jt : Rot<D>::zero();
+            }
+            else
+            {
+            const double l = r_[i] - std::max(delta, 0.0);
             const double tIn = res.tIn;
             bool slide;
             const TangentCoeffs tc = tangentCoeffs(res, wm, invKtWall);
@@ -1106,11 +1341,12 @@ void Engine<D>::computeContacts()
                 tc, wm.mu, dT, n, v_[i], w_[i], l, Rot<D>::zero(), 0, tIn,
                 std::abs(tIn == dt ? fn : res.J/tIn), slide
             );
-            const Vec<D> Ft = tIn*K::vector(ft, n);
+            Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
             timp_[i] += tIn*K::torque(l, n, ft);
             if (!slide) tdamp_[i] += tIn*tc.etat*l*l;
+            }
             if (wm.muR > 0)
             {
                 timp_[i] += rollingImpulse

@@ -34,7 +34,8 @@ namespace
         const double gy, const double* __restrict invM,
         const int* __restrict spc,
         Vec<2>* __restrict x, Vec<2>* __restrict v, double* __restrict w,
-        Vec<2>* __restrict aPrev, Vec<2>* __restrict imp,
+        double* __restrict wdot, Vec<2>* __restrict aPrev,
+        Vec<2>* __restrict imp,
         Vec<2>* __restrict mom, double* __restrict timp,
         double* __restrict tdamp, const Vec<2>* __restrict x0,
         const double* __restrict skin0, const Vec<2>* __restrict uf,
@@ -61,6 +62,7 @@ namespace
                 _mm_storeu_pd(v[i].c, zero);
                 _mm_storeu_pd(aPrev[i].c, zero);
                 w[i] = 0;
+                wdot[i] = 0;
                 timp[i] = 0;
                 tdamp[i] = 0;
                 continue;
@@ -108,7 +110,9 @@ namespace
                     )
                 );
             }
+            const double w0 = w[i];
             w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+            wdot[i] = invDt*(w[i] - w0);
             timp[i] = 0;
             tdamp[i] = 0;
             _mm_storeu_pd(aPrev[i].c, _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv));
@@ -171,6 +175,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     Vec<D>* __restrict v = v_.data();
     Spin* __restrict w = w_.data();
     Vec<D>* __restrict aPrev = aPrev_.data();
+    Spin* __restrict wdot = wdotPrev_.data();
     Vec<D>* __restrict imp = imp_.data();
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
@@ -255,7 +260,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         (
             n, dt, invDt, g[0], g[1], invM, spc,
             reinterpret_cast<Vec<2>*>(x), reinterpret_cast<Vec<2>*>(v),
-            reinterpret_cast<double*>(w), reinterpret_cast<Vec<2>*>(aPrev),
+            reinterpret_cast<double*>(w), reinterpret_cast<double*>(wdot),
+            reinterpret_cast<Vec<2>*>(aPrev),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
             reinterpret_cast<const Vec<2>*>(x0), skin0,
@@ -296,8 +302,11 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             dragImpulse[i] += sm[sp]*dvd;
         }
 
-        // (implicit in the grain's own spin for its sticking dashpots)
+        // (implicit in the grain's own spin for its sticking dashpots; the
+        // exact tangential contact leaves tdamp zero)
+        const Spin w0 = w[i];
         w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+        wdot[i] = invDt*(w[i] - w0);
         timp[i] = Rot<D>::zero();
         tdamp[i] = 0;
         aPrev[i] = invDt*(v1 - v0);

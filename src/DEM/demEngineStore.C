@@ -39,6 +39,7 @@ int Engine<D>::add
     v_.push_back(v);
     w_.push_back(w);
     aPrev_.push_back(Vec<D>::zero());
+    wdotPrev_.push_back(Rot<D>::zero());
     r_.push_back(0.5*species_[s].d);
     invM_.push_back(invMassOf(s));
     uf_.push_back(Vec<D>::zero());
@@ -56,7 +57,7 @@ template<int D>
 int Engine<D>::addGhost
 (
     GlobalId id, int s, const Vec<D>& x, const Vec<D>& v, const Spin& w,
-    const Vec<D>& aPrev, double skin
+    const Vec<D>& aPrev, const Spin& wdotPrev, double skin
 )
 {
     gid_.push_back(id);
@@ -65,6 +66,7 @@ int Engine<D>::addGhost
     v_.push_back(v);
     w_.push_back(w);
     aPrev_.push_back(aPrev);
+    wdotPrev_.push_back(wdotPrev);
     r_.push_back(0.5*species_[s].d);
     invM_.push_back(invMassOf(s));
     ghostSrc_.push_back(-1);
@@ -94,7 +96,8 @@ void Engine<D>::collectHistoryByOwner()
     }
     for (int i = 0; i < nLocal_; ++i) hStart_[i + 1] += hStart_[i];
     const int n = hStart_[nLocal_];
-    hGid_.resize(n); hDt_.resize(n); hFn_.resize(n);
+    hGid_.resize(n); hDt_.resize(n); hFn_.resize(n); hGt_.resize(n);
+    hNp_.resize(n);
     std::vector<int>& fill = scratch_.fill;
     fill.assign(hStart_.begin(), hStart_.end() - 1);
     for (std::size_t c = 0; c < pa_.size(); ++c)
@@ -105,6 +108,8 @@ void Engine<D>::collectHistoryByOwner()
         hGid_[h] = gid_[pa_[c] == i ? pb_[c] : pa_[c]];
         hDt_[h] = pDt_[c];
         hFn_[h] = pFn_[c];
+        hGt_[h] = pGt_[c];
+        hNp_[h] = pNp_[c];
     }
     for (std::size_t c = 0; c < wp_.size(); ++c)
     {
@@ -113,10 +118,13 @@ void Engine<D>::collectHistoryByOwner()
         hGid_[h] = -GlobalId(ww_[c]) - 1;
         hDt_[h] = wDt_[c];
         hFn_[h] = wFn_[c];
+        hGt_[h] = wGt_[c];
+        hNp_[h] = Vec<D>::zero();
     }
     hValid_ = true;
     pa_.clear(); pb_.clear(); pown_.clear(); pDt_.clear(); pFn_.clear();
-    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
+    pGt_.clear(); pNp_.clear();
+    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear(); wGt_.clear();
 }
 
 
@@ -129,7 +137,8 @@ void Engine<D>::collectHistory()
         if (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0)
         {
             const GlobalId a = gid_[pa_[c]], b = gid_[pb_[c]];
-            pending_[key(a, b)] = HistoryEntry<D>{a, b, pDt_[c], pFn_[c]};
+            pending_[key(a, b)] =
+                HistoryEntry<D>{a, b, pDt_[c], pFn_[c], pGt_[c], pNp_[c]};
         }
     }
     for (std::size_t c = 0; c < wp_.size(); ++c)
@@ -137,11 +146,13 @@ void Engine<D>::collectHistory()
         if (wFn_[c] != 0 || Kinematics<D>::magT(wDt_[c]) != 0)
         {
             const GlobalId a = gid_[wp_[c]], b = -GlobalId(ww_[c]) - 1;
-            pending_[key(a, b)] = HistoryEntry<D>{a, b, wDt_[c], wFn_[c]};
+            pending_[key(a, b)] =
+                HistoryEntry<D>{a, b, wDt_[c], wFn_[c], wGt_[c], Vec<D>::zero()};
         }
     }
     pa_.clear(); pb_.clear(); pown_.clear(); pDt_.clear(); pFn_.clear();
-    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
+    pGt_.clear(); pNp_.clear();
+    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear(); wGt_.clear();
 }
 
 
@@ -152,6 +163,7 @@ void Engine<D>::dropGhosts()
     collectHistory();
     x_.resize(nLocal_); v_.resize(nLocal_); w_.resize(nLocal_);
     aPrev_.resize(nLocal_); gid_.resize(nLocal_); spc_.resize(nLocal_);
+    wdotPrev_.resize(nLocal_);
     r_.resize(nLocal_); invM_.resize(nLocal_);
     ghostSrc_.clear(); ghostShift_.clear(); ghostSkin_.clear();
 }
@@ -168,6 +180,7 @@ void Engine<D>::remove(int i)
         gid_[i] = gid_[last]; spc_[i] = spc_[last];
         x_[i] = x_[last]; v_[i] = v_[last]; w_[i] = w_[last];
         aPrev_[i] = aPrev_[last]; r_[i] = r_[last]; invM_[i] = invM_[last];
+        wdotPrev_[i] = wdotPrev_[last];
         uf_[i] = uf_[last]; alpha_[i] = alpha_[last];
         dragBeta_[i] = dragBeta_[last]; dragUr_[i] = dragUr_[last];
         dragSlope_[i] = dragSlope_[last];
@@ -175,6 +188,7 @@ void Engine<D>::remove(int i)
     }
     gid_.pop_back(); spc_.pop_back(); x_.pop_back(); v_.pop_back();
     w_.pop_back(); aPrev_.pop_back(); r_.pop_back(); invM_.pop_back();
+    wdotPrev_.pop_back();
     uf_.pop_back(); alpha_.pop_back(); dragImpulse_.pop_back();
     dragBeta_.pop_back(); dragUr_.pop_back(); dragSlope_.pop_back();
     --nLocal_;
@@ -263,6 +277,7 @@ void Engine<D>::permute(const std::vector<int>& order)
     gather(gid_, order); gather(spc_, order);
     gather(x_, order); gather(v_, order); gather(w_, order);
     gather(aPrev_, order); gather(r_, order); gather(invM_, order);
+    gather(wdotPrev_, order);
     gather(uf_, order); gather(alpha_, order);
     gather(dragBeta_, order); gather(dragUr_, order);
     gather(dragSlope_, order); gather(dragImpulse_, order);
@@ -276,11 +291,12 @@ void Engine<D>::clear()
     nLocal_ = 0;
     gid_.clear(); spc_.clear(); x_.clear(); v_.clear(); w_.clear();
     aPrev_.clear(); r_.clear(); invM_.clear(); ghostSrc_.clear();
+    wdotPrev_.clear();
     ghostShift_.clear(); ghostSkin_.clear();
     uf_.clear(); alpha_.clear(); dragImpulse_.clear();
     dragBeta_.clear(); dragUr_.clear(); dragSlope_.clear();
-    pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear();
-    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear();
+    pa_.clear(); pb_.clear(); pDt_.clear(); pFn_.clear(); pGt_.clear(); pNp_.clear();
+    wp_.clear(); ww_.clear(); wDt_.clear(); wFn_.clear(); wGt_.clear();
     pending_.clear();
     hValid_ = false;
     indicesStable_ = false;
@@ -299,7 +315,7 @@ std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
         if ((a == id || b == id)
          && (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0))
         {
-            out.push_back(HistoryEntry<D>{a, b, pDt_[c], pFn_[c]});
+            out.push_back(HistoryEntry<D>{a, b, pDt_[c], pFn_[c], pGt_[c], pNp_[c]});
         }
     }
     for (std::size_t c = 0; c < wp_.size(); ++c)
@@ -312,7 +328,8 @@ std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
         {
             out.push_back
             (
-                HistoryEntry<D>{id, -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
+                HistoryEntry<D>
+                    {id, -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c], wGt_[c], Vec<D>::zero()}
             );
         }
     }
@@ -339,7 +356,7 @@ std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
         if (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0)
         {
             const HistoryEntry<D> h
-                {gid_[pa_[c]], gid_[pb_[c]], pDt_[c], pFn_[c]};
+                {gid_[pa_[c]], gid_[pb_[c]], pDt_[c], pFn_[c], pGt_[c], pNp_[c]};
             const int i = owner(pa_[c]), j = owner(pb_[c]);
             if (i >= 0) out[i].push_back(h);
             if (j >= 0 && j != i) out[j].push_back(h);
@@ -353,7 +370,10 @@ std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
             out[i].push_back
             (
                 HistoryEntry<D>
-                    {gid_[i], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c]}
+                    {
+                        gid_[i], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c],
+                        wGt_[c], Vec<D>::zero()
+                    }
             );
         }
     }

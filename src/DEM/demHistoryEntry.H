@@ -28,6 +28,12 @@ struct HistoryEntry
     GlobalId a, b;
     typename Kinematics<D>::Tangent deltaT;
     double fnPrev;
+    // The mean tangential restoring force of the last step (the exact
+    // tangential contact's predictor)
+    typename Kinematics<D>::Tangent gPrev;
+    // The line of centres the last step's impulses acted along (pairs;
+    // zero for a wall)
+    Vec<D> nPrev;
 };
 
 } // End namespace dem

@@ -29,6 +29,8 @@ NormalOscillator::NormalOscillator
 
     evolve(1, 0, dt_, M00_, M10_);
     evolve(0, 1, dt_, M01_, M11_);
+    evolve(1, 0, 0.5*dt_, H00_, H10_);
+    evolve(0, 1, 0.5*dt_, H01_, H11_);
 }
 
 

@@ -59,8 +59,9 @@ class NormalOscillator
     int regime_;        // +1 under-, 0 critically, -1 over-damped
     double wd_;         // damped frequency (under) or sqrt(gamma^2-w0^2)
 
-    // Whole-step propagator of u = delta - Fe/k
+    // Whole-step and half-step propagators of u = delta - Fe/k
     double M00_, M01_, M10_, M11_;
+    double H00_, H01_, H10_, H11_;
 
     //- Evolve u from (u0, v0) over time t
     void evolve(double u0, double v0, double t, double& u, double& v) const;
@@ -88,13 +89,18 @@ public:
         double P;       // int_0^dt (dt - t) f_n dt
         bool active;    // in contact at the end of the step
         double tIn;     // time in contact during the step
+        // The contact's path within the step: from time ta (0, or the
+        // onset) with overlap da and rate va to time ta + tIn with
+        // overlap d1 and rate v1 (for the tangential oscillator)
+        double ta, da, va, d1, v1;
     };
 
     NormalOscillator()
     :
         k_(0), eta_(0), meff_(1), dt_(0), invK_(0), clamp_(false),
         gamma_(0), w0sqr_(0), regime_(1), wd_(0),
-        M00_(1), M01_(0), M10_(0), M11_(1)
+        M00_(1), M01_(0), M10_(0), M11_(1),
+        H00_(1), H01_(0), H10_(0), H11_(1)
     {}
 
     NormalOscillator(double k, double eta, double meff, double dt, bool clamp);
@@ -104,6 +110,39 @@ public:
     Result step(double d0, double v0, double Fe) const;
 
     double meff() const { return meff_; }
+    double k() const { return k_; }
+    double eta() const { return eta_; }
+    double dt() const { return dt_; }
+
+    //- The propagator of u = delta - Fe/k over time t: u(t) = A u0 + B v0,
+    //  v(t) = C u0 + D v0
+    void propagator
+    (
+        double t, double& A, double& B, double& C, double& D
+    ) const
+    {
+        evolve(1, 0, t, A, C);
+        evolve(0, 1, t, B, D);
+    }
+
+    //- The half-step propagator (precomputed)
+    void halfStep(double& A, double& B, double& C, double& D) const
+    {
+        A = H00_; B = H01_; C = H10_; D = H11_;
+    }
+
+    //- The overlap d and rate v at time t of the step on the contact's
+    //  path r (ta <= t <= ta + tIn) under the other forces Fe
+    void stateAt
+    (
+        const Result& r, double Fe, double t, double& d, double& v
+    ) const
+    {
+        const double uInf = Fe*invK_;
+        double u;
+        evolve(r.da - uInf, r.va, t - r.ta, u, v);
+        d = u + uInf;
+    }
 
     //- The constants of the whole-step path of step() in a lane type
     template<class L>
@@ -174,6 +213,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
             impulse(k, d0, v0, Fe, d1, v1, r.J, r.P);
             r.active = true;
             r.tIn = dt_;
+            r.ta = 0; r.da = d0; r.va = v0; r.d1 = d1; r.v1 = v1;
             return r;
         }
     }
@@ -182,6 +222,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     r.P = 0;
     r.active = false;
     r.tIn = 0;
+    r.ta = 0; r.da = d0; r.va = v0; r.d1 = d0; r.v1 = v0;
 
     double ta = 0;
     double da = d0, va = v0;
@@ -239,6 +280,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     // J = int f dt, f = Fe - m* d''
     // P = int (dt - t) f dt
     r.tIn = tb - ta;
+    r.ta = ta; r.da = da; r.va = va; r.d1 = db; r.v1 = vb;
     r.J = Fe*(tb - ta) - meff_*(vb - va);
     const double sa = dt_ - ta, sb = dt_ - tb;
     r.P =

@@ -34,6 +34,12 @@ struct Settings
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]
     double overlapWarn = 0.1;           // max overlap/d that is reported
     double overlapAbort = 0.4;          // max overlap/d that stops the run
+    bool exactTangential = false;       // the linear law's tangential
+                                        // contact and spins stepped exactly
+                                        // (TangentialOscillator; serial:
+                                        // no other processor's ghosts);
+                                        // false: the explicit spring, the
+                                        // spin implicit in its own dashpots
     bool vectorisePairs = true;         // 2D: two pairs at a time and the
                                         // grains' update with x, y in one
                                         // register (SSE2), bitwise the same

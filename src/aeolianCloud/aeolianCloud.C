@@ -754,6 +754,50 @@ void Foam::aeolianCloud::buildEngineD()
     const dem::Material& pair = contactModel_->pair();
     const dem::Material& wall = contactModel_->wall();
 
+    // The tangential contact's time integration
+    {
+        const word ts = d.getOrDefault<word>("tangentialScheme", "explicit");
+        if (ts != "explicit" && ts != "exact")
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'tangentialScheme' in " << d.name() << " is '" << ts
+                << "': the schemes are 'explicit' (the tangential spring"
+                << " stepped explicitly, the spin implicit in its own"
+                << " dashpots; the default) and 'exact' (the linear law's"
+                << " tangential spring-dashpot and Coulomb cap integrated in"
+                << " closed form over the step, like the normal contact)."
+                << exit(FatalIOError);
+        }
+        s.exactTangential = ts == "exact";
+        if (s.exactTangential && pair.law != dem::ContactLaw::linearSpringDashpot)
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'tangentialScheme exact' in " << d.name() << " needs"
+                << " the linear spring-dashpot contact model (the closed form"
+                << " is that of a linear oscillator); contactModel "
+                << contactModel_->type() << " has none. Use"
+                << " 'tangentialScheme explicit'." << exit(FatalIOError);
+        }
+        if (s.exactTangential && Pstream::parRun())
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'tangentialScheme exact' in " << d.name() << " runs"
+                << " on one processor only: its contacts share each grain's"
+                << " inertia among the grain's contacts, which are not"
+                << " exchanged between processors. Run serial, or use"
+                << " 'tangentialScheme explicit' in parallel."
+                << exit(FatalIOError);
+        }
+        if (s.exactTangential && !(pair.kt > 0 && wall.kt > 0))
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'tangentialScheme exact' in " << d.name() << " needs"
+                << " a tangential spring (kt > 0) for the grains and the"
+                << " walls. Use 'tangentialScheme explicit'."
+                << exit(FatalIOError);
+        }
+    }
+
     try
     {
         makeEngine(engine2_, engine3_, s, pair, wall);
@@ -1077,10 +1121,16 @@ void Foam::aeolianCloud::loadParcelsD()
             aeolianDim::toSpin<D>(p.omega())
         );
         e.setAPrev(k, toVec<D>(p.aPrev()));
+        e.setWdotPrev(k, aeolianDim::toSpin<D>(p.wdotPrev()));
         const labelList& ids = p.contactIds();
         const scalarList& st = p.contactState();
-        // (per entry: the tangential displacement, the last normal force)
-        const label nS = aeolianDim::Sizes<D>::tangent + 1;
+        // (per entry: the tangential displacement, the last normal force,
+        // the last mean tangential force and the line of centres it acted
+        // along; a state written without the latter two has them zero)
+        const label nT = aeolianDim::Sizes<D>::tangent;
+        const label nS =
+            (ids.size() && st.size() == (nT + 1)*ids.size())
+          ? nT + 1 : 2*nT + 1 + D;
         if (st.size() != nS*ids.size())
         {
             FatalErrorInFunction
@@ -1098,7 +1148,14 @@ void Foam::aeolianCloud::loadParcelsD()
             dem::HistoryEntry<D> h;
             h.a = p.id(); h.b = ids[c];
             h.deltaT = aeolianDim::readTangent<D>(st.cdata() + nS*c);
-            h.fnPrev = st[nS*c + nS - 1];
+            h.fnPrev = st[nS*c + nT];
+            h.gPrev = nS > nT + 1
+              ? aeolianDim::readTangent<D>(st.cdata() + nS*c + nT + 1)
+              : dem::Rot<D>::zero();
+            for (int k = 0; k < D; ++k)
+            {
+                h.nPrev[k] = nS > nT + 1 ? st[nS*c + 2*nT + 1 + k] : 0;
+            }
             hist.push_back(h);
         }
         cellOf_[i++] = p.cell();
@@ -1580,7 +1637,11 @@ void Foam::aeolianCloud::storeParcelsD()
     label i = 0;
     for (aeolianParcel& p : *this)
     {
-        p.setState(toVector(e.v(i)), spinVector(e.w(i)), toVector(e.aPrev(i)));
+        p.setState
+        (
+            toVector(e.v(i)), spinVector(e.w(i)), toVector(e.aPrev(i)),
+            spinVector(e.wdotPrev(i))
+        );
         const auto& h = hist[i];
         DynamicList<label> ids;
         DynamicList<scalar> st;
@@ -1591,6 +1652,8 @@ void Foam::aeolianCloud::storeParcelsD()
                 ids.append(label(en.b));
                 aeolianDim::append(st, en.deltaT);
                 st.append(en.fnPrev);
+                aeolianDim::append(st, en.gPrev);
+                for (int k = 0; k < D; ++k) st.append(en.nPrev[k]);
             }
         }
         p.setContacts(ids, st);
@@ -2249,7 +2312,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contactModel", "walls",
             "reflectors", "drag", "bedInit", "startEmpty", "voidFraction",
-            "spreadCoeffs"
+            "spreadCoeffs", "tangentialScheme"
         }),
         // (every contact model's Coeffs: a case may keep another's to
         // switch to; 'contact' is refused with the new form by the model)

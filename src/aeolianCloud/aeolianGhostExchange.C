@@ -121,6 +121,7 @@ void Foam::aeolianGhostExchange<D>::packState
     for (int k = 0; k < D; ++k) S.append(e.v(i)[k]);
     aeolianDim::append(S, e.w(i));
     for (int k = 0; k < D; ++k) S.append(e.aPrev(i)[k]);
+    aeolianDim::append(S, e.wdotPrev(i));
 }
 
 
@@ -135,6 +136,7 @@ Foam::aeolianGhostExchange<D>::unpackState(const List<scalar>& S, label& ps)
     st.w = aeolianDim::readTangent<D>(p + 2*D);
     const int a = 2*D + aeolianDim::Sizes<D>::spin;
     for (int k = 0; k < D; ++k) st.a[k] = p[a + k];
+    st.wd = aeolianDim::readTangent<D>(p + a + D);
     ps += nGhostScalars;
     return st;
 }
@@ -313,7 +315,7 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
                 const scalar skin = S[ps++];
                 l.recvGhost.append
                 (
-                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, skin)
+                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, skin)
                 );
             }
         }
@@ -403,7 +405,7 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
         for (const label g : links_[k].recvGhost)
         {
             const State st = unpackState(S, ps);
-            e.setGhost(g, st.x, st.v, st.w, st.a);
+            e.setGhost(g, st.x, st.v, st.w, st.a, st.wd);
         }
     }
     return false;
@@ -441,6 +443,8 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
                     sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
                     aeolianDim::append(sendS[k], h.deltaT);
                     sendS[k].append(h.fnPrev);
+                    aeolianDim::append(sendS[k], h.gPrev);
+                    for (int d = 0; d < D; ++d) sendS[k].append(h.nPrev[d]);
                 }
             }
         }
@@ -475,6 +479,7 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
             {
                 const int j = e.add(id, sp, st.x, st.v, st.w);
                 e.setAPrev(j, st.a);
+                e.setWdotPrev(j, st.wd);
                 ++kept;
             }
             for (label h = 0; h < nh; ++h)
@@ -484,6 +489,9 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
                 en.deltaT = aeolianDim::readTangent<D>(S.cdata() + ps);
                 ps += aeolianDim::Sizes<D>::tangent;
                 en.fnPrev = S[ps++];
+                en.gPrev = aeolianDim::readTangent<D>(S.cdata() + ps);
+                ps += aeolianDim::Sizes<D>::tangent;
+                for (int d = 0; d < D; ++d) en.nPrev[d] = S[ps++];
                 if (mine) hist.push_back(en);
             }
         }
@@ -513,6 +521,8 @@ void Foam::aeolianGhostExchange<D>::shareHistory
             sendL[k].append(label(en.a)); sendL[k].append(label(en.b));
             aeolianDim::append(sendS[k], en.deltaT);
             sendS[k].append(en.fnPrev);
+            aeolianDim::append(sendS[k], en.gPrev);
+            for (int d = 0; d < D; ++d) sendS[k].append(en.nPrev[d]);
         }
     }
     List<List<label>> recvL;
@@ -525,9 +535,16 @@ void Foam::aeolianGhostExchange<D>::shareHistory
         {
             historyEntry en;
             en.a = recvL[k][2*j]; en.b = recvL[k][2*j + 1];
-            const label nS = aeolianDim::Sizes<D>::tangent + 1;
+            const label nT = aeolianDim::Sizes<D>::tangent;
+            const label nS = 2*nT + 1 + D;
             en.deltaT = aeolianDim::readTangent<D>(recvS[k].cdata() + nS*j);
-            en.fnPrev = recvS[k][nS*j + nS - 1];
+            en.fnPrev = recvS[k][nS*j + nT];
+            en.gPrev =
+                aeolianDim::readTangent<D>(recvS[k].cdata() + nS*j + nT + 1);
+            for (int d = 0; d < D; ++d)
+            {
+                en.nPrev[d] = recvS[k][nS*j + 2*nT + 1 + d];
+            }
             h.push_back(en);
         }
     }

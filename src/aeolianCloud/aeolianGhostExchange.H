@@ -64,8 +64,8 @@ public:
     typedef aeolian::dem::Vec<D> VecD;
     typedef aeolian::dem::HistoryEntry<D> historyEntry;
 
-    //- Scalars of a ghost's record: x - shift, v, w, aPrev
-    static const int nGhostScalars = 3*D + aeolianDim::Sizes<D>::spin;
+    //- Scalars of a ghost's record: x - shift, v, w, aPrev, wdotPrev
+    static const int nGhostScalars = 3*D + 2*aeolianDim::Sizes<D>::spin;
 
     //- A neighbouring processor (possibly this one, across a periodic
     //  boundary) and the shifts that bring its region next to ours: a
@@ -130,7 +130,11 @@ private:
             DynamicList<scalar>& S, const engineType& e, label i, const VecD& s
         );
 
-        struct State { VecD x, v; typename engineType::Spin w; VecD a; };
+        struct State
+        {
+            VecD x, v; typename engineType::Spin w; VecD a;
+            typename engineType::Spin wd;
+        };
 
         //- Read the record at S[ps] and advance ps past it
         static State unpackState(const List<scalar>& S, label& ps);

@@ -36,6 +36,7 @@ Foam::aeolianParcel::aeolianParcel
     omega_(Zero),
     id_(id),
     aPrev_(Zero),
+    wdotPrev_(Zero),
     fixed_(0),
     centre_(position)
 {}
@@ -56,6 +57,7 @@ Foam::aeolianParcel::aeolianParcel
     omega_(Zero),
     id_(-1),
     aPrev_(Zero),
+    wdotPrev_(Zero),
     fixed_(0),
     centre_(position())
 {
@@ -63,7 +65,7 @@ Foam::aeolianParcel::aeolianParcel
     {
         // Field by field, in ASCII and binary alike (the contact lists
         // have a variable length)
-        is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_ >> fixed_
+        is  >> d_ >> rho_ >> U_ >> omega_ >> id_ >> aPrev_ >> wdotPrev_ >> fixed_
             >> contactIds_ >> contactState_ >> centre_;
     }
     is.check(FUNCTION_NAME);
@@ -78,6 +80,7 @@ void Foam::aeolianParcel::transformProperties(const tensor& T)
     U_ = transform(T, U_);
     omega_ = transform(T, omega_);
     aPrev_ = transform(T, aPrev_);
+    wdotPrev_ = transform(T, wdotPrev_);
 }
 
 
@@ -128,6 +131,18 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         );
     }
 
+    IOobject wIO(c.fieldIOobject("wdotPrev", IOobject::READ_IF_PRESENT));
+    const bool hasWdot = valid && wIO.typeHeaderOk<IOField<vector>>(true);
+    IOField<vector> wdotPrev(wIO, hasWdot);
+    if (hasWdot)
+    {
+        checkSize
+        (
+            wdotPrev, wdotPrev.size(), ", or remove the file (the first step"
+            " then starts without the previous spin rates)"
+        );
+    }
+
     // The contact histories: both files or none, one entry per particle and
     // two (2D) or four (3D) state values per contact. (Existence only: in ASCII the compact
     // field's header names the plain field-of-fields class.)
@@ -163,8 +178,11 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         if (cIds.size() == c.size() && cState.size() == c.size())
         {
             // (per contact: the tangential displacement, one value in 2D
-            // and three in 3D, and the last normal force; one layout for
-            // all; the cloud checks it against the scene's dimension)
+            // and three in 3D, the last normal force, the last mean
+            // tangential force and the line of centres it acted along
+            // (absent in a state written without them: 2 or 4 values);
+            // one layout for all; the cloud checks it against the scene's
+            // dimension)
             label stride = 0;
             forAll(cIds, i)
             {
@@ -173,7 +191,8 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
                 const label si = n ? m/n : 0;
                 if
                 (
-                    !n || si*n != m || (si != 2 && si != 4)
+                    !n || si*n != m
+                 || (si != 2 && si != 4 && si != 5 && si != 10)
                  || (stride && si != stride)
                 )
                 {
@@ -222,6 +241,7 @@ void Foam::aeolianParcel::readFields(Cloud<aeolianParcel>& c)
         p.omega_ = omega[i];
         p.id_ = id[i];
         if (hasAPrev) p.aPrev_ = aPrev[i];
+        if (hasWdot) p.wdotPrev_ = wdotPrev[i];
         if (hasFixed) p.fixed_ = fixed[i] != 0;
         if (hasContacts)
         {
@@ -245,6 +265,10 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     IOField<vector> omega(c.fieldIOobject("omega", IOobject::NO_READ), np);
     IOField<label> id(c.fieldIOobject("id", IOobject::NO_READ), np);
     IOField<vector> aPrev(c.fieldIOobject("aPrev", IOobject::NO_READ), np);
+    IOField<vector> wdotPrev
+    (
+        c.fieldIOobject("wdotPrev", IOobject::NO_READ), np
+    );
     IOField<label> fixed(c.fieldIOobject("fixed", IOobject::NO_READ), np);
     IOField<vector> centre(c.fieldIOobject("centre", IOobject::NO_READ), np);
     CompactIOField<Field<label>, label> cIds
@@ -265,6 +289,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
         omega[i] = p.omega_;
         id[i] = p.id_;
         aPrev[i] = p.aPrev_;
+        wdotPrev[i] = p.wdotPrev_;
         fixed[i] = p.fixed_;
         centre[i] = p.centre_;
         cIds[i] = p.contactIds_;
@@ -278,6 +303,7 @@ void Foam::aeolianParcel::writeFields(const Cloud<aeolianParcel>& c)
     omega.write(np > 0);
     id.write(np > 0);
     aPrev.write(np > 0);
+    wdotPrev.write(np > 0);
     centre.write(np > 0);
     // (only a cloud with fixed grains on some processor has the file)
     label nFixed = 0;
@@ -328,6 +354,7 @@ Foam::Ostream& Foam::operator<<(Ostream& os, const aeolianParcel& p)
         << token::SPACE << p.omega_
         << token::SPACE << p.id_
         << token::SPACE << p.aPrev_
+        << token::SPACE << p.wdotPrev_
         << token::SPACE << p.fixed_
         << token::SPACE << p.contactIds_
         << token::SPACE << p.contactState_

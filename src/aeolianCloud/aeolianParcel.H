@@ -44,6 +44,8 @@ class aeolianParcel
         vector omega_;
         label id_;
         vector aPrev_;
+        //- The mean spin rate of the last step [1/s^2]
+        vector wdotPrev_;
 
         //- Of a fixed class (a glued grain of a rough bed): 0 or 1
         label fixed_;
@@ -120,6 +122,7 @@ public:
         const vector& omega() const { return omega_; }
         label id() const { return id_; }
         const vector& aPrev() const { return aPrev_; }
+        const vector& wdotPrev() const { return wdotPrev_; }
 
         //- The centre [m]: the engine's, to the last bit, when it was
         //  written with the parcel (position() otherwise)
@@ -132,10 +135,11 @@ public:
 
         void setState
         (
-            const vector& U, const vector& omega, const vector& aPrev
+            const vector& U, const vector& omega, const vector& aPrev,
+            const vector& wdotPrev
         )
         {
-            U_ = U; omega_ = omega; aPrev_ = aPrev;
+            U_ = U; omega_ = omega; aPrev_ = aPrev; wdotPrev_ = wdotPrev;
         }
 
         void setContacts(const labelList& ids, const scalarList& state)

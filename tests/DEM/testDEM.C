@@ -33,7 +33,8 @@ static V3 v3(double x, double y, double z) { V3 r; r[0] = x; r[1] = y; r[2] = z;
 
 // The paper's grain and contact law
 static const double d0 = 0.33e-3, rho0 = 2650, k0 = 1500, eta0 = 0.002;
-static const double m0 = rho0*3.14159265358979323846*d0*d0*d0/6;
+static const double PI = 3.14159265358979323846;
+static const double m0 = rho0*PI*d0*d0*d0/6;
 
 // Closed-form isolated linear spring-dashpot contact (paper's eq. 12):
 // duration pi/wd and restitution exp(-gamma pi/wd)
@@ -829,10 +830,15 @@ int main(int argc, char* argv[])
 
     run("restartFromExportedHistory", [&]()
     {
+      // (both tangential schemes: the exact one's state includes the
+      // previous spin rates and the last tangential forces)
+      for (const bool exact : {false, true})
+      {
         // A settling column with friction; at half time its state, the
         // previous-step accelerations and the contact histories are copied
         // into a fresh engine: the continuation equals the uninterrupted run
         Settings<2> s; s.dt = 2e-6; s.skin = 0.05e-3; s.g = v2(0, -9.81);
+        s.exactTangential = exact;
         s.periodic[0] = true; s.lo = v2(0, 0); s.hi = v2(6*0.34e-3, 1);
         Engine<2> a(s, law(), law());
         int sp = a.addSpecies(d0, rho0);
@@ -851,6 +857,7 @@ int main(int argc, char* argv[])
         {
             const int j = b.add(a.id(i), 0, a.x(i), a.v(i), a.w(i));
             b.setAPrev(j, a.aPrev(i));
+            b.setWdotPrev(j, a.wdotPrev(i));
             auto h = a.exportHistory(i);
             hist.insert(hist.end(), h.begin(), h.end());
         }
@@ -886,8 +893,11 @@ int main(int argc, char* argv[])
             const int j = a.nLocal() - 1 - i;
             dmax = std::max(dmax, mag(a.x(i) - b.x(j)));
         }
-        CHECK(hist.size() > 40, "few histories exported: %zu", hist.size());
-        CHECK(dmax < 1e-9*d0, "restart deviates by %g m", dmax);
+        CHECK(hist.size() > 40, "%s: few histories exported: %zu",
+            exact ? "exact" : "explicit", hist.size());
+        CHECK(dmax < 1e-9*d0, "%s: restart deviates by %g m",
+            exact ? "exact" : "explicit", dmax);
+      }
     });
 
     run("spatialPermutationKeepsState", [&]()
@@ -1071,6 +1081,160 @@ int main(int argc, char* argv[])
             std::printf("  dt %g: w_t dt %.2f, etat dt/m_t %.2f: rms speed"
                 " %.2e m/s, %d of 600 grains above 1e-4 m/s after 0.3 s\n",
                 c.dt, wt*c.dt, c.etat*c.dt/mt, vrms, nMoving);
+        }
+    });
+
+    // The exact tangential contact (Settings::exactTangential)
+
+    // An oblique collision of the paper's grains at 1 m/s, against the
+    // same collision at 400 steps per contact (the converged outcome):
+    // the spin after, the contact point's tangential velocity after
+    // (slip) and the normal restitution, at the line of centres of the
+    // separation
+    struct Oblique { double w, slip, en; bool ok; };
+    auto obliqueX = [&](bool pairCase, bool exact, double dt, double ph, double th)
+    {
+        Settings<2> s; s.dt = dt; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+        s.exactTangential = exact;
+        Engine<2> e(s, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        const double c = std::cos(th), sn = std::sin(th), r = 0.5*d0;
+        const double gap = (2 + ph)*dt*c;
+        if (pairCase)
+        {
+            e.add(1, sp, v2(0, 0), v2(0.5*c, 0.5*sn), 0);
+            e.add(2, sp, v2(d0 + gap, gap*sn/c), v2(-0.5*c, -0.5*sn), 0);
+        }
+        else
+        {
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            e.add(1, sp, v2(0, r + gap), v2(sn, -c), 0);
+        }
+        bool touched = false;
+        for (long n = 0; n < 100000; ++n)
+        {
+            e.step();
+            touched = touched || e.stats().nContacts > 0;
+            if (!touched || e.stats().nContacts > 0) continue;
+            if (!pairCase)
+            {
+                return Oblique{e.w(0), e.v(0)[0] + e.w(0)*r, e.v(0)[1]/c, true};
+            }
+            const V2 dx = e.x(1) - e.x(0), dv = e.v(0) - e.v(1);
+            const double A = dot(dv, dv), B = dot(dx, dv);
+            const double C = dot(dx, dx) - d0*d0;
+            const double tau = (-B - std::sqrt(std::max(B*B - A*C, 0.0)))/A;
+            const V2 xs = dx + tau*dv;
+            const V2 nh = (1/std::sqrt(dot(xs, xs)))*xs, t = v2(-nh[1], nh[0]);
+            return Oblique
+            {
+                0.5*(e.w(0) + e.w(1)), dot(dv, t) + (e.w(0) + e.w(1))*r,
+                -dot(dv, nh)/c, true
+            };
+        }
+        return Oblique{0, 0, 0, false};
+    };
+    auto contactTime = [&](double meff)
+    {
+        const double w0 = std::sqrt(k0/meff), g = eta0/(2*meff);
+        return PI/std::sqrt(w0*w0 - g*g);
+    };
+
+    run("exactTangentialObliqueCollisions", [&]()
+    {
+        // At 6.5 steps per contact over 8 onset phases, 10-75 degrees from
+        // the normal: on the wall the outcome is that of 400 steps per
+        // contact to round-off; a pair's line of centres turns within a
+        // step (second order): spin and slip within 0.2 %; the explicit
+        // scheme is 2-27 % off (bench/accuracy)
+        for (const bool pairCase : {false, true})
+        {
+            const double tc = contactTime(pairCase ? 0.5*m0 : m0);
+            double eW = 0, eS = 0, eE = 0, eWx = 0;
+            for (const double deg : {10.0, 30.0, 45.0, 60.0, 75.0})
+            {
+                const double th = deg*PI/180;
+                const Oblique ref = obliqueX(pairCase, true, tc/400, 0.5, th);
+                const Oblique refX = obliqueX(pairCase, false, tc/400, 0.5, th);
+                for (int i = 0; i < 8; ++i)
+                {
+                    const Oblique o =
+                        obliqueX(pairCase, true, tc/6.5, (i + 0.5)/8, th);
+                    const Oblique x =
+                        obliqueX(pairCase, false, tc/6.5, (i + 0.5)/8, th);
+                    CHECK(o.ok && ref.ok && x.ok && refX.ok, "no collision");
+                    eW = std::max(eW, std::abs(o.w/ref.w - 1));
+                    eS = std::max(eS, std::abs(o.slip - ref.slip));
+                    eE = std::max(eE, std::abs(o.en/ref.en - 1));
+                    eWx = std::max(eWx, std::abs(x.w/refX.w - 1));
+                }
+            }
+            const double tol = pairCase ? 2e-3 : 1e-11;
+            CHECK(eW < tol && eS < tol && eE < tol, "%s: spin %.2e, slip %.2e"
+                " (of the impact speed), restitution %.2e off the converged"
+                " outcome (allowed %g)", pairCase ? "pair" : "wall", eW, eS,
+                eE, tol);
+            CHECK(eWx > 0.05, "%s: the explicit scheme's spin is only %.2e"
+                " off (the test no longer tells the schemes apart)",
+                pairCase ? "pair" : "wall", eWx);
+            std::printf("  %s at 6.5 steps per contact: spin %.2e, slip %.2e,"
+                " e_n %.2e (explicit: spin %.2e)\n", pairCase ? "pair" : "wall",
+                eW, eS, eE, eWx);
+        }
+    });
+
+    run("exactTangentialStaticAndPacking", [&]()
+    {
+        // 1. The stack of staticOverlapOnWallAndStack with the exact
+        //    scheme: the overlaps n m g/k, at rest, and then a fixed point
+        //    (one more step moves nothing by more than round-off)
+        {
+            Settings<2> s; s.dt = 2e-6; s.skin = 0.1e-3; s.g = v2(0, -9.81);
+            s.exactTangential = true;
+            Engine<2> e(s, law(), law());
+            int sp = e.addSpecies(d0, rho0);
+            e.addWall(v2(0, 0), v2(0, 1), "bottom");
+            for (int i = 0; i < 3; ++i)
+            {
+                e.add(i + 1, sp, v2(0, 0.5*d0 + i*1.01*d0 + 1e-6), v2(0, 0), 0);
+            }
+            for (int n = 0; n < 200000; ++n) e.step();
+            const double u = m0*9.81/k0;
+            const double dw = 0.5*d0 - e.x(0)[1];
+            double vmax = 0;
+            for (int i = 0; i < 3; ++i) vmax = std::max(vmax, mag(e.v(i)));
+            CHECK(std::abs(dw/(3*u) - 1) < 1e-6 && vmax < 1e-9,
+                "stack: wall overlap %g vs %g, speed %g", dw, 3*u, vmax);
+            const V2 x0 = e.x(2);
+            e.step();
+            CHECK(mag(e.x(2) - x0) < 1e-15, "stack: moved %g m in a step",
+                mag(e.x(2) - x0));
+        }
+        // 2. The 600-grain packing of tangentialDampingPacking comes to
+        //    rest at the paper's step and at 2.5e-6 s (w_t dt 1.15, where
+        //    the explicit scheme keeps it moving)
+        for (const double dt : {2e-6, 2.5e-6})
+        {
+            Settings<2> s = bedSettings();
+            s.dt = dt;
+            s.exactTangential = true;
+            Engine<2> e(s, law(), law());
+            bed600(e, false);
+            const long n = std::lround(0.3/dt);
+            for (long k = 0; k < n; ++k) e.step();
+            double sum = 0;
+            int nMoving = 0;
+            for (int i = 0; i < e.nLocal(); ++i)
+            {
+                const double sp2 = magSqr(e.v(i));
+                sum += sp2;
+                if (sp2 > 1e-8) ++nMoving;
+            }
+            const double vrms = std::sqrt(sum/e.nLocal());
+            CHECK(vrms < 3e-5 && nMoving < 5, "dt %g: rms speed %.3g m/s, %d"
+                " grains above 1e-4 m/s after 0.3 s", dt, vrms, nMoving);
+            std::printf("  exact, dt %g: rms speed %.2e m/s, %d of 600 above"
+                " 1e-4 m/s after 0.3 s\n", dt, vrms, nMoving);
         }
     });
 

@@ -290,7 +290,7 @@ int main(int argc, char *argv[])
                 if (!p.fixed() && p.position().y() - y0 < dMax)
                 {
                     p.setFixed(true);
-                    p.setState(Zero, Zero, Zero);
+                    p.setState(Zero, Zero, Zero, Zero);
                     ++n;
                 }
             }
