@@ -138,7 +138,6 @@ private:
         return (n < 1 ? 1 : (n > nShare ? nShare : n)) - 1;
     }
     std::vector<TangentialOscillator> pairTanShared_, wallTanShared_;
-    std::vector<int> coordination_;     // contacts of each grain, last step
     std::vector<double> pairInvDsum_;   // 1/(r_a + r_b) per species pair
     bool lawsValid_ = false;
 
@@ -149,6 +148,9 @@ private:
     std::vector<Vec<D>> x_, v_, aPrev_;
     std::vector<Spin> w_;
     std::vector<Spin> wdotPrev_;        // mean spin rate of the last step
+    std::vector<int> coord_;            // contacts at the end of the last
+                                        // step (the exact tangential
+                                        // contact shares the inertia)
     std::vector<double> r_, invM_;
 
     // Ghost bookkeeping: root local index of a periodic image (-1: remote)
@@ -279,6 +281,10 @@ private:
         void makePeriodicGhosts(double range);
         void refreshPeriodicGhosts();
 
+        //- The locals' contacts at the end of the last step (coord_), from
+        //  the contact lists or the histories waiting for the next build
+        void countContacts();
+
         template<class Law, bool Friction, bool Sample, bool Mono>
         void computeContacts();
 
@@ -370,7 +376,7 @@ public:
         (
             GlobalId id, int species, const Vec<D>& x, const Vec<D>& v,
             const Spin& w, const Vec<D>& aPrev, const Spin& wdotPrev,
-            double skin = -1
+            int coordination, double skin = -1
         );
 
         //- Skin of local particle i since the last build (send it with
@@ -379,10 +385,10 @@ public:
 
         //- Update ghost g (index >= nLocal)
         void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,
-            const Vec<D>& aPrev, const Spin& wdotPrev)
+            const Vec<D>& aPrev, const Spin& wdotPrev, int coordination)
         {
             x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
-            wdotPrev_[g] = wdotPrev;
+            wdotPrev_[g] = wdotPrev; coord_[g] = coordination;
         }
 
         //- The locals in spatial order, as a list of their indices: by
@@ -461,6 +467,9 @@ public:
         const Spin& w(int i) const { return w_[i]; }
         const Vec<D>& aPrev(int i) const { return aPrev_[i]; }
         const Spin& wdotPrev(int i) const { return wdotPrev_[i]; }
+        //- Contacts of particle i at the end of the last step (kept for
+        //  the exact tangential contact only; 0 otherwise)
+        int coordination(int i) const { return coord_[i]; }
         double radius(int i) const { return r_[i]; }
         double mass(int i) const { return species_[spc_[i]].mass(); }
 

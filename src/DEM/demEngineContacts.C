@@ -953,28 +953,9 @@ void Engine<D>::computeContacts()
     const Spin* __restrict wd = wdotPrev_.data();
     const bool exactT = exactTangential_;
     // The exact contact: each grain's contacts of the last step (the
-    // contact oscillators of a grain share its inertia; see pair())
-    std::vector<int>& cnt = coordination_;
-    if (exactT)
-    {
-        if (exchange_)
-        {
-            throw std::invalid_argument
-            (
-                "the exact tangential contact does not run with another"
-                " processor's ghosts (their contacts are not exchanged)"
-            );
-        }
-        cnt.assign(nLocal_ + 1, 0);
-        for (std::size_t c = 0; c < pa_.size(); ++c)
-        {
-            if (pFn_[c] != 0) { ++cnt[pta_[c]]; ++cnt[ptb_[c]]; }
-        }
-        for (std::size_t c = 0; c < wp_.size(); ++c)
-        {
-            if (wFn_[c] != 0) ++cnt[wp_[c]];
-        }
-    }
+    // contact oscillators of a grain share its inertia; see pair()), of
+    // the locals and the ghosts (step(): countContacts, the exchange)
+    const int* __restrict cnt = coord_.data();
     const TangentialOscillator tan0 =
         (exactT && ns && !pairTan_.empty()) ? pairTan_[0] : TangentialOscillator();
     Vec<D>* __restrict imp = imp_.data();
@@ -1097,7 +1078,7 @@ void Engine<D>::computeContacts()
                 const TangentialOscillator& to = pairTanShared_
                 [
                     (spc[a]*ns + spc[b])*nShare2
-                  + shareIndex(cnt[ta])*nShare + shareIndex(cnt[tb])
+                  + shareIndex(cnt[a])*nShare + shareIndex(cnt[b])
                 ];
                 dT = onPlane(dT, n, true);
                 const Tangent u0 = tangentSlip(dv, n, w[a], la, w[b], lb);

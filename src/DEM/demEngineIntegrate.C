@@ -409,6 +409,13 @@ void Engine<D>::step(bool sample)
 {
     if (!lawsValid_) buildLaws();
 
+    // (the exact tangential contact: the locals' contacts of the last
+    // step, sent with the ghosts)
+    if (exactTangential_ && (pairMat_.mu > 0 || wallMat_.mu > 0))
+    {
+        countContacts();
+    }
+
     // One exchange with the neighbours: the rebuild decision and, without
     // a build, the remote ghosts' refresh
     bool rebuild = needBuild_ || moved_;

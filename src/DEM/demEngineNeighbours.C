@@ -72,6 +72,7 @@ void Engine<D>::makePeriodicGhosts(double range)
             w_.push_back(w_[i]);
             aPrev_.push_back(aPrev_[i]);
             wdotPrev_.push_back(wdotPrev_[i]);
+            coord_.push_back(coord_[i]);
             r_.push_back(r_[i]);
             invM_.push_back(invM_[i]);
             ghostSrc_.push_back(src);
@@ -80,6 +81,48 @@ void Engine<D>::makePeriodicGhosts(double range)
             (
                 i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_]
             );
+        }
+    }
+}
+
+
+template<int D>
+void Engine<D>::countContacts()
+{
+    int* __restrict c = coord_.data();
+    for (int i = 0; i < nLocal_; ++i) c[i] = 0;
+    // (a ghost's contacts count for its source; another processor's
+    // ghost's for no local)
+    const auto local = [&](int j)
+    {
+        return j < nLocal_ ? j : ghostSrc_[j - nLocal_];
+    };
+    for (std::size_t k = 0; k < pa_.size(); ++k)
+    {
+        if (pFn_[k] == 0) continue;
+        const int i = local(pa_[k]), j = local(pb_[k]);
+        if (i >= 0) ++c[i];
+        if (j >= 0) ++c[j];
+    }
+    for (std::size_t k = 0; k < wp_.size(); ++k)
+    {
+        if (wFn_[k] != 0) ++c[wp_[k]];
+    }
+    if (!pending_.empty())
+    {
+        std::unordered_map<GlobalId, int> index;
+        for (int i = 0; i < nLocal_; ++i) index[gid_[i]] = i;
+        for (const auto& kv : pending_)
+        {
+            const HistoryEntry<D>& h = kv.second;
+            if (h.fnPrev == 0) continue;
+            auto ia = index.find(h.a);
+            if (ia != index.end()) ++c[ia->second];
+            if (h.b >= 0)
+            {
+                auto ib = index.find(h.b);
+                if (ib != index.end()) ++c[ib->second];
+            }
         }
     }
 }
@@ -99,6 +142,7 @@ void Engine<D>::refreshPeriodicGhosts()
             w_[g] = w_[s];
             aPrev_[g] = aPrev_[s];
             wdotPrev_[g] = wdotPrev_[s];
+            coord_[g] = coord_[s];
         }
     }
     // Periodic images of remote ghosts: between builds the exchange

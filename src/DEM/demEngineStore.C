@@ -40,6 +40,7 @@ int Engine<D>::add
     w_.push_back(w);
     aPrev_.push_back(Vec<D>::zero());
     wdotPrev_.push_back(Rot<D>::zero());
+    coord_.push_back(0);
     r_.push_back(0.5*species_[s].d);
     invM_.push_back(invMassOf(s));
     uf_.push_back(Vec<D>::zero());
@@ -57,7 +58,7 @@ template<int D>
 int Engine<D>::addGhost
 (
     GlobalId id, int s, const Vec<D>& x, const Vec<D>& v, const Spin& w,
-    const Vec<D>& aPrev, const Spin& wdotPrev, double skin
+    const Vec<D>& aPrev, const Spin& wdotPrev, int coordination, double skin
 )
 {
     gid_.push_back(id);
@@ -67,6 +68,7 @@ int Engine<D>::addGhost
     w_.push_back(w);
     aPrev_.push_back(aPrev);
     wdotPrev_.push_back(wdotPrev);
+    coord_.push_back(coordination);
     r_.push_back(0.5*species_[s].d);
     invM_.push_back(invMassOf(s));
     ghostSrc_.push_back(-1);
@@ -163,7 +165,7 @@ void Engine<D>::dropGhosts()
     collectHistory();
     x_.resize(nLocal_); v_.resize(nLocal_); w_.resize(nLocal_);
     aPrev_.resize(nLocal_); gid_.resize(nLocal_); spc_.resize(nLocal_);
-    wdotPrev_.resize(nLocal_);
+    wdotPrev_.resize(nLocal_); coord_.resize(nLocal_);
     r_.resize(nLocal_); invM_.resize(nLocal_);
     ghostSrc_.clear(); ghostShift_.clear(); ghostSkin_.clear();
 }
@@ -180,7 +182,7 @@ void Engine<D>::remove(int i)
         gid_[i] = gid_[last]; spc_[i] = spc_[last];
         x_[i] = x_[last]; v_[i] = v_[last]; w_[i] = w_[last];
         aPrev_[i] = aPrev_[last]; r_[i] = r_[last]; invM_[i] = invM_[last];
-        wdotPrev_[i] = wdotPrev_[last];
+        wdotPrev_[i] = wdotPrev_[last]; coord_[i] = coord_[last];
         uf_[i] = uf_[last]; alpha_[i] = alpha_[last];
         dragBeta_[i] = dragBeta_[last]; dragUr_[i] = dragUr_[last];
         dragSlope_[i] = dragSlope_[last];
@@ -188,7 +190,7 @@ void Engine<D>::remove(int i)
     }
     gid_.pop_back(); spc_.pop_back(); x_.pop_back(); v_.pop_back();
     w_.pop_back(); aPrev_.pop_back(); r_.pop_back(); invM_.pop_back();
-    wdotPrev_.pop_back();
+    wdotPrev_.pop_back(); coord_.pop_back();
     uf_.pop_back(); alpha_.pop_back(); dragImpulse_.pop_back();
     dragBeta_.pop_back(); dragUr_.pop_back(); dragSlope_.pop_back();
     --nLocal_;
@@ -277,7 +279,7 @@ void Engine<D>::permute(const std::vector<int>& order)
     gather(gid_, order); gather(spc_, order);
     gather(x_, order); gather(v_, order); gather(w_, order);
     gather(aPrev_, order); gather(r_, order); gather(invM_, order);
-    gather(wdotPrev_, order);
+    gather(wdotPrev_, order); gather(coord_, order);
     gather(uf_, order); gather(alpha_, order);
     gather(dragBeta_, order); gather(dragUr_, order);
     gather(dragSlope_, order); gather(dragImpulse_, order);
@@ -291,7 +293,7 @@ void Engine<D>::clear()
     nLocal_ = 0;
     gid_.clear(); spc_.clear(); x_.clear(); v_.clear(); w_.clear();
     aPrev_.clear(); r_.clear(); invM_.clear(); ghostSrc_.clear();
-    wdotPrev_.clear();
+    wdotPrev_.clear(); coord_.clear();
     ghostShift_.clear(); ghostSkin_.clear();
     uf_.clear(); alpha_.clear(); dragImpulse_.clear();
     dragBeta_.clear(); dragUr_.clear(); dragSlope_.clear();

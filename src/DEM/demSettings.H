@@ -36,9 +36,8 @@ struct Settings
     double overlapAbort = 0.4;          // max overlap/d that stops the run
     bool exactTangential = false;       // the linear law's tangential
                                         // contact and spins stepped exactly
-                                        // (TangentialOscillator; serial:
-                                        // no other processor's ghosts);
-                                        // false: the explicit spring, the
+                                        // (TangentialOscillator); false:
+                                        // the explicit spring, the
                                         // spin implicit in its own dashpots
     bool vectorisePairs = true;         // 2D: two pairs at a time and the
                                         // grains' update with x, y in one

@@ -778,16 +778,6 @@ void Foam::aeolianCloud::buildEngineD()
                 << contactModel_->type() << " has none. Use"
                 << " 'tangentialScheme explicit'." << exit(FatalIOError);
         }
-        if (s.exactTangential && Pstream::parRun())
-        {
-            FatalIOErrorInFunction(d)
-                << "Entry 'tangentialScheme exact' in " << d.name() << " runs"
-                << " on one processor only: its contacts share each grain's"
-                << " inertia among the grain's contacts, which are not"
-                << " exchanged between processors. Run serial, or use"
-                << " 'tangentialScheme explicit' in parallel."
-                << exit(FatalIOError);
-        }
         if (s.exactTangential && !(pair.kt > 0 && wall.kt > 0))
         {
             FatalIOErrorInFunction(d)

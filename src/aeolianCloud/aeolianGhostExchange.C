@@ -122,6 +122,7 @@ void Foam::aeolianGhostExchange<D>::packState
     aeolianDim::append(S, e.w(i));
     for (int k = 0; k < D; ++k) S.append(e.aPrev(i)[k]);
     aeolianDim::append(S, e.wdotPrev(i));
+    S.append(e.coordination(i));
 }
 
 
@@ -137,6 +138,7 @@ Foam::aeolianGhostExchange<D>::unpackState(const List<scalar>& S, label& ps)
     const int a = 2*D + aeolianDim::Sizes<D>::spin;
     for (int k = 0; k < D; ++k) st.a[k] = p[a + k];
     st.wd = aeolianDim::readTangent<D>(p + a + D);
+    st.nc = label(p[a + D + aeolianDim::Sizes<D>::spin]);
     ps += nGhostScalars;
     return st;
 }
@@ -315,7 +317,7 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
                 const scalar skin = S[ps++];
                 l.recvGhost.append
                 (
-                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, skin)
+                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), skin)
                 );
             }
         }
@@ -405,7 +407,7 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
         for (const label g : links_[k].recvGhost)
         {
             const State st = unpackState(S, ps);
-            e.setGhost(g, st.x, st.v, st.w, st.a, st.wd);
+            e.setGhost(g, st.x, st.v, st.w, st.a, st.wd, int(st.nc));
         }
     }
     return false;

@@ -64,8 +64,9 @@ public:
     typedef aeolian::dem::Vec<D> VecD;
     typedef aeolian::dem::HistoryEntry<D> historyEntry;
 
-    //- Scalars of a ghost's record: x - shift, v, w, aPrev, wdotPrev
-    static const int nGhostScalars = 3*D + 2*aeolianDim::Sizes<D>::spin;
+    //- Scalars of a ghost's record: x - shift, v, w, aPrev, wdotPrev and
+    //  its contacts of the last step
+    static const int nGhostScalars = 3*D + 2*aeolianDim::Sizes<D>::spin + 1;
 
     //- A neighbouring processor (possibly this one, across a periodic
     //  boundary) and the shifts that bring its region next to ours: a
@@ -134,6 +135,7 @@ private:
         {
             VecD x, v; typename engineType::Spin w; VecD a;
             typename engineType::Spin wd;
+            label nc;
         };
 
         //- Read the record at S[ps] and advance ps past it

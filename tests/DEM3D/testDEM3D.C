@@ -178,12 +178,17 @@ int main(int argc, char* argv[])
         // Gross sliding throughout on the floor (clamped normal force, so
         // int |f_n| = J_n = m vn (1 + e)): the tangential velocity drops by
         // mu J_n/m along the slip, the spin becomes (mu J_n r/I) n x t
+        // (the exact tangential contact: to round-off at 6.5 steps per
+        // contact)
         const double vn = 0.05, ut = 0.5, mu = 0.4;
+        for (const bool exact : {false, true})
         for (double theta : {0.0, 0.5, 2.0})
         {
             const V3 t = v3(std::cos(theta), 0, std::sin(theta));
             const V3 n = v3(0, 1, 0);
-            Settings<3> s; s.dt = tcW/200; s.skin = 0.2e-3; s.minStepsPerContact = 1;
+            Settings<3> s; s.dt = exact ? tcW/6.5 : tcW/200; s.skin = 0.2e-3;
+            s.minStepsPerContact = 1;
+            s.exactTangential = exact;
             Engine<3> e(s, law(mu, true), law(mu, true));
             const int sp = e.addSpecies(d0, rho0);
             e.addWall(V3::zero(), n, "floor");
@@ -200,10 +205,17 @@ int main(int argc, char* argv[])
             const V3 vtA = (ut - mu*Jn/m0)*t;
             const V3 wA = (mu*Jn*0.5*d0/I0)*cross(n, t);
             const V3 vt = e.v(0) - vy*n;
-            CHECK(mag(vt - vtA) < 2e-3*mu*Jn/m0, "theta %g: vt (%g %g %g) vs (%g %g %g)", theta,
-                vt[0], vt[1], vt[2], vtA[0], vtA[1], vtA[2]);
-            CHECK(mag(e.w(0) - wA) < 5e-3*mag(wA), "theta %g: w (%g %g %g) vs (%g %g %g)", theta,
-                e.w(0)[0], e.w(0)[1], e.w(0)[2], wA[0], wA[1], wA[2]);
+            const double tv = exact ? 1e-10 : 2e-3, tw = exact ? 1e-10 : 5e-3;
+            CHECK(mag(vt - vtA) < tv*mu*Jn/m0, "%s, theta %g: vt (%g %g %g) vs (%g %g %g)",
+                exact ? "exact" : "explicit", theta, vt[0], vt[1], vt[2], vtA[0], vtA[1], vtA[2]);
+            CHECK(mag(e.w(0) - wA) < tw*mag(wA), "%s, theta %g: w (%g %g %g) vs (%g %g %g)",
+                exact ? "exact" : "explicit", theta, e.w(0)[0], e.w(0)[1], e.w(0)[2], wA[0], wA[1], wA[2]);
+            if (exact && theta == 0.5)
+            {
+                std::printf("  exact, 6.5 steps per contact: |vt - vt_A| %.2g of %.2g m/s,"
+                    " |w - w_A| %.2g of %.2g rad/s\n", mag(vt - vtA), mu*Jn/m0,
+                    mag(e.w(0) - wA), mag(wA));
+            }
         }
     });
 
@@ -396,8 +408,10 @@ int main(int argc, char* argv[])
             e.addSpecies(d0, rho0);
             e.addWall(V3::zero(), v3(0, 1, 0), "floor");
         };
+        for (const bool exact : {false, true})
         for (const bool reversed : {false, true})
         {
+            s.exactTangential = exact;
             Engine<3> a(s, law(), law());
             setUp(a);
             for (int i = 0; i < 75; ++i)
@@ -415,11 +429,19 @@ int main(int argc, char* argv[])
                 const int i = reversed ? n - 1 - ii : ii;
                 const int j = b.add(a.id(i), 0, a.x(i), a.v(i), a.w(i));
                 b.setAPrev(j, a.aPrev(i));
+                b.setWdotPrev(j, a.wdotPrev(i));
                 const auto h = a.exportHistory(i);
                 hist.insert(hist.end(), h.begin(), h.end());
             }
             b.importHistory(hist);
-            const int nCont = 200;
+            // (the exact tangential contact over 3 steps: its decisions
+            // -- stick or slide, a contact open or closed, which changes
+            // the inertia its grains share among their contacts -- turn
+            // the round-off into differences of 1e-7 m/s within 10 steps
+            // of this settling heap, within 3 with the grains reversed to
+            // 1e-5 rad/s in a spin; without the spin rates the first step
+            // is 2e-5 m/s and 0.3 rad/s off)
+            const int nCont = exact ? 3 : 200;
             for (int k = 0; k < nCont; ++k) { a.step(); b.step(); }
             double dmax = 0, wmax = 0;
             for (int i = 0; i < n; ++i)
@@ -437,10 +459,13 @@ int main(int argc, char* argv[])
                 wmax = std::max(wmax, mag(a.w(i) - b.w(j)));
             }
             CHECK(hist.size() > 100, "few histories exported: %zu", hist.size());
-            CHECK(dmax < 1e-15 && wmax < 1e-6, "%s: after %d steps |dx| %g, |dw| %g",
-                reversed ? "reversed" : "same order", nCont, dmax, wmax);
-            std::printf("  %s, %d steps on: |dx| %.2g m, |dw| %.2g rad/s\n",
-                reversed ? "grains reversed" : "same order", nCont, dmax, wmax);
+            const double wTol = exact ? (reversed ? 1e-4 : 1e-12) : 1e-6;
+            CHECK(dmax < 1e-15 && wmax < wTol, "%s, %s: after %d steps |dx| %g, |dw| %g",
+                exact ? "exact" : "explicit", reversed ? "reversed" : "same order", nCont,
+                dmax, wmax);
+            std::printf("  %s, %s, %d steps on: |dx| %.2g m, |dw| %.2g rad/s\n",
+                exact ? "exact" : "explicit", reversed ? "grains reversed" : "same order",
+                nCont, dmax, wmax);
         }
     });
 
@@ -524,10 +549,14 @@ int main(int argc, char* argv[])
         // onto the floor at the paper's DEM step 2e-6 s comes to rest within
         // 0.3 s (the spin implicit in its own dashpots, as in 2D), with
         // either contact law
-        for (const bool hertz : {false, true})
+        // (and the exact tangential contact with the linear law)
+        for (const int variant : {0, 1, 2})
         {
+            const bool hertz = variant == 1;
             const Material mat = hertz ? hertzLaw() : law();
-            Engine<3> e(heapSettings(), mat, mat);
+            Settings<3> hs = heapSettings();
+            hs.exactTangential = variant == 2;
+            Engine<3> e(hs, mat, mat);
             heap480(e, 5u, false);
             for (long k = 0; k < 150000; ++k) e.step();
             double sum = 0, wsum = 0;
@@ -541,10 +570,12 @@ int main(int argc, char* argv[])
             }
             const double vrms = std::sqrt(sum/e.nLocal());
             const double wrms = std::sqrt(wsum/e.nLocal());
+            const char* name = variant == 1 ? "Hertz-Mindlin"
+              : (variant == 2 ? "linear spring-dashpot, exact tangential" : "linear spring-dashpot");
             CHECK(vrms < 3e-5 && nMoving < 5, "%s: rms speed %.3g m/s, %d grains above 1e-4 m/s after 0.3 s",
-                hertz ? "Hertz-Mindlin" : "linear", vrms, nMoving);
+                name, vrms, nMoving);
             std::printf("  %s: after 0.3 s rms speed %.2g m/s, rms spin %.2g rad/s, %d grains above 1e-4 m/s\n",
-                hertz ? "Hertz-Mindlin" : "linear spring-dashpot", vrms, wrms, nMoving);
+                name, vrms, wrms, nMoving);
         }
     });
 
