@@ -43,7 +43,8 @@ template<int D>
 int bench
 (
     const std::vector<P>& ps, const double L[3], const long steps,
-    const double skinOverD, const Material& m, const char* finalPath
+    const double skinOverD, const Material& m, const char* finalPath,
+    const bool exact
 )
 {
     const double d = ps[0].d;
@@ -51,6 +52,7 @@ int bench
 
     Settings<D> s;
     s.dt = 2e-6;
+    s.exactTangential = exact;
     s.skin = skinOverD*d;
     s.g = Vec<D>::zero();
     s.g[1] = -9.81;
@@ -156,7 +158,8 @@ int main(int argc, char* argv[])
     if (argc < 3)
     {
         std::fprintf(stderr,
-            "usage: %s lattice.txt steps [final.txt] [skin/d] [hooke|hertz]\n",
+            "usage: %s lattice.txt steps [final.txt] [skin/d] [hooke|hertz]"
+            " [explicit|exact]\n",
             argv[0]);
         return 2;
     }
@@ -212,9 +215,17 @@ int main(int argc, char* argv[])
         return 2;
     }
     const char* finalPath = argc > 3 ? argv[3] : nullptr;
+    const std::string ts = argc > 6 ? argv[6] : "explicit";
+    if (ts != "explicit" && ts != "exact")
+    {
+        std::fprintf(stderr, "unknown tangential scheme '%s' (explicit or exact)\n",
+            ts.c_str());
+        return 2;
+    }
+    const bool exact = ts == "exact";
     return dim == 3
-        ? bench<3>(ps, L, steps, skinOverD, m, finalPath)
-        : bench<2>(ps, L, steps, skinOverD, m, finalPath);
+        ? bench<3>(ps, L, steps, skinOverD, m, finalPath, exact)
+        : bench<2>(ps, L, steps, skinOverD, m, finalPath, exact);
 }
 
 // ************************************************************************* //
