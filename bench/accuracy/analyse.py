@@ -89,6 +89,14 @@ dem = [('5.2 st/contact (n8)', 'dem_n8'), ('6.5 st/contact (n10)', 'base')] + [
     ('%.0f st/contact (n%d)' % (6.5*n/10, n), 'dem_n%d' % n) for n in (20, 40, 80)]
 demref = [r for _, r in dem if r in ok][-1]
 add('dem', dem, demref)
+# the exact tangential contact (tangentialScheme exact), against its own
+# most resolved run and against the explicit scheme's
+exact = [('%.1f st/contact (n%d)' % (6.5*n/10, n), 'exact_n%d' % n) for n in (10, 20, 40, 80)]
+exactOk = [r for _, r in exact if r in ok]
+if exactOk:
+    add('exact', exact, exactOk[-1])
+    if demref in ok:
+        add('exact', [(l + ' vs explicit*', r) for l, r in exact], demref)
 gas = [('dt 2e-5 (n10)', 'base')] + [('dt %s (n%s)' % (d, n), 'gas_dt' + d)
        for d, n in (('3e-5', 15), ('4e-5', 20), ('5e-5', 25), ('6e-5', 30), ('7e-5', 35),
                     ('8e-5', 40), ('1.6e-4', 80))] + [

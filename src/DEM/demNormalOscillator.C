@@ -53,6 +53,25 @@ void NormalOscillator::evolve
 }
 
 
+void NormalOscillator::propagator
+(
+    double t, double& A, double& B, double& C, double& D
+) const
+{
+    // (evolve() of (1, 0) and (0, 1) with one set of exponential and
+    // trigonometric functions)
+    double c, s;
+    if (regime_ > 0)      { c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_; }
+    else if (regime_ < 0) { c = std::cosh(wd_*t); s = std::sinh(wd_*t)/wd_; }
+    else                  { c = 1; s = t; }
+    const double e = std::exp(-gamma_*t);
+    A = e*(c + gamma_*s);
+    B = e*s;
+    C = -e*w0sqr_*s;
+    D = e*(c - gamma_*s);
+}
+
+
 double NormalOscillator::releaseTime
 (
     double d0, double v0, double Fe, double tEnd, double d1, double v1

@@ -119,11 +119,7 @@ public:
     void propagator
     (
         double t, double& A, double& B, double& C, double& D
-    ) const
-    {
-        evolve(1, 0, t, A, C);
-        evolve(0, 1, t, B, D);
-    }
+    ) const;
 
     //- The half-step propagator (precomputed)
     void halfStep(double& A, double& B, double& C, double& D) const

@@ -32,7 +32,9 @@ Description
     the slip, capped and scaled back to the cap), so both converge to the
     same collision. The transitions (stick to slide, slide to stick, f_n
     through zero, onset and release of the normal contact) are located
-    inside the step by a bracketed root search, to 1e-13 of the step. In
+    inside the step by a bracketed root search, to 1e-13 of the step (the
+    sticking and sliding conditions checked at the middle and the end of a
+    phase, the normal force's sign at its end). In
     3D the sliding direction is held over a sliding phase within a step
     (exact for a collision in a plane; otherwise turned once a step).
 
@@ -160,19 +162,19 @@ class TangentialOscillator
         return hi;
     }
 
-    //- The first of four equal points of (t, tEnd] at which f > 0 (its
+    //- The first of nk equal points of (t, tEnd] at which f > 0 (its
     //  bracket [lo, hi] and values), false if none
     template<class F>
     static bool firstViolation
     (
         const F& f, double t, double ft, double tEnd, double& lo,
-        double& flo, double& hi, double& fhi
+        double& flo, double& hi, double& fhi, const int nk = 2
     )
     {
         double tPrev = t, fPrev = ft;
-        for (int k = 1; k <= 4; ++k)
+        for (int k = 1; k <= nk; ++k)
         {
-            const double tk = (k == 4) ? tEnd : t + 0.25*k*(tEnd - t);
+            const double tk = (k == nk) ? tEnd : t + (tEnd - t)*k/nk;
             const double fk = f(tk);
             if (fk > 0)
             {
@@ -355,7 +357,7 @@ inline void TangentialOscillator::step
             if
             (
                 !last
-             && firstViolation(fnSign, t, -std::abs(fn), tb, lo, flo, hi, fhi)
+             && firstViolation(fnSign, t, -std::abs(fn), tb, lo, flo, hi, fhi, 1)
             )
             {
                 tPhase = firstRoot(fnSign, lo, flo, hi, fhi);
