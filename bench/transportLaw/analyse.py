@@ -1,10 +1,12 @@
 # aeolianDPMFoam: the transport-law sweep's table and plots (bench/transportLaw/run)
 # Copyright (C) 2026 aeolianDPMFoam developers
 # License: GPL-3.0-or-later
-"""analyse.py OUT bottom:u* ...
+"""analyse.py OUT [--cases DIR] bottom:u* ...
    analyse.py --steady CASE W
 
-Reads OUT/runs/<bottom>_<u*>/{cloudLog*.dat,profiles.dat,windStart} and
+Reads OUT/runs/<bottom>_<u*>/{cloudLog*.dat,profiles.dat,windStart} (the
+cloud logs, where a run has none there, from its case DIR/<bottom>_<u*>/
+postProcessing/cloud/*/cloudLog.dat) and
 writes OUT/results.md, OUT/Q.png (Q against u*), OUT/profiles.png (the
 flux profiles) and OUT/Qt.png (Q against time, every run).
 
@@ -81,7 +83,27 @@ if sys.argv[1] == '--steady':
     sys.exit(0 if ok else 1)
 
 out = sys.argv[1]
-runs = [a.split(':') for a in sys.argv[2:]]
+args = sys.argv[2:]
+cases = None
+if args[:1] == ['--cases']:
+    cases, args = args[1], args[2:]
+runs = [a.split(':') for a in args]
+
+
+def cloudLogs(name):
+    """A run's cloud logs: copied into OUT/runs/<name>, or in its case"""
+    import glob
+    f = glob.glob(os.path.join(out, 'runs', name, 'cloudLog*.dat'))
+    if not f and cases:
+        f = glob.glob(os.path.join(cases, name, 'postProcessing', 'cloud', '*', 'cloudLog.dat'))
+    def start(p):
+        t = os.path.basename(os.path.dirname(p)) if p.endswith('/cloudLog.dat') \
+            else os.path.basename(p)[len('cloudLog_'):-len('.dat')]
+        try:
+            return float(t)
+        except ValueError:
+            return 0.0
+    return sorted(f, key=start)
 
 
 def efolding(bins, ys):
@@ -135,7 +157,7 @@ res = []
 for bottom, us in runs:
     d = os.path.join(out, 'runs', '%s_%s' % (bottom, us))
     import glob
-    logf = sorted(glob.glob(os.path.join(d, 'cloudLog*.dat')))
+    logf = cloudLogs('%s_%s' % (bottom, us))
     prof = os.path.join(d, 'profiles.dat')
     if not (logf and os.path.exists(prof)):
         print('%s u* %s: no results in %s' % (bottom, us, d), file=sys.stderr)
@@ -279,7 +301,7 @@ g += 'unset multiplot\n'
 ts = []
 for r in sorted(res, key=lambda r: (r['bottom'], r['us'])):
     fn = os.path.join(out, 'runs', r['name'], 'Qt.txt')
-    log = ad.CloudLog(sorted(glob.glob(os.path.join(out, 'runs', r['name'], 'cloudLog*.dat'))))
+    log = ad.CloudLog(cloudLogs(r['name']))
     k = log.columns.index('Q')
     with open(fn, 'w') as f:
         tPrint = -1
