@@ -89,6 +89,9 @@ class TangentialOscillator
         }
         void at(double t, double& d, double& v) const
         {
+            // (the ends of the path are known)
+            if (t == r.ta + r.tIn) { d = r.d1; v = r.v1; return; }
+            if (t == r.ta) { d = r.da; v = r.va; return; }
             no.stateAt(r, Fe, t, d, v);
         }
         //- int f dt and int (dt - t) f dt over [t0, t1]
@@ -113,7 +116,10 @@ class TangentialOscillator
     ) const
     {
         double A, B, C, D;
-        stick_.propagator(tau, A, B, C, D);
+        // (the whole and the half step are precomputed)
+        if (tau == dt_) { A = M00_; B = M01_; C = M10_; D = M11_; }
+        else if (tau == 0.5*dt_) { A = H00_; B = H01_; C = H10_; D = H11_; }
+        else stick_.propagator(tau, A, B, C, D);
         const T sInf = invKt_*Fe;
         const T w = s0 - sInf;
         s = A*w + B*u0 + sInf;
@@ -234,7 +240,7 @@ inline void TangentialOscillator::step
 {
     const NormalView N{no, nr, Fen, no.k(), no.eta(), 1.0/no.meff()};
     const double dt = dt_;
-    const double tol = 1 - 1e-9;
+    const double tol = 1 - 1e-12;
     J = tangentZero<T>();
     P = tangentZero<T>();
     if (!(nr.tIn > 0)) return;
