@@ -34,6 +34,20 @@ NormalOscillator::NormalOscillator
 }
 
 
+void NormalOscillator::modes
+(
+    double t, double& c, double& s, double& e
+) const
+{
+    // c = cos(wd t), s = sin(wd t)/wd (under-damped), the hyperbolic
+    // counterparts (over-damped) or c = 1, s = t (critical); e = e^{-g t}
+    if (regime_ > 0)      { c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_; }
+    else if (regime_ < 0) { c = std::cosh(wd_*t); s = std::sinh(wd_*t)/wd_; }
+    else                  { c = 1; s = t; }
+    e = std::exp(-gamma_*t);
+}
+
+
 void NormalOscillator::evolve
 (
     double u0, double v0, double t, double& u, double& v
@@ -41,13 +55,8 @@ void NormalOscillator::evolve
 {
     // u = e^{-g t} [u0 c + (v0 + g u0) s]
     // v = e^{-g t} [v0 c - (w0^2 u0 + g v0) s]
-    // with c = cos(wd t), s = sin(wd t)/wd (under-damped), the hyperbolic
-    // counterparts (over-damped) or c = 1, s = t (critical).
-    double c, s;
-    if (regime_ > 0)      { c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_; }
-    else if (regime_ < 0) { c = std::cosh(wd_*t); s = std::sinh(wd_*t)/wd_; }
-    else                  { c = 1; s = t; }
-    const double e = std::exp(-gamma_*t);
+    double c, s, e;
+    modes(t, c, s, e);
     u = e*(u0*c + (v0 + gamma_*u0)*s);
     v = e*(v0*c - (w0sqr_*u0 + gamma_*v0)*s);
 }
@@ -60,11 +69,8 @@ void NormalOscillator::propagator
 {
     // (evolve() of (1, 0) and (0, 1) with one set of exponential and
     // trigonometric functions)
-    double c, s;
-    if (regime_ > 0)      { c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_; }
-    else if (regime_ < 0) { c = std::cosh(wd_*t); s = std::sinh(wd_*t)/wd_; }
-    else                  { c = 1; s = t; }
-    const double e = std::exp(-gamma_*t);
+    double c, s, e;
+    modes(t, c, s, e);
     A = e*(c + gamma_*s);
     B = e*s;
     C = -e*w0sqr_*s;

@@ -63,6 +63,10 @@ class NormalOscillator
     double M00_, M01_, M10_, M11_;
     double H00_, H01_, H10_, H11_;
 
+    //- The oscillation's modes over time t: cosine c, sine/frequency s,
+    //  decay e (or their hyperbolic and critical counterparts)
+    void modes(double t, double& c, double& s, double& e) const;
+
     //- Evolve u from (u0, v0) over time t
     void evolve(double u0, double v0, double t, double& u, double& v) const;
 
