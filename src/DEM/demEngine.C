@@ -139,8 +139,6 @@ void Engine<D>::buildLaws()
     wallHertz_.assign(hertz ? ns : 0, HertzMindlin());
     exactTangential_ =
         set_.exactTangential && !hertz && pairMat_.kt > 0 && wallMat_.kt > 0;
-    pairTan_.assign(exactTangential_ ? ns*ns : 0, TangentialOscillator());
-    wallTan_.assign(exactTangential_ ? ns : 0, TangentialOscillator());
     pairTanShared_.assign
     (
         exactTangential_ ? ns*ns*nShare2 : 0, TangentialOscillator()
@@ -156,6 +154,7 @@ void Engine<D>::buildLaws()
         im = sp.fixed ? 0 : 1.0/sp.mass();
         iI = sp.fixed ? 0 : 1.0/sp.inertia();
     };
+    pairMtOwn_.assign(exactTangential_ ? ns*ns : 0, 0.0);
     for (int i = 0; i < ns; ++i)
     {
         const double mi = species_[i].mass();
@@ -185,11 +184,7 @@ void Engine<D>::buildLaws()
                 invMI(i, ima, iIa);
                 invMI(j, imb, iIb);
                 const double ra = 0.5*species_[i].d, rb = 0.5*species_[j].d;
-                pairTan_[i*ns + j] = TangentialOscillator
-                (
-                    pairMat_.kt, pairMat_.etat,
-                    1.0/(ima + imb + ra*ra*iIa + rb*rb*iIb), set_.dt
-                );
+                pairMtOwn_[i*ns + j] = 1.0/(ima + imb + ra*ra*iIa + rb*rb*iIb);
                 for (int na = 1; na <= nShare; ++na)
                 {
                     for (int nb = 1; nb <= nShare; ++nb)
@@ -222,11 +217,6 @@ void Engine<D>::buildLaws()
         if (exactTangential_ && wallMat_.kt > 0 && !species_[i].fixed)
         {
             const double r = 0.5*species_[i].d;
-            wallTan_[i] = TangentialOscillator
-            (
-                wallMat_.kt, wallMat_.etat,
-                1.0/(1.0/mi + r*r/species_[i].inertia()), set_.dt
-            );
             for (int na = 1; na <= nShare; ++na)
             {
                 wallTanShared_[i*nShare + na - 1] = TangentialOscillator

@@ -126,18 +126,19 @@ private:
     // Contact laws per species pair / species-wall
     std::vector<NormalOscillator> pairOsc_, wallOsc_;
     std::vector<HertzMindlin> pairHertz_, wallHertz_;
-    // The exact tangential contact per species pair / species-wall (the
-    // linear law with exactTangential)
-    std::vector<TangentialOscillator> pairTan_, wallTan_;
+    // The exact tangential contact (the linear law with exactTangential),
+    // the grains' inertia shared among their contacts of the last step:
+    // per species pair (species-wall) and contacts (1..nShare) of each
+    // grain (1: a contact of its own)
     bool exactTangential_ = false;
-    // and with the grains' inertia shared among their contacts of the last
-    // step: per species pair and contacts (1..nShare) of each grain
     static const int nShare = 8, nShare2 = 64;
     static int shareIndex(const int n)
     {
         return (n < 1 ? 1 : (n > nShare ? nShare : n)) - 1;
     }
     std::vector<TangentialOscillator> pairTanShared_, wallTanShared_;
+    std::vector<double> pairMtOwn_;     // per species pair: m_t of a
+                                        // contact of its own
     std::vector<double> pairInvDsum_;   // 1/(r_a + r_b) per species pair
     bool lawsValid_ = false;
 

@@ -126,6 +126,31 @@ namespace
         return r;
     }
 
+    //- A stored 3D tangent t turned onto the tangent plane normal to n,
+    //  its magnitude kept (without a division by zero in any lane)
+    template<class L, class M>
+    inline V3L<L> keptOnPlane(const V3L<L>& t, const V3L<L>& n)
+    {
+        const L m0sq = dotL(t, t);
+        const V3L<L> p = t - dotL(t, n)*n;
+        const L m1sq = dotL(p, p);
+        const M turned = m1sq > L(0.0);
+        return select(turned, sqrtL(m0sq/select(turned, m1sq, L(1.0))), L(1.0))*p;
+    }
+
+    //- The slip of a's contact point relative to b's on the tangent plane
+    //  normal to n, from the relative velocity dv and wab = l_a w_a +
+    //  l_b w_b
+    template<class L>
+    inline V3L<L> planeSlip
+    (
+        const V3L<L>& dv, const V3L<L>& n, const V3L<L>& wab
+    )
+    {
+        const V3L<L> vc = dv + crossL(wab, n);
+        return vc - dotL(vc, n)*n;
+    }
+
     //- The 3D tangential spring-dashpot of a contact over its time in
     //  contact tIn, for one lane type (the one text of the one-pair and
     //  the two-pair paths): the stored displacement dT turned onto the
@@ -143,14 +168,8 @@ namespace
         const L tIn, const L fnAbs, M& slide
     )
     {
-        const L m0sq = dotL(dT, dT);
-        dT = dT - dotL(dT, n)*n;
-        const L m1sq = dotL(dT, dT);
-        const M turned = m1sq > L(0.0);
-        dT = select(turned, sqrtL(m0sq/select(turned, m1sq, L(1.0))), L(1.0))*dT;
-
-        const V3L<L> vc = dv + crossL(wab, n);
-        const V3L<L> vt = vc - dotL(vc, n)*n;
+        dT = keptOnPlane<L, M>(dT, n);
+        const V3L<L> vt = planeSlip(dv, n, wab);
 
         dT = dT + tIn*vt;
         V3L<L> ft = negKt*dT - etat*vt;
@@ -222,8 +241,7 @@ namespace
         const Vec<3>& wb, const double lb
     )
     {
-        const Vec<3> vc = dv + Kinematics<3>::cross(la*wa + lb*wb, n);
-        return vc - dot(vc, n)*n;
+        return fromL(planeSlip(toL(dv), toL(n), la*toL(wa) + lb*toL(wb)));
     }
 
     //- The slip's rate from the turning of the line of centres (n' =
@@ -272,10 +290,8 @@ namespace
 
     inline Vec<3> onPlane(const Vec<3>& t, const Vec<3>& n, bool keep)
     {
-        const Vec<3> p = t - dot(t, n)*n;
-        if (!keep) return p;
-        const double m0 = magSqr(t), m1 = magSqr(p);
-        return m1 > 0 ? std::sqrt(m0/m1)*p : p;
+        if (keep) return fromL(keptOnPlane<double, bool>(toL(t), toL(n)));
+        return t - dot(t, n)*n;
     }
 
     //- The exact tangential step of the linear law (TangentialOscillator);
@@ -956,8 +972,6 @@ void Engine<D>::computeContacts()
     // contact oscillators of a grain share its inertia; see pair()), of
     // the locals and the ghosts (step(): countContacts, the exchange)
     const int* __restrict cnt = coord_.data();
-    const TangentialOscillator tan0 =
-        (exactT && ns && !pairTan_.empty()) ? pairTan_[0] : TangentialOscillator();
     Vec<D>* __restrict imp = imp_.data();
     Vec<D>* __restrict mom = mom_.data();
     Spin* __restrict timp = timp_.data();
@@ -1073,12 +1087,10 @@ void Engine<D>::computeContacts()
                 // own, and stable in a packing where the contacts'
                 // oscillators, each with the others frozen over the
                 // step, would excite each other)
-                const TangentialOscillator& to0 =
-                    Mono ? tan0 : pairTan_[spc[a]*ns + spc[b]];
+                const int sab = spc[a]*ns + spc[b];
                 const TangentialOscillator& to = pairTanShared_
                 [
-                    (spc[a]*ns + spc[b])*nShare2
-                  + shareIndex(cnt[a])*nShare + shareIndex(cnt[b])
+                    sab*nShare2 + shareIndex(cnt[a])*nShare + shareIndex(cnt[b])
                 ];
                 dT = onPlane(dT, n, true);
                 const Tangent u0 = tangentSlip(dv, n, w[a], la, w[b], lb);
@@ -1086,7 +1098,8 @@ void Engine<D>::computeContacts()
                     tangentSlip(dao, n, wda, la, wdb, lb)
                   + turningSlip(dvt, ddelta, n, w[a], la, w[b], lb, dist);
                 const Tangent Fe =
-                    to.mt()*aT + (1 - to.mt()/to0.mt())*onPlane(pGt[c], n, false);
+                    to.mt()*aT
+                  + (1 - to.mt()/pairMtOwn_[sab])*onPlane(pGt[c], n, false);
                 Tangent Jt, Pt;
                 exactTangent(to, osc, res, meff*ao, pm.mu, dT, u0, Fe, Jt, Pt);
                 const Tangent JtA = turnedTo(Jt, n, nA);

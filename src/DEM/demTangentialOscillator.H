@@ -139,6 +139,20 @@ class TangentialOscillator
         P = P + ((0.5*(sa*sa - sb*sb))*Fe - mt_*(sb*u1 - sa*u0 + s1 - s0));
     }
 
+    //- The sliding test: the rate at which the sticking force along the
+    //  sliding direction e would grow, less the rate of the cap mu |f_n|
+    //  (sg the sign of f_n, dfn its rate), at slip u with the force at the
+    //  cap; sliding goes on while it is not negative
+    template<class T>
+    double slideExcess
+    (
+        const T& e, const T& u, const T& Fe, const double cap,
+        const double mu, const double sg, const double dfn
+    ) const
+    {
+        return tangentDot(e, kt_*u + (etat_*invMt_)*(Fe - cap*e)) - mu*sg*dfn;
+    }
+
     //- First time in (lo, hi] at which f turns positive, given f(lo) <= 0
     //  < f(hi) (f(lo) = 0: on the boundary, moving inwards): Illinois
     //  steps, bisection while the lower end is not strictly inside
@@ -285,8 +299,7 @@ inline void TangentialOscillator::step
             const T e = (1.0/std::sqrt(g0sq))*g0;
             const double dfn0 = N.df(nr.da, nr.va);
             const double h0 =
-                tangentDot(e, kt_*u0 + (etat_*invMt_)*(Fe - cap0*e))
-              - mu*sg*dfn0;
+                slideExcess(e, u0, Fe, cap0, mu, sg, dfn0);
             if (h0 >= 0)
             {
                 const double m = no.meff();
@@ -297,11 +310,9 @@ inline void TangentialOscillator::step
                 const T u1 = u0 + invMt_*(dt*Fe - (mu*sg*J1)*e);
                 const double capm = mu*sg*fnm, cap1 = mu*sg*fn1;
                 const double hm =
-                    tangentDot(e, kt_*um + (etat_*invMt_)*(Fe - capm*e))
-                  - mu*sg*N.df(dm, vm);
+                    slideExcess(e, um, Fe, capm, mu, sg, N.df(dm, vm));
                 const double h1 =
-                    tangentDot(e, kt_*u1 + (etat_*invMt_)*(Fe - cap1*e))
-                  - mu*sg*N.df(nr.d1, nr.v1);
+                    slideExcess(e, u1, Fe, cap1, mu, sg, N.df(nr.d1, nr.v1));
                 if (hm >= 0 && h1 >= 0)
                 {
                     J = (mu*sg*nr.J)*e;
@@ -338,8 +349,7 @@ inline void TangentialOscillator::step
         {
             e = (1.0/gm)*g;
             const double h =
-                tangentDot(e, kt_*u + (etat_*invMt_)*(Fe - cap*e))
-              - mu*sg*dfn;
+                slideExcess(e, u, Fe, cap, mu, sg, dfn);
             slide = forced == 1 || (forced == 0 && h >= 0);
             if (slide || gm > cap)
             {
@@ -419,11 +429,7 @@ inline void TangentialOscillator::step
             double d, v;
             const T ux = slipAt(tau, d, v);
             const double c = mu*sg*N.f(d, v);
-            return
-              - (
-                    tangentDot(e, kt_*ux + (etat_*invMt_)*(Fe - c*e))
-                  - mu*sg*N.df(d, v)
-                );
+            return -slideExcess(e, ux, Fe, c, mu, sg, N.df(d, v));
         };
         {
             double lo, flo, hi, fhi;
