@@ -351,98 +351,169 @@ namespace
 #ifdef AEOLIAN_DEM_SSE2
 namespace
 {
-    //- p[i0] - p[j0] and p[i1] - p[j1] (two pairs), as the x and y
-    //  components of both pairs
-    inline void differenceXY
-    (
-        const Vec<2>* __restrict p, int i0, int j0, int i1, int j1,
-        __m128d& X, __m128d& Y
-    )
-    {
-        const __m128d e0 =
-            _mm_sub_pd(_mm_loadu_pd(p[i0].c), _mm_loadu_pd(p[j0].c));
-        const __m128d e1 =
-            _mm_sub_pd(_mm_loadu_pd(p[i1].c), _mm_loadu_pd(p[j1].c));
-        X = _mm_unpacklo_pd(e0, e1);
-        Y = _mm_unpackhi_pd(e0, e1);
-    }
-
-    //- The quick rejection of pair() on two lanes, in the order of
-    //  relativeTravel(): all bits set in a lane apart by more than it can
-    //  close within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and
-    //  ap_a - ap_b; pf: the pairs' forces of the last step)
-    inline __m128d quickRejection
-    (
-        const __m128d DX, const __m128d DY, const __m128d DVX,
-        const __m128d DVY, const __m128d DAX, const __m128d DAY,
-        const __m128d pf, const __m128d invMsum, const __m128d rs,
-        const __m128d dt, const __m128d halfDt
-    )
-    {
-        const __m128d zero = _mm_setzero_pd();
-        const __m128d sign = _mm_set1_pd(-0.0);
-        const __m128d dist2 = _mm_add_pd
-        (
-            _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
-        );
-        const __m128d vs = _mm_add_pd
-        (
-            _mm_add_pd(zero, _mm_andnot_pd(sign, DVX)),
-            _mm_andnot_pd(sign, DVY)
-        );
-        const __m128d as = _mm_add_pd
-        (
-            _mm_add_pd
-            (
-                _mm_add_pd(zero, _mm_andnot_pd(sign, DAX)),
-                _mm_andnot_pd(sign, DAY)
-            ),
-            _mm_andnot_pd(sign, _mm_mul_pd(pf, invMsum))
-        );
-        const __m128d rr = _mm_add_pd
-        (
-            rs, _mm_mul_pd(_mm_add_pd(vs, _mm_mul_pd(halfDt, as)), dt)
-        );
-        return _mm_cmpgt_pd(dist2, _mm_mul_pd(rr, rr));
-    }
-
-    //- A law on two lanes: its normal step and its tangential
-    //  coefficients. normal(): the impulse J and position moment P of the
-    //  lanes in contact over the whole step (bits whole), the lanes with
-    //  no impulse (bits none: apart, or a free flight that does not reach
-    //  contact within the step); a lane in neither has an onset or a
-    //  release within the step (pair() does it)
-    template<class Law> struct PairLanes;
+    //- Loads and stores of W pairs' values in a lane type: Lane2 (SSE2)
+    //  and Lane4 (AVX2)
+    template<class L> struct Pack;
 
     template<>
-    struct PairLanes<NormalOscillator>
+    struct Pack<Lane2>
     {
-        NormalOscillator::Whole<Lane2> k;
-        Lane2 negKt, etat, negInvKt;
+        typedef Mask2 M;
+        static const int W = 2;
+
+        //- p[i[k]] - p[j[k]] of the pairs, as their x and y components
+        static inline void difference
+        (
+            const Vec<2>* __restrict p, const int* i, const int* j,
+            Lane2& X, Lane2& Y
+        )
+        {
+            const __m128d e0 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[0]].c), _mm_loadu_pd(p[j[0]].c));
+            const __m128d e1 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[1]].c), _mm_loadu_pd(p[j[1]].c));
+            X = Lane2(_mm_unpacklo_pd(e0, e1));
+            Y = Lane2(_mm_unpackhi_pd(e0, e1));
+        }
+        static inline Lane2 load(const double* p)
+        {
+            return Lane2(_mm_loadu_pd(p));
+        }
+        static inline void store(double* p, const Lane2 a)
+        {
+            _mm_storeu_pd(p, a.v);
+        }
+        //- a[k] = 0 where lane k of m is set
+        static inline void zeroWhere(double* a, const M m)
+        {
+            _mm_storeu_pd(a, _mm_andnot_pd(m.v, _mm_loadu_pd(a)));
+        }
+        //- s[i[k]] of the pairs
+        static inline Lane2 gather(const double* s, const int* i)
+        {
+            return Lane2(_mm_set_pd(s[i[1]], s[i[0]]));
+        }
+        //- Each pair's (X, Y) as one register
+        static inline void interleave(const Lane2 X, const Lane2 Y, __m128d* xy)
+        {
+            xy[0] = _mm_unpacklo_pd(X.v, Y.v);
+            xy[1] = _mm_unpackhi_pd(X.v, Y.v);
+        }
+    };
+
+#ifdef AEOLIAN_DEM_AVX2
+    template<>
+    struct Pack<Lane4>
+    {
+        typedef Mask4 M;
+        static const int W = 4;
+
+        static inline void difference
+        (
+            const Vec<2>* __restrict p, const int* i, const int* j,
+            Lane4& X, Lane4& Y
+        )
+        {
+            const __m128d e0 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[0]].c), _mm_loadu_pd(p[j[0]].c));
+            const __m128d e1 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[1]].c), _mm_loadu_pd(p[j[1]].c));
+            const __m128d e2 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[2]].c), _mm_loadu_pd(p[j[2]].c));
+            const __m128d e3 =
+                _mm_sub_pd(_mm_loadu_pd(p[i[3]].c), _mm_loadu_pd(p[j[3]].c));
+            // (x0 y0 x2 y2) and (x1 y1 x3 y3)
+            const __m256d A = _mm256_set_m128d(e2, e0);
+            const __m256d B = _mm256_set_m128d(e3, e1);
+            X = Lane4(_mm256_unpacklo_pd(A, B));
+            Y = Lane4(_mm256_unpackhi_pd(A, B));
+        }
+        static inline Lane4 load(const double* p)
+        {
+            return Lane4(_mm256_loadu_pd(p));
+        }
+        static inline void store(double* p, const Lane4 a)
+        {
+            _mm256_storeu_pd(p, a.v);
+        }
+        static inline void zeroWhere(double* a, const M m)
+        {
+            _mm256_storeu_pd(a, _mm256_andnot_pd(m.v, _mm256_loadu_pd(a)));
+        }
+        static inline Lane4 gather(const double* s, const int* i)
+        {
+            return Lane4(_mm256_set_pd(s[i[3]], s[i[2]], s[i[1]], s[i[0]]));
+        }
+        static inline void interleave(const Lane4 X, const Lane4 Y, __m128d* xy)
+        {
+            // (x0 y0 x2 y2) and (x1 y1 x3 y3)
+            const __m256d lo = _mm256_unpacklo_pd(X.v, Y.v);
+            const __m256d hi = _mm256_unpackhi_pd(X.v, Y.v);
+            xy[0] = _mm256_castpd256_pd128(lo);
+            xy[1] = _mm256_castpd256_pd128(hi);
+            xy[2] = _mm256_extractf128_pd(lo, 1);
+            xy[3] = _mm256_extractf128_pd(hi, 1);
+        }
+    };
+#endif
+
+    //- The quick rejection of pair() on the lanes, in the order of
+    //  relativeTravel(): set in a lane apart by more than it can close
+    //  within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and ap_a -
+    //  ap_b; pf: the pairs' forces of the last step)
+    template<class L, class M>
+    inline M quickRejection
+    (
+        const L DX, const L DY, const L DVX, const L DVY, const L DAX,
+        const L DAY, const L pf, const L invMsum, const L rs, const L dt,
+        const L halfDt
+    )
+    {
+        const L dist2 = (L(0.0) + DX*DX) + DY*DY;
+        const L vs = (L(0.0) + absL(DVX)) + absL(DVY);
+        const L as = ((L(0.0) + absL(DAX)) + absL(DAY)) + absL(pf*invMsum);
+        const L rr = rs + (vs + halfDt*as)*dt;
+        return dist2 > rr*rr;
+    }
+
+    //- A law on the lanes of a lane type: its normal step and its
+    //  tangential coefficients. normal(): the impulse J and position moment
+    //  P of the lanes in contact over the whole step (bits whole), the
+    //  lanes with no impulse (bits none: apart, or a free flight that does
+    //  not reach contact within the step); a lane in neither has an onset
+    //  or a release within the step (pair() does it)
+    template<class Law, class L = Lane2> struct PairLanes;
+
+    template<class L>
+    struct PairLanes<NormalOscillator, L>
+    {
+        NormalOscillator::Whole<L> k;
+        L negKt, etat, negInvKt;
+        int all;
 
         PairLanes(const NormalOscillator& o, const Material& m, double invKt)
         :
-            k(o), negKt(-m.kt), etat(m.etat), negInvKt(-invKt)
+            k(o), negKt(-m.kt), etat(m.etat), negInvKt(-invKt),
+            all((1 << Pack<L>::W) - 1)
         {}
 
         inline void normal
         (
-            const Lane2 delta, const Lane2 ddelta, const Lane2 Fe,
-            const int apart, int& whole, int& none, Lane2& J, Lane2& P,
-            Lane2& nKt, Lane2& eta, Lane2& nInvKt
+            const L delta, const L ddelta, const L Fe,
+            const int apart, int& whole, int& none, L& J, L& P,
+            L& nKt, L& eta, L& nInvKt
         ) const
         {
-            Lane2 d1, v1;
+            L d1, v1;
             NormalOscillator::propagate(k, delta, ddelta, Fe, d1, v1);
-            whole = ((delta > Lane2(0.0)) && (d1 > Lane2(0.0))).bits() & ~apart;
+            whole = ((delta > L(0.0)) && (d1 > L(0.0))).bits() & ~apart;
             none = apart;
-            if ((whole | apart) != 3)
+            if ((whole | apart) != all)
             {
                 // (only when a lane is neither: the free flight's division)
-                const Lane2 d1Free =
+                const L d1Free =
                     NormalOscillator::freeFlight(k, delta, ddelta, Fe);
-                none |=
-                    ((delta <= Lane2(0.0)) && (d1Free <= Lane2(0.0))).bits();
+                none |= ((delta <= L(0.0)) && (d1Free <= L(0.0))).bits();
             }
             NormalOscillator::impulse(k, delta, ddelta, Fe, d1, v1, J, P);
             nKt = negKt;
@@ -451,10 +522,10 @@ namespace
         }
     };
 
-    template<>
-    struct PairLanes<HertzMindlin>
+    template<class L>
+    struct PairLanes<HertzMindlin, L>
     {
-        HertzMindlin::Whole<Lane2> k;
+        HertzMindlin::Whole<L> k;
 
         PairLanes(const HertzMindlin& h, const Material&, double)
         :
@@ -463,38 +534,40 @@ namespace
 
         inline void normal
         (
-            const Lane2 delta, const Lane2 ddelta, const Lane2,
-            const int apart, int& whole, int& none, Lane2& J, Lane2& P,
-            Lane2& nKt, Lane2& eta, Lane2& nInvKt
+            const L delta, const L ddelta, const L,
+            const int apart, int& whole, int& none, L& J, L& P,
+            L& nKt, L& eta, L& nInvKt
         ) const
         {
-            Mask2 force, active;
-            Lane2 kt;
+            typename Pack<L>::M force, active;
+            L kt;
             HertzMindlin::stepLanes
             (
                 k, delta, ddelta, force, active, J, P, kt, eta
             );
             // (an onset, delta <= 0 at the start: pair(), whose lever
             // arms take the overlap's positive part)
-            whole = (force && active && (delta > Lane2(0.0))).bits() & ~apart;
+            whole = (force && active && (delta > L(0.0))).bits() & ~apart;
             none = apart | (!force).bits();
             nKt = -kt;
             // (as tangentCoeffs: -(1/k_t); a lane without force, k_t = 0,
             // divides by 1: no division by zero)
-            nInvKt = -(Lane2(1.0)/select(force, kt, Lane2(1.0)));
+            nInvKt = -(L(1.0)/select(force, kt, L(1.0)));
         }
     };
 
 
-    //- Two pairs at a time, 2D, one species: the operations of pair() in
-    //  the same order on both lanes (bitwise the same results: the law's
-    //  normal step and the tangential spring are one text for both).
-    //  Returns the number of pairs done (even). A lane may be apart, in
-    //  contact over the whole step, or with no impulse in the step; a
-    //  couple with a lane in any other case (onset or release within the
-    //  step) goes through pair().
-    template<class Law, bool Friction, bool Sample, class F, class G>
-    inline std::size_t pairsSSE2
+    //- W pairs at a time, 2D, one species, in a lane type L of W lanes
+    //  (Lane2: SSE2, Lane4: AVX2): the operations of pair() in the same
+    //  order on every lane (bitwise the same results: the law's normal
+    //  step and the tangential spring are one text for all). Returns the
+    //  number of pairs done (a multiple of W). A lane may be apart, in
+    //  contact over the whole step, or with no impulse in the step; a lane
+    //  in any other case (onset or release within the step) goes through
+    //  pair(), in its turn among the group's lanes (the accumulations keep
+    //  the order of the pairs).
+    template<class L, class Law, bool Friction, bool Sample, class F, class G>
+    inline std::size_t pairsLanes2D
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
@@ -505,7 +578,7 @@ namespace
         double* __restrict pDt, Vec<2>* __restrict imp,
         Vec<2>* __restrict mom, double* __restrict timp,
         double* __restrict tdamp,
-        const PairLanes<Law>& law, const double dt0, const double meff0,
+        const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
         double& maxRatio, long& nContacts,
@@ -513,178 +586,147 @@ namespace
         unsigned char* __restrict workApart
     )
     {
-        const __m128d zero = _mm_setzero_pd();
-        const __m128d sign = _mm_set1_pd(-0.0);
-        const __m128d half = _mm_set1_pd(0.5);
-        const __m128d one = _mm_set1_pd(1.0);
-        const __m128d rs = _mm_set1_pd(2*r0);
-        const __m128d r0v = _mm_set1_pd(r0);
-        const __m128d dt = _mm_set1_pd(dt0);
-        const __m128d invDt = _mm_set1_pd(1.0/dt0);
-        const __m128d halfDt = _mm_set1_pd(0.5*dt0);
-        const __m128d meff = _mm_set1_pd(meff0);
-        const __m128d invMsum = _mm_set1_pd(invMsum0);
-        const Lane2 mu(pm.mu);
+        typedef Pack<L> P;
+        typedef typename P::M M;
+        const int W = P::W;
+        const int all = (1 << W) - 1;
+        const L half(0.5);
+        const L rs(2*r0);
+        const L r0v(r0);
+        const L dt(dt0);
+        const L invDt(1.0/dt0);
+        const L halfDt(0.5*dt0);
+        const L meff(meff0);
+        const L invMsum(invMsum0);
+        const L invDsum(invDsum0);
+        const L mu(pm.mu);
 
-        // Pass 1, without branches: the quick rejection of every couple.
-        // A rejected lane's force and spring are zeroed here; the couples
+        // Pass 1, without branches: the quick rejection of every group.
+        // A rejected lane's force and spring are zeroed here; the groups
         // with a lane not rejected are listed for pass 2 (in order: the
         // accumulations below keep the order of pair())
         std::size_t c = 0;
         std::size_t nw = 0;
-        for (; c + 1 < np; c += 2)
+        for (; c + W <= np; c += W)
         {
-            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
-            __m128d DX, DY, DVX, DVY, DAX, DAY;
-            differenceXY(x, b0, a0, b1, a1, DX, DY);
-            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
-            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
-            const __m128d pf = _mm_loadu_pd(pFn + c);
-            const __m128d am =
-                quickRejection
-                (
-                    DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
-                );
-            _mm_storeu_pd(pFn + c, _mm_andnot_pd(am, pf));
-            if (Friction)
-            {
-                _mm_storeu_pd(pDt + c, _mm_andnot_pd(am, _mm_loadu_pd(pDt + c)));
-            }
-            const int apart = _mm_movemask_pd(am);
+            L DX, DY, DVX, DVY, DAX, DAY;
+            P::difference(x, pb + c, pa + c, DX, DY);
+            P::difference(v, pa + c, pb + c, DVX, DVY);
+            P::difference(ap, pa + c, pb + c, DAX, DAY);
+            const L pf = P::load(pFn + c);
+            const M am = quickRejection<L, M>
+            (
+                DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
+            );
+            P::zeroWhere(pFn + c, am);
+            if (Friction) P::zeroWhere(pDt + c, am);
+            const int apart = am.bits();
             work[nw] = unsigned(c);
             workApart[nw] = static_cast<unsigned char>(apart);
-            nw += (apart != 3);
+            nw += (apart != all);
         }
         const std::size_t cEnd = c;
 
-        // Pass 2: the couples with a lane not rejected
+        // Pass 2: the groups with a lane not rejected
         for (std::size_t q = 0; q < nw; ++q)
         {
             c = work[q];
             const int apart = workApart[q];
-            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
 
-            __m128d DX, DY, DVX, DVY, DAX, DAY;
-            differenceXY(x, b0, a0, b1, a1, DX, DY);
-            differenceXY(v, a0, b0, a1, b1, DVX, DVY);
-            differenceXY(ap, a0, b0, a1, b1, DAX, DAY);
-            const __m128d dist2 = _mm_add_pd
-            (
-                _mm_add_pd(zero, _mm_mul_pd(DX, DX)), _mm_mul_pd(DY, DY)
-            );
-            const __m128d aFn = _mm_mul_pd(_mm_loadu_pd(pFn + c), invMsum);
-            const __m128d dist = _mm_sqrt_pd(dist2);
-            const __m128d inv = _mm_div_pd(one, dist);
-            const __m128d NX = _mm_mul_pd(inv, DX);
-            const __m128d NY = _mm_mul_pd(inv, DY);
-            const __m128d delta = _mm_sub_pd(rs, dist);
-            const __m128d ddelta = _mm_add_pd
-            (
-                _mm_add_pd(zero, _mm_mul_pd(DVX, NX)), _mm_mul_pd(DVY, NY)
-            );
-            const __m128d ao = _mm_add_pd
-            (
-                _mm_add_pd
-                (
-                    _mm_add_pd(zero, _mm_mul_pd(DAX, NX)), _mm_mul_pd(DAY, NY)
-                ),
-                aFn
-            );
-            const __m128d Fe = _mm_mul_pd(meff, ao);
+            L DX, DY, DVX, DVY, DAX, DAY;
+            P::difference(x, pb + c, pa + c, DX, DY);
+            P::difference(v, pa + c, pb + c, DVX, DVY);
+            P::difference(ap, pa + c, pb + c, DAX, DAY);
+            const L dist2 = (L(0.0) + DX*DX) + DY*DY;
+            const L aFn = P::load(pFn + c)*invMsum;
+            const L dist = sqrtL(dist2);
+            const L inv = L(1.0)/dist;
+            const L NX = inv*DX;
+            const L NY = inv*DY;
+            const L delta = rs - dist;
+            const L ddelta = (L(0.0) + DVX*NX) + DVY*NY;
+            const L ao = ((L(0.0) + DAX*NX) + DAY*NY) + aFn;
+            const L Fe = meff*ao;
 
             // The law's step
             int whole, none;
-            Lane2 J2, P2, negKt, etat, negInvKt;
+            L J, Pm, negKt, etat, negInvKt;
             law.normal
             (
-                Lane2(delta), Lane2(ddelta), Lane2(Fe), apart, whole, none,
-                J2, P2, negKt, etat, negInvKt
+                delta, ddelta, Fe, apart, whole, none, J, Pm, negKt, etat,
+                negInvKt
             );
-            if (none == 3)
+            if (none == all)
             {
-                pFn[c] = 0; pFn[c + 1] = 0;
-                if (Friction) { pDt[c] = 0; pDt[c + 1] = 0; }
+                for (int k = 0; k < W; ++k)
+                {
+                    pFn[c + k] = 0;
+                    if (Friction) pDt[c + k] = 0;
+                }
                 continue;
             }
-            if ((whole | none) != 3)
-            {
-                // a lane with an onset or a release: this couple one by one
-                pair(c); pair(c + 1);
-                continue;
-            }
-            const __m128d J = J2.v, P = P2.v;
 
-            const __m128d fn = _mm_mul_pd(J, invDt);
-            const __m128d ratio = _mm_mul_pd(delta, _mm_set1_pd(invDsum0));
+            const L fn = J*invDt;
+            const L ratio = delta*invDsum;
 
-            const __m128d negJ = _mm_xor_pd(J, sign);
-            const __m128d negP = _mm_xor_pd(P, sign);
-            __m128d IX = _mm_mul_pd(negJ, NX), IY = _mm_mul_pd(negJ, NY);
-            __m128d MX = _mm_mul_pd(negP, NX), MY = _mm_mul_pd(negP, NY);
-            __m128d T = zero, dT = zero, TD = zero, FtX = zero, FtY = zero;
+            const L negJ = -J;
+            const L negP = -Pm;
+            L IX = negJ*NX, IY = negJ*NY;
+            L MX = negP*NX, MY = negP*NY;
+            L T(0.0), dT(0.0), TD(0.0), FtX(0.0), FtY(0.0);
             if (Friction)
             {
-                // lever arms (delta > 0 here); t = z x n = (-ny, nx)
-                const __m128d l = _mm_sub_pd(r0v, _mm_mul_pd(half, delta));
-                const __m128d TX = _mm_xor_pd(NY, sign);
-                const __m128d vt = _mm_add_pd
+                // lever arms (delta > 0 in the lanes kept); t = z x n =
+                // (-ny, nx)
+                const L l = r0v - half*delta;
+                const L TX = -NY;
+                const L vt =
+                    (((L(0.0) + DVX*TX) + DVY*NX) + P::gather(w, pa + c)*l)
+                  + P::gather(w, pb + c)*l;
+                const L fnAbs = absL(fn);
+                dT = P::load(pDt + c);
+                M slide;
+                const L fc = tangential2D<L, M>
                 (
-                    _mm_add_pd
-                    (
-                        _mm_add_pd
-                        (
-                            _mm_add_pd(zero, _mm_mul_pd(DVX, TX)),
-                            _mm_mul_pd(DVY, NX)
-                        ),
-                        _mm_mul_pd(_mm_set_pd(w[a1], w[a0]), l)
-                    ),
-                    _mm_mul_pd(_mm_set_pd(w[b1], w[b0]), l)
+                    negKt, etat, mu, negInvKt, dT, vt, dt, fnAbs, slide
                 );
-                const __m128d fnAbs = _mm_andnot_pd(sign, fn);
-                Lane2 dT2(_mm_loadu_pd(pDt + c));
-                Mask2 slide;
-                const __m128d fc = tangential2D<Lane2, Mask2>
-                (
-                    negKt, etat, mu, negInvKt, dT2, Lane2(vt), Lane2(dt),
-                    Lane2(fnAbs), slide
-                ).v;
-                dT = dT2.v;
 
-                FtX = _mm_mul_pd(dt, _mm_mul_pd(fc, TX));
-                FtY = _mm_mul_pd(dt, _mm_mul_pd(fc, NX));
-                IX = _mm_add_pd(IX, FtX); IY = _mm_add_pd(IY, FtY);
-                MX = _mm_add_pd(MX, _mm_mul_pd(halfDt, FtX));
-                MY = _mm_add_pd(MY, _mm_mul_pd(halfDt, FtY));
-                T = _mm_mul_pd(dt, _mm_mul_pd(l, fc));
+                FtX = dt*(fc*TX);
+                FtY = dt*(fc*NX);
+                IX = IX + FtX; IY = IY + FtY;
+                MX = MX + halfDt*FtX;
+                MY = MY + halfDt*FtY;
+                T = dt*(l*fc);
                 // the spin's own damping of the sticking lanes (see pair())
-                TD = _mm_andnot_pd
-                (
-                    slide.v,
-                    _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(dt, etat.v), l), l)
-                );
+                TD = select(slide, L(0.0), ((dt*etat)*l)*l);
             }
 
-            // Pair c, then pair c + 1 (the order of pair())
-            double fnL[2], dTL[2], rL[2], tL[2], ixL[2], iyL[2], mxL[2], myL[2];
-            double tdL[2];
-            _mm_storeu_pd(tdL, TD);
-            _mm_storeu_pd(fnL, fn); _mm_storeu_pd(dTL, dT);
-            _mm_storeu_pd(rL, ratio); _mm_storeu_pd(tL, T);
-            _mm_storeu_pd(ixL, IX); _mm_storeu_pd(iyL, IY);
-            _mm_storeu_pd(mxL, MX); _mm_storeu_pd(myL, MY);
-            double nxL[2], nyL[2], fxL[2], fyL[2];
+            // The lanes in the order of the pairs
+            double fnL[W], dTL[W], rL[W], tL[W], tdL[W];
+            __m128d IL[W], ML[W];
+            P::store(fnL, fn); P::store(dTL, dT);
+            P::store(rL, ratio); P::store(tL, T); P::store(tdL, TD);
+            P::interleave(IX, IY, IL);
+            P::interleave(MX, MY, ML);
+            __m128d NL[W], FL[W];
             if (Sample)
             {
-                _mm_storeu_pd(nxL, NX); _mm_storeu_pd(nyL, NY);
-                _mm_storeu_pd(fxL, FtX); _mm_storeu_pd(fyL, FtY);
+                P::interleave(NX, NY, NL);
+                P::interleave(FtX, FtY, FL);
             }
-            for (int k = 0; k < 2; ++k)
+            for (int k = 0; k < W; ++k)
             {
                 const std::size_t ck = c + k;
                 if (none & (1 << k))
                 {
                     pFn[ck] = 0;
                     if (Friction) pDt[ck] = 0;
+                    continue;
+                }
+                if (!(whole & (1 << k)))
+                {
+                    // an onset or a release within the step
+                    pair(ck);
                     continue;
                 }
                 pFn[ck] = fnL[k];
@@ -698,14 +740,28 @@ namespace
                     timp[ta] += tL[k]; timp[tb] += tL[k];
                     tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
                 }
-                imp[ta].c[0] += ixL[k]; imp[ta].c[1] += iyL[k];
-                mom[ta].c[0] += mxL[k]; mom[ta].c[1] += myL[k];
-                imp[tb].c[0] -= ixL[k]; imp[tb].c[1] -= iyL[k];
-                mom[tb].c[0] -= mxL[k]; mom[tb].c[1] -= myL[k];
+                // (imp and mom component by component, as pair())
+                _mm_storeu_pd
+                (
+                    imp[ta].c, _mm_add_pd(_mm_loadu_pd(imp[ta].c), IL[k])
+                );
+                _mm_storeu_pd
+                (
+                    mom[ta].c, _mm_add_pd(_mm_loadu_pd(mom[ta].c), ML[k])
+                );
+                _mm_storeu_pd
+                (
+                    imp[tb].c, _mm_sub_pd(_mm_loadu_pd(imp[tb].c), IL[k])
+                );
+                _mm_storeu_pd
+                (
+                    mom[tb].c, _mm_sub_pd(_mm_loadu_pd(mom[tb].c), ML[k])
+                );
                 if (Sample)
                 {
-                    const double nk[2] = {nxL[k], nyL[k]};
-                    const double Fk[2] = {fxL[k], fyL[k]};
+                    double nk[2], Fk[2];
+                    _mm_storeu_pd(nk, NL[k]);
+                    _mm_storeu_pd(Fk, FL[k]);
                     sample(ck, fnL[k], nk, Fk);
                 }
             }
@@ -767,7 +823,7 @@ namespace
 
     //- Two pairs at a time, 3D, one species: the operations of pair() in
     //  the same order on both lanes (the law's normal step and
-    //  tangential3D are one text for both), as pairsSSE2 in 2D
+    //  tangential3D are one text for both), as pairsLanes2D in 2D
     template<class Law, bool Friction, bool Sample, class F, class G>
     inline std::size_t pairsSSE2_3D
     (
@@ -1223,7 +1279,12 @@ void Engine<D>::computeContacts()
         pairWork_.resize(np/2 + 1);
         pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 2D, the only case that gets here)
-        c0 = pairsSSE2<Law, Friction, Sample>
+#ifdef AEOLIAN_DEM_AVX2
+        typedef Lane4 PairLane;
+#else
+        typedef Lane2 PairLane;
+#endif
+        c0 = pairsLanes2D<PairLane, Law, Friction, Sample>
         (
             np, pair, sampleLane, pa, pb, pta, ptb,
             reinterpret_cast<const Vec<2>*>(x),
@@ -1233,8 +1294,9 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
-            PairLanes<Law>(osc0, pm, invKtPair), dt, osc0.meff(), r0,
-            invMsum0, invDsum0, pm, maxRatio, nContacts, stats_.nPairsVectorised,
+            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
+            r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
+            stats_.nPairsVectorised,
             pairWork_.data(), pairWorkApart_.data()
         );
     }

@@ -7,9 +7,10 @@
 Description
     The lane types the contact kernels are written for: a kernel is a
     template on its lane type, so that one text gives the one-pair path
-    (double, its masks bool) and the two-pairs-at-a-time path (Lane2, an
-    SSE2 register of two doubles, its masks Mask2) with the same operations
-    in the same order: bitwise the same results by construction.
+    (double, its masks bool) and the several-pairs-at-a-time paths (Lane2,
+    an SSE2 register of two doubles, its masks Mask2; Lane4, an AVX2
+    register of four, its masks Mask4) with the same operations in the
+    same order: bitwise the same results by construction.
 
     A lane type has +, -, *, / and the comparisons > and <= (a mask), and
     the functions select(mask, a, b), absL, copysignL, sqrtL, maxL. A
@@ -25,7 +26,7 @@ Description
 #include <cmath>
 
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-    #include <emmintrin.h>
+    #include <immintrin.h>
     #define AEOLIAN_DEM_SSE2
 #endif
 
@@ -127,6 +128,94 @@ inline Lane2 sqrtL(const Lane2 a) { return Lane2(_mm_sqrt_pd(a.v)); }
 inline Lane2 maxL(const Lane2 a, const Lane2 b)
 {
     return Lane2(_mm_max_pd(a.v, b.v));
+}
+
+#endif
+
+
+// * * * * * * * * * * * * * * * AVX2 lanes * * * * * * * * * * * * * * * * //
+
+// (a build for a CPU with AVX2, -mavx2: etc/bashrc sets it where the build
+// machine has it; without FMA and with -ffp-contract=off the lanes do the
+// scalar path's IEEE operations, so the results stay bitwise the same)
+#if defined(AEOLIAN_DEM_SSE2) && defined(__AVX2__) && !defined(AEOLIAN_DEM_NO_AVX2)
+
+#define AEOLIAN_DEM_AVX2
+
+//- Four doubles, one per pair
+struct Lane4
+{
+    __m256d v;
+    Lane4() {}
+    explicit Lane4(const __m256d a) : v(a) {}
+    //- The same value in all lanes
+    Lane4(const double a) : v(_mm256_set1_pd(a)) {}
+};
+
+//- A comparison's result: all bits set in a lane where it holds
+struct Mask4
+{
+    __m256d v;
+    //- Bit k set where lane k holds
+    int bits() const { return _mm256_movemask_pd(v); }
+};
+
+inline Lane4 operator+(const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_add_pd(a.v, b.v));
+}
+inline Lane4 operator-(const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_sub_pd(a.v, b.v));
+}
+inline Lane4 operator*(const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_mul_pd(a.v, b.v));
+}
+inline Lane4 operator/(const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_div_pd(a.v, b.v));
+}
+inline Lane4 operator-(const Lane4 a)
+{
+    return Lane4(_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0)));
+}
+inline Mask4 operator>(const Lane4 a, const Lane4 b)
+{
+    return Mask4{_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)};
+}
+inline Mask4 operator<=(const Lane4 a, const Lane4 b)
+{
+    return Mask4{_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)};
+}
+inline Mask4 operator&&(const Mask4 a, const Mask4 b)
+{
+    return Mask4{_mm256_and_pd(a.v, b.v)};
+}
+inline Mask4 operator!(const Mask4 a)
+{
+    return Mask4{_mm256_xor_pd(a.v, _mm256_castsi256_pd(_mm256_set1_epi32(-1)))};
+}
+inline Lane4 select(const Mask4 m, const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_blendv_pd(b.v, a.v, m.v));
+}
+inline Lane4 absL(const Lane4 a)
+{
+    return Lane4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v));
+}
+inline Lane4 copysignL(const Lane4 mag, const Lane4 s)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    return Lane4
+    (
+        _mm256_or_pd(_mm256_andnot_pd(sign, mag.v), _mm256_and_pd(sign, s.v))
+    );
+}
+inline Lane4 sqrtL(const Lane4 a) { return Lane4(_mm256_sqrt_pd(a.v)); }
+inline Lane4 maxL(const Lane4 a, const Lane4 b)
+{
+    return Lane4(_mm256_max_pd(a.v, b.v));
 }
 
 #endif
