@@ -170,11 +170,6 @@ private:
     struct DragCoef { double f, dtg1, dt2g2; };
     std::vector<DragCoef> dragCoef_;
 
-    // Scratch of the two-at-a-time contact pass: the couples of pairs
-    // not rejected at once, and which of their lanes were
-    std::vector<unsigned> pairWork_;
-    std::vector<unsigned char> pairWorkApart_;
-
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;

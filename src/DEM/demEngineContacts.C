@@ -393,6 +393,16 @@ namespace
         {
             return Lane2(_mm_set_pd(s[i[1]], s[i[0]]));
         }
+        //- The mask of the lanes whose bits are set in b
+        static inline M mask(const int b)
+        {
+            return M{_mm_castsi128_pd(_mm_set_epi64x(-((b >> 1) & 1), -(b & 1)))};
+        }
+        //- The largest lane
+        static inline double max(const Lane2 a)
+        {
+            return lane0(_mm_max_sd(a.v, _mm_unpackhi_pd(a.v, a.v)));
+        }
         //- Each pair's (X, Y) as one register
         static inline void interleave(const Lane2 X, const Lane2 Y, __m128d* xy)
         {
@@ -443,6 +453,28 @@ namespace
         static inline Lane4 gather(const double* s, const int* i)
         {
             return Lane4(_mm256_set_pd(s[i[3]], s[i[2]], s[i[1]], s[i[0]]));
+        }
+        static inline M mask(const int b)
+        {
+            const __m256i bit = _mm256_set_epi64x(8, 4, 2, 1);
+            return M
+            {
+                _mm256_castsi256_pd
+                (
+                    _mm256_cmpeq_epi64
+                    (
+                        _mm256_and_si256(_mm256_set1_epi64x(b), bit), bit
+                    )
+                )
+            };
+        }
+        static inline double max(const Lane4 a)
+        {
+            const __m128d m = _mm_max_pd
+            (
+                _mm256_castpd256_pd128(a.v), _mm256_extractf128_pd(a.v, 1)
+            );
+            return lane0(_mm_max_sd(m, _mm_unpackhi_pd(m, m)));
         }
         static inline void interleave(const Lane4 X, const Lane4 Y, __m128d* xy)
         {
@@ -581,9 +613,7 @@ namespace
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
-        double& maxRatio, long& nContacts,
-        long& nVectorised, unsigned* __restrict work,
-        unsigned char* __restrict workApart
+        double& maxRatio, long& nContacts, long& nVectorised
     )
     {
         typedef Pack<L> P;
@@ -601,12 +631,10 @@ namespace
         const L invDsum(invDsum0);
         const L mu(pm.mu);
 
-        // Pass 1, without branches: the quick rejection of every group.
-        // A rejected lane's force and spring are zeroed here; the groups
-        // with a lane not rejected are listed for pass 2 (in order: the
-        // accumulations below keep the order of pair())
+        // One pass over the groups of W pairs: the quick rejection of
+        // each lane, then the lanes not rejected (the accumulations keep
+        // the order of pair())
         std::size_t c = 0;
-        std::size_t nw = 0;
         for (; c + W <= np; c += W)
         {
             L DX, DY, DVX, DVY, DAX, DAY;
@@ -618,27 +646,16 @@ namespace
             (
                 DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
             );
-            P::zeroWhere(pFn + c, am);
-            if (Friction) P::zeroWhere(pDt + c, am);
             const int apart = am.bits();
-            work[nw] = unsigned(c);
-            workApart[nw] = static_cast<unsigned char>(apart);
-            nw += (apart != all);
-        }
-        const std::size_t cEnd = c;
+            if (apart == all)
+            {
+                P::store(pFn + c, L(0.0));
+                if (Friction) P::store(pDt + c, L(0.0));
+                continue;
+            }
 
-        // Pass 2: the groups with a lane not rejected
-        for (std::size_t q = 0; q < nw; ++q)
-        {
-            c = work[q];
-            const int apart = workApart[q];
-
-            L DX, DY, DVX, DVY, DAX, DAY;
-            P::difference(x, pb + c, pa + c, DX, DY);
-            P::difference(v, pa + c, pb + c, DVX, DVY);
-            P::difference(ap, pa + c, pb + c, DAX, DAY);
             const L dist2 = (L(0.0) + DX*DX) + DY*DY;
-            const L aFn = P::load(pFn + c)*invMsum;
+            const L aFn = pf*invMsum;
             const L dist = sqrtL(dist2);
             const L inv = L(1.0)/dist;
             const L NX = inv*DX;
@@ -658,11 +675,8 @@ namespace
             );
             if (none == all)
             {
-                for (int k = 0; k < W; ++k)
-                {
-                    pFn[c + k] = 0;
-                    if (Friction) pDt[c + k] = 0;
-                }
+                P::store(pFn + c, L(0.0));
+                if (Friction) P::store(pDt + c, L(0.0));
                 continue;
             }
 
@@ -674,6 +688,7 @@ namespace
             L IX = negJ*NX, IY = negJ*NY;
             L MX = negP*NX, MY = negP*NY;
             L T(0.0), dT(0.0), TD(0.0), FtX(0.0), FtY(0.0);
+            const L dT0 = Friction ? P::load(pDt + c) : L(0.0);
             if (Friction)
             {
                 // lever arms (delta > 0 in the lanes kept); t = z x n =
@@ -684,7 +699,7 @@ namespace
                     (((L(0.0) + DVX*TX) + DVY*NX) + P::gather(w, pa + c)*l)
                   + P::gather(w, pb + c)*l;
                 const L fnAbs = absL(fn);
-                dT = P::load(pDt + c);
+                dT = dT0;
                 M slide;
                 const L fc = tangential2D<L, M>
                 (
@@ -701,39 +716,45 @@ namespace
                 TD = select(slide, L(0.0), ((dt*etat)*l)*l);
             }
 
-            // The lanes in the order of the pairs
-            double fnL[W], dTL[W], rL[W], tL[W], tdL[W];
+            // The forces and springs of the group: the new ones of the
+            // lanes in contact over the step, zero without impulse, and as
+            // they were in the lanes with an onset or a release (pair()
+            // reads them below)
+            const M wm = P::mask(whole), nm = P::mask(none);
+            P::store(pFn + c, select(wm, fn, select(nm, L(0.0), pf)));
+            if (Friction)
+            {
+                P::store(pDt + c, select(wm, dT, select(nm, L(0.0), dT0)));
+            }
+            // (the largest overlap: a maximum, in any order)
+            maxRatio = std::max(maxRatio, P::max(select(wm, ratio, L(0.0))));
+            const int nWhole = __builtin_popcount(unsigned(whole));
+            nContacts += nWhole;
+            nVectorised += nWhole;
+
+            // The accumulations, lane by lane in the order of the pairs
+            double fnL[W], tL[W], tdL[W];
             __m128d IL[W], ML[W];
-            P::store(fnL, fn); P::store(dTL, dT);
-            P::store(rL, ratio); P::store(tL, T); P::store(tdL, TD);
+            P::store(tL, T); P::store(tdL, TD);
             P::interleave(IX, IY, IL);
             P::interleave(MX, MY, ML);
             __m128d NL[W], FL[W];
             if (Sample)
             {
+                P::store(fnL, fn);
                 P::interleave(NX, NY, NL);
                 P::interleave(FtX, FtY, FL);
             }
+            const int onset = all & ~(whole | none);
             for (int k = 0; k < W; ++k)
             {
                 const std::size_t ck = c + k;
-                if (none & (1 << k))
-                {
-                    pFn[ck] = 0;
-                    if (Friction) pDt[ck] = 0;
-                    continue;
-                }
                 if (!(whole & (1 << k)))
                 {
                     // an onset or a release within the step
-                    pair(ck);
+                    if (onset & (1 << k)) pair(ck);
                     continue;
                 }
-                pFn[ck] = fnL[k];
-                if (Friction) pDt[ck] = dTL[k];
-                maxRatio = std::max(maxRatio, rL[k]);
-                ++nContacts;
-                ++nVectorised;
                 const int ta = pta[ck], tb = ptb[ck];
                 if (Friction)
                 {
@@ -766,37 +787,18 @@ namespace
                 }
             }
         }
-        return cEnd;
+        return c;
     }
 
-    //- p[i0] - p[j0] and p[i1] - p[j1] (two pairs, 3D) as the x, y and z
-    //  components of both pairs
-    inline V3L<Lane2> difference3
-    (
-        const Vec<3>* __restrict p, int i0, int j0, int i1, int j1
-    )
-    {
-        const __m128d e0 =
-            _mm_sub_pd(_mm_loadu_pd(p[i0].c), _mm_loadu_pd(p[j0].c));
-        const __m128d e1 =
-            _mm_sub_pd(_mm_loadu_pd(p[i1].c), _mm_loadu_pd(p[j1].c));
-        return V3L<Lane2>
-        {
-            Lane2(_mm_unpacklo_pd(e0, e1)), Lane2(_mm_unpackhi_pd(e0, e1)),
-            Lane2
-            (
-                _mm_sub_pd
-                (
-                    _mm_set_pd(p[i1].c[2], p[i0].c[2]),
-                    _mm_set_pd(p[j1].c[2], p[j0].c[2])
-                )
-            )
-        };
-    }
+    //- The x, y and z components of p[i[k]] (3D) as lanes
+    template<class L>
+    inline V3L<L> gather3(const Vec<3>* __restrict p, const int* i);
 
-    //- Two 3D vectors as the lanes of one
-    inline V3L<Lane2> lanes3(const Vec<3>& a0, const Vec<3>& a1)
+    template<>
+    inline V3L<Lane2> gather3(const Vec<3>* __restrict p, const int* i)
     {
+        const Vec<3>& a0 = p[i[0]];
+        const Vec<3>& a1 = p[i[1]];
         return V3L<Lane2>
         {
             Lane2(_mm_set_pd(a1.c[0], a0.c[0])),
@@ -805,27 +807,49 @@ namespace
         };
     }
 
-    //- Lane k of a 3D vector of lanes
-    inline Vec<3> lane3(const V3L<Lane2>& a, const int k)
+#ifdef AEOLIAN_DEM_AVX2
+    template<>
+    inline V3L<Lane4> gather3(const Vec<3>* __restrict p, const int* i)
     {
-        Vec<3> r;
-        r.c[0] = k ? lane1(a.x.v) : lane0(a.x.v);
-        r.c[1] = k ? lane1(a.y.v) : lane0(a.y.v);
-        r.c[2] = k ? lane1(a.z.v) : lane0(a.z.v);
-        return r;
+        const Vec<3>& a0 = p[i[0]];
+        const Vec<3>& a1 = p[i[1]];
+        const Vec<3>& a2 = p[i[2]];
+        const Vec<3>& a3 = p[i[3]];
+        return V3L<Lane4>
+        {
+            Lane4(_mm256_set_pd(a3.c[0], a2.c[0], a1.c[0], a0.c[0])),
+            Lane4(_mm256_set_pd(a3.c[1], a2.c[1], a1.c[1], a0.c[1])),
+            Lane4(_mm256_set_pd(a3.c[2], a2.c[2], a1.c[2], a0.c[2]))
+        };
+    }
+#endif
+
+    //- A 3D vector of lanes as one 3D vector per lane
+    template<class L>
+    inline void lanes3(const V3L<L>& a, Vec<3>* r)
+    {
+        const int W = Pack<L>::W;
+        double X[W], Y[W], Z[W];
+        Pack<L>::store(X, a.x); Pack<L>::store(Y, a.y); Pack<L>::store(Z, a.z);
+        for (int k = 0; k < W; ++k)
+        {
+            r[k].c[0] = X[k]; r[k].c[1] = Y[k]; r[k].c[2] = Z[k];
+        }
     }
 
     //- |a| lane by lane, and a's sum from 0 (as relativeTravel())
-    inline Lane2 sumAbs(const V3L<Lane2>& a)
+    template<class L>
+    inline L sumAbs(const V3L<L>& a)
     {
-        return Lane2(0.0) + absL(a.x) + absL(a.y) + absL(a.z);
+        return L(0.0) + absL(a.x) + absL(a.y) + absL(a.z);
     }
 
-    //- Two pairs at a time, 3D, one species: the operations of pair() in
-    //  the same order on both lanes (the law's normal step and
-    //  tangential3D are one text for both), as pairsLanes2D in 2D
-    template<class Law, bool Friction, bool Sample, class F, class G>
-    inline std::size_t pairsSSE2_3D
+    //- W pairs at a time, 3D, one species, in a lane type L of W lanes:
+    //  the operations of pair() in the same order on every lane (the law's
+    //  normal step and tangential3D are one text for all), as pairsLanes2D
+    //  in 2D
+    template<class L, class Law, bool Friction, bool Sample, class F, class G>
+    inline std::size_t pairsLanes3D
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
@@ -835,100 +859,80 @@ namespace
         double* __restrict pFn, Vec<3>* __restrict pDt,
         Vec<3>* __restrict imp, Vec<3>* __restrict mom,
         Vec<3>* __restrict timp, double* __restrict tdamp,
-        const PairLanes<Law>& law, const double dt0, const double meff0,
+        const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0, const double invMsum0, const double invDsum0,
         const Material& pm, double& maxRatio, long& nContacts,
-        long& nVectorised, unsigned* __restrict work,
-        unsigned char* __restrict workApart
+        long& nVectorised
     )
     {
-        const Lane2 half(0.5), dt(dt0), invDt(1.0/dt0), halfDt(0.5*dt0);
-        const Lane2 meff(meff0), invMsum(invMsum0), rs(2*r0), r0v(r0);
-        const Lane2 mu(pm.mu), invDsum(invDsum0);
+        typedef Pack<L> P;
+        typedef typename P::M Mk;
+        const int W = P::W;
+        const int all = (1 << W) - 1;
+        const int seq[4] = {0, 1, 2, 3};
+        const L half(0.5), dt(dt0), invDt(1.0/dt0), halfDt(0.5*dt0);
+        const L meff(meff0), invMsum(invMsum0), rs(2*r0), r0v(r0);
+        const L mu(pm.mu), invDsum(invDsum0);
         const Vec<3> zero3 = Vec<3>::zero();
 
-        // Pass 1, without branches: the quick rejection of every couple
-        // (relativeTravel()'s bound)
+        // One pass over the groups of W pairs: the quick rejection of each
+        // lane (relativeTravel()'s bound), then the lanes not rejected
         std::size_t c = 0;
-        std::size_t nw = 0;
-        for (; c + 1 < np; c += 2)
+        for (; c + W <= np; c += W)
         {
-            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
-            const V3L<Lane2> D = difference3(x, b0, a0, b1, a1);
-            const V3L<Lane2> DV = difference3(v, a0, b0, a1, b1);
-            const V3L<Lane2> DA = difference3(ap, a0, b0, a1, b1);
-            const Lane2 pf(_mm_loadu_pd(pFn + c));
-            const Lane2 dist2 = dotL(D, D);
-            const Lane2 vs = sumAbs(DV);
-            const Lane2 as = sumAbs(DA) + absL(pf*invMsum);
-            const Lane2 rr = rs + (vs + halfDt*as)*dt;
-            const Mask2 am = dist2 > rr*rr;
-            _mm_storeu_pd(pFn + c, _mm_andnot_pd(am.v, pf.v));
-            const int apart = am.bits();
-            if (Friction)
+            const V3L<L> D = gather3<L>(x, pb + c) - gather3<L>(x, pa + c);
+            const V3L<L> DV = gather3<L>(v, pa + c) - gather3<L>(v, pb + c);
+            const V3L<L> DA = gather3<L>(ap, pa + c) - gather3<L>(ap, pb + c);
+            const L pf = P::load(pFn + c);
+            const L dist2 = dotL(D, D);
+            const L vs = sumAbs(DV);
+            const L as = sumAbs(DA) + absL(pf*invMsum);
+            const L rr = rs + (vs + halfDt*as)*dt;
+            const int apart = (dist2 > rr*rr).bits();
+            if (apart == all)
             {
-                if (apart & 1) pDt[c] = zero3;
-                if (apart & 2) pDt[c + 1] = zero3;
+                P::store(pFn + c, L(0.0));
+                if (Friction) for (int k = 0; k < W; ++k) pDt[c + k] = zero3;
+                continue;
             }
-            work[nw] = unsigned(c);
-            workApart[nw] = static_cast<unsigned char>(apart);
-            nw += (apart != 3);
-        }
-        const std::size_t cEnd = c;
 
-        // Pass 2: the couples with a lane not rejected
-        for (std::size_t q = 0; q < nw; ++q)
-        {
-            c = work[q];
-            const int apart = workApart[q];
-            const int a0 = pa[c], b0 = pb[c], a1 = pa[c + 1], b1 = pb[c + 1];
-            const V3L<Lane2> D = difference3(x, b0, a0, b1, a1);
-            const V3L<Lane2> DV = difference3(v, a0, b0, a1, b1);
-            const V3L<Lane2> DA = difference3(ap, a0, b0, a1, b1);
-            const Lane2 dist2 = dotL(D, D);
-            const Lane2 aFn = Lane2(_mm_loadu_pd(pFn + c))*invMsum;
-            const Lane2 dist = sqrtL(dist2);
-            const Lane2 inv = Lane2(1.0)/dist;
-            const V3L<Lane2> N = inv*D;
-            const Lane2 delta = rs - dist;
-            const Lane2 ddelta = dotL(DV, N);
-            const Lane2 ao = dotL(DA, N) + aFn;
-            const Lane2 Fe = meff*ao;
+            const L aFn = pf*invMsum;
+            const L dist = sqrtL(dist2);
+            const L inv = L(1.0)/dist;
+            const V3L<L> N = inv*D;
+            const L delta = rs - dist;
+            const L ddelta = dotL(DV, N);
+            const L ao = dotL(DA, N) + aFn;
+            const L Fe = meff*ao;
 
             int whole, none;
-            Lane2 J, P, negKt, etat, negInvKt;
+            L J, Pm, negKt, etat, negInvKt;
             law.normal
             (
-                delta, ddelta, Fe, apart, whole, none, J, P, negKt, etat,
+                delta, ddelta, Fe, apart, whole, none, J, Pm, negKt, etat,
                 negInvKt
             );
-            if (none == 3)
+            if (none == all)
             {
-                pFn[c] = 0; pFn[c + 1] = 0;
-                if (Friction) { pDt[c] = zero3; pDt[c + 1] = zero3; }
-                continue;
-            }
-            if ((whole | none) != 3)
-            {
-                // a lane with an onset or a release: this couple one by one
-                pair(c); pair(c + 1);
+                P::store(pFn + c, L(0.0));
+                if (Friction) for (int k = 0; k < W; ++k) pDt[c + k] = zero3;
                 continue;
             }
 
-            const Lane2 fn = J*invDt;
-            const Lane2 ratio = delta*invDsum;
-            V3L<Lane2> I = (-J)*N, M = (-P)*N;
-            V3L<Lane2> T{Lane2(0.0), Lane2(0.0), Lane2(0.0)}, Ft = T, dT = T;
-            Lane2 TD(0.0);
+            const L fn = J*invDt;
+            const L ratio = delta*invDsum;
+            V3L<L> I = (-J)*N, M = (-Pm)*N;
+            V3L<L> T{L(0.0), L(0.0), L(0.0)}, Ft = T, dT = T;
+            L TD(0.0);
             if (Friction)
             {
-                // lever arms (delta > 0 here)
-                const Lane2 l = r0v - half*delta;
-                dT = lanes3(pDt[c], pDt[c + 1]);
-                const V3L<Lane2> wab =
-                    l*lanes3(w[a0], w[a1]) + l*lanes3(w[b0], w[b1]);
-                Mask2 slide;
-                const V3L<Lane2> ft = tangential3D<Lane2, Mask2>
+                // lever arms (delta > 0 in the lanes kept)
+                const L l = r0v - half*delta;
+                dT = gather3<L>(pDt + c, seq);
+                const V3L<L> wab =
+                    l*gather3<L>(w, pa + c) + l*gather3<L>(w, pb + c);
+                Mk slide;
+                const V3L<L> ft = tangential3D<L, Mk>
                 (
                     negKt, etat, mu, negInvKt, dT, N, DV, wab, dt, absL(fn),
                     slide
@@ -937,46 +941,66 @@ namespace
                 I = I + Ft;
                 M = M + halfDt*Ft;
                 T = dt*crossL(l*N, ft);
-                TD = select(slide, Lane2(0.0), dt*etat*l*l);
+                TD = select(slide, L(0.0), dt*etat*l*l);
             }
 
-            // Pair c, then pair c + 1 (the order of pair())
-            for (int k = 0; k < 2; ++k)
+            // The forces of the group: the new ones of the lanes in
+            // contact over the step, zero without impulse, and as they
+            // were in the lanes with an onset or a release (pair() reads
+            // them below)
+            const Mk wm = P::mask(whole), nm = P::mask(none);
+            P::store(pFn + c, select(wm, fn, select(nm, L(0.0), pf)));
+            maxRatio = std::max(maxRatio, P::max(select(wm, ratio, L(0.0))));
+            const int nWhole = __builtin_popcount(unsigned(whole));
+            nContacts += nWhole;
+            nVectorised += nWhole;
+
+            // The lanes in the order of the pairs
+            Vec<3> IL[W], ML[W], dTL[W], TL[W];
+            double tdL[W];
+            lanes3(I, IL); lanes3(M, ML);
+            if (Friction)
+            {
+                lanes3(dT, dTL); lanes3(T, TL);
+                P::store(tdL, TD);
+            }
+            Vec<3> NL[W], FL[W];
+            double fnL[W];
+            if (Sample)
+            {
+                lanes3(N, NL); lanes3(Ft, FL);
+                P::store(fnL, fn);
+            }
+            for (int k = 0; k < W; ++k)
             {
                 const std::size_t ck = c + k;
                 if (none & (1 << k))
                 {
-                    pFn[ck] = 0;
                     if (Friction) pDt[ck] = zero3;
                     continue;
                 }
-                const double fnk = k ? lane1(fn.v) : lane0(fn.v);
-                pFn[ck] = fnk;
-                if (Friction) pDt[ck] = lane3(dT, k);
-                maxRatio = std::max
-                (
-                    maxRatio, k ? lane1(ratio.v) : lane0(ratio.v)
-                );
-                ++nContacts;
-                ++nVectorised;
+                if (!(whole & (1 << k)))
+                {
+                    // an onset or a release within the step
+                    pair(ck);
+                    continue;
+                }
                 const int ta = pta[ck], tb = ptb[ck];
                 if (Friction)
                 {
-                    const Vec<3> Tk = lane3(T, k);
-                    const double tdk = k ? lane1(TD.v) : lane0(TD.v);
-                    timp[ta] += Tk; timp[tb] += Tk;
-                    tdamp[ta] += tdk; tdamp[tb] += tdk;
+                    pDt[ck] = dTL[k];
+                    timp[ta] += TL[k]; timp[tb] += TL[k];
+                    tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
                 }
-                const Vec<3> Ik = lane3(I, k), Mk = lane3(M, k);
-                imp[ta] += Ik; mom[ta] += Mk;
-                imp[tb] -= Ik; mom[tb] -= Mk;
+                imp[ta] += IL[k]; mom[ta] += ML[k];
+                imp[tb] -= IL[k]; mom[tb] -= ML[k];
                 if (Sample)
                 {
-                    sample(ck, fnk, lane3(N, k).c, lane3(Ft, k).c);
+                    sample(ck, fnL[k], NL[k].c, FL[k].c);
                 }
             }
         }
-        return cEnd;
+        return c;
     }
 }
 #endif
@@ -1276,8 +1300,6 @@ void Engine<D>::computeContacts()
      && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
-        pairWork_.resize(np/2 + 1);
-        pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 2D, the only case that gets here)
 #ifdef AEOLIAN_DEM_AVX2
         typedef Lane4 PairLane;
@@ -1296,8 +1318,7 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(timp), tdamp,
             PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
             r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
-            stats_.nPairsVectorised,
-            pairWork_.data(), pairWorkApart_.data()
+            stats_.nPairsVectorised
         );
     }
     if
@@ -1306,10 +1327,13 @@ void Engine<D>::computeContacts()
      && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
-        pairWork_.resize(np/2 + 1);
-        pairWorkApart_.resize(np/2 + 1);
         // (the casts are the identity in 3D, the only case that gets here)
-        c0 = pairsSSE2_3D<Law, Friction, Sample>
+#ifdef AEOLIAN_DEM_AVX2
+        typedef Lane4 PairLane;
+#else
+        typedef Lane2 PairLane;
+#endif
+        c0 = pairsLanes3D<PairLane, Law, Friction, Sample>
         (
             np, pair, sampleLane, pa, pb, pta, ptb,
             reinterpret_cast<const Vec<3>*>(x),
@@ -1319,9 +1343,9 @@ void Engine<D>::computeContacts()
             reinterpret_cast<Vec<3>*>(pDt),
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
             reinterpret_cast<Vec<3>*>(timp), tdamp,
-            PairLanes<Law>(osc0, pm, invKtPair), dt, osc0.meff(), r0,
-            invMsum0, invDsum0, pm, maxRatio, nContacts,
-            stats_.nPairsVectorised, pairWork_.data(), pairWorkApart_.data()
+            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
+            r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
+            stats_.nPairsVectorised
         );
     }
 #endif
