@@ -383,11 +383,6 @@ namespace
         {
             _mm_storeu_pd(p, a.v);
         }
-        //- a[k] = 0 where lane k of m is set
-        static inline void zeroWhere(double* a, const M m)
-        {
-            _mm_storeu_pd(a, _mm_andnot_pd(m.v, _mm_loadu_pd(a)));
-        }
         //- s[i[k]] of the pairs
         static inline Lane2 gather(const double* s, const int* i)
         {
@@ -446,10 +441,6 @@ namespace
         {
             _mm256_storeu_pd(p, a.v);
         }
-        static inline void zeroWhere(double* a, const M m)
-        {
-            _mm256_storeu_pd(a, _mm256_andnot_pd(m.v, _mm256_loadu_pd(a)));
-        }
         static inline Lane4 gather(const double* s, const int* i)
         {
             return Lane4(_mm256_set_pd(s[i[3]], s[i[2]], s[i[1]], s[i[0]]));
@@ -488,6 +479,52 @@ namespace
         }
     };
 #endif
+
+    //- Two registers of a lane type side by side (Twin): the loads and
+    //  stores of each half as its lane type's
+    template<class L, int HW>
+    struct Pack<Twin<L, HW>>
+    {
+        typedef Pack<L> H;
+        typedef Twin<L, HW> T;
+        typedef TwinMask<typename H::M, HW> M;
+        static const int W = 2*HW;
+
+        static inline void difference
+        (
+            const Vec<2>* __restrict p, const int* i, const int* j,
+            T& X, T& Y
+        )
+        {
+            H::difference(p, i, j, X.a, Y.a);
+            H::difference(p, i + HW, j + HW, X.b, Y.b);
+        }
+        static inline T load(const double* p)
+        {
+            return T(H::load(p), H::load(p + HW));
+        }
+        static inline void store(double* p, const T& a)
+        {
+            H::store(p, a.a); H::store(p + HW, a.b);
+        }
+        static inline T gather(const double* s, const int* i)
+        {
+            return T(H::gather(s, i), H::gather(s, i + HW));
+        }
+        static inline M mask(const int b)
+        {
+            return M{H::mask(b & ((1 << HW) - 1)), H::mask(b >> HW)};
+        }
+        static inline double max(const T& a)
+        {
+            return std::max(H::max(a.a), H::max(a.b));
+        }
+        static inline void interleave(const T& X, const T& Y, __m128d* xy)
+        {
+            H::interleave(X.a, Y.a, xy);
+            H::interleave(X.b, Y.b, xy + HW);
+        }
+    };
 
     //- The quick rejection of pair() on the lanes, in the order of
     //  relativeTravel(): set in a lane apart by more than it can close
@@ -791,38 +828,61 @@ namespace
     }
 
     //- The x, y and z components of p[i[k]] (3D) as lanes
-    template<class L>
-    inline V3L<L> gather3(const Vec<3>* __restrict p, const int* i);
+    template<class L> struct Gather3;
 
     template<>
-    inline V3L<Lane2> gather3(const Vec<3>* __restrict p, const int* i)
+    struct Gather3<Lane2>
     {
-        const Vec<3>& a0 = p[i[0]];
-        const Vec<3>& a1 = p[i[1]];
-        return V3L<Lane2>
+        static inline V3L<Lane2> get(const Vec<3>* __restrict p, const int* i)
         {
-            Lane2(_mm_set_pd(a1.c[0], a0.c[0])),
-            Lane2(_mm_set_pd(a1.c[1], a0.c[1])),
-            Lane2(_mm_set_pd(a1.c[2], a0.c[2]))
-        };
-    }
+            const Vec<3>& a0 = p[i[0]];
+            const Vec<3>& a1 = p[i[1]];
+            return V3L<Lane2>
+            {
+                Lane2(_mm_set_pd(a1.c[0], a0.c[0])),
+                Lane2(_mm_set_pd(a1.c[1], a0.c[1])),
+                Lane2(_mm_set_pd(a1.c[2], a0.c[2]))
+            };
+        }
+    };
 
 #ifdef AEOLIAN_DEM_AVX2
     template<>
-    inline V3L<Lane4> gather3(const Vec<3>* __restrict p, const int* i)
+    struct Gather3<Lane4>
     {
-        const Vec<3>& a0 = p[i[0]];
-        const Vec<3>& a1 = p[i[1]];
-        const Vec<3>& a2 = p[i[2]];
-        const Vec<3>& a3 = p[i[3]];
-        return V3L<Lane4>
+        static inline V3L<Lane4> get(const Vec<3>* __restrict p, const int* i)
         {
-            Lane4(_mm256_set_pd(a3.c[0], a2.c[0], a1.c[0], a0.c[0])),
-            Lane4(_mm256_set_pd(a3.c[1], a2.c[1], a1.c[1], a0.c[1])),
-            Lane4(_mm256_set_pd(a3.c[2], a2.c[2], a1.c[2], a0.c[2]))
-        };
-    }
+            const Vec<3>& a0 = p[i[0]];
+            const Vec<3>& a1 = p[i[1]];
+            const Vec<3>& a2 = p[i[2]];
+            const Vec<3>& a3 = p[i[3]];
+            return V3L<Lane4>
+            {
+                Lane4(_mm256_set_pd(a3.c[0], a2.c[0], a1.c[0], a0.c[0])),
+                Lane4(_mm256_set_pd(a3.c[1], a2.c[1], a1.c[1], a0.c[1])),
+                Lane4(_mm256_set_pd(a3.c[2], a2.c[2], a1.c[2], a0.c[2]))
+            };
+        }
+    };
 #endif
+
+    template<class L, int HW>
+    struct Gather3<Twin<L, HW>>
+    {
+        typedef Twin<L, HW> T;
+        static inline V3L<T> get(const Vec<3>* __restrict p, const int* i)
+        {
+            const V3L<L> a = Gather3<L>::get(p, i);
+            const V3L<L> b = Gather3<L>::get(p, i + HW);
+            return V3L<T>{T(a.x, b.x), T(a.y, b.y), T(a.z, b.z)};
+        }
+    };
+
+    template<class L>
+    inline V3L<L> gather3(const Vec<3>* __restrict p, const int* i)
+    {
+        return Gather3<L>::get(p, i);
+    }
 
     //- A 3D vector of lanes as one 3D vector per lane
     template<class L>
@@ -869,7 +929,7 @@ namespace
         typedef typename P::M Mk;
         const int W = P::W;
         const int all = (1 << W) - 1;
-        const int seq[4] = {0, 1, 2, 3};
+        const int seq[8] = {0, 1, 2, 3, 4, 5, 6, 7};
         const L half(0.5), dt(dt0), invDt(1.0/dt0), halfDt(0.5*dt0);
         const L meff(meff0), invMsum(invMsum0), rs(2*r0), r0v(r0);
         const L mu(pm.mu), invDsum(invDsum0);
@@ -1302,9 +1362,9 @@ void Engine<D>::computeContacts()
     {
         // (the casts are the identity in 2D, the only case that gets here)
 #ifdef AEOLIAN_DEM_AVX2
-        typedef Lane4 PairLane;
+        typedef Twin<Lane4, 4> PairLane;
 #else
-        typedef Lane2 PairLane;
+        typedef Twin<Lane2, 2> PairLane;
 #endif
         c0 = pairsLanes2D<PairLane, Law, Friction, Sample>
         (

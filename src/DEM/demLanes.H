@@ -220,6 +220,105 @@ inline Lane4 maxL(const Lane4 a, const Lane4 b)
 
 #endif
 
+
+// * * * * * * * * * * * * * Two lanes side by side  * * * * * * * * * * * * //
+
+//- Two registers of a lane type L (of W lanes each) as one of 2 W lanes:
+//  two independent chains of operations per step of a loop, for the
+//  processor to overlap (the latencies of the square root and the
+//  division); each lane's operations are those of L
+template<class L, int W>
+struct Twin
+{
+    L a, b;
+    Twin() {}
+    Twin(const L x, const L y) : a(x), b(y) {}
+    Twin(const double s) : a(s), b(s) {}
+};
+
+template<class M, int W>
+struct TwinMask
+{
+    M a, b;
+    int bits() const { return a.bits() | (b.bits() << W); }
+};
+
+template<class L, int W>
+inline Twin<L, W> operator+(const Twin<L, W>& x, const Twin<L, W>& y)
+{
+    return Twin<L, W>(x.a + y.a, x.b + y.b);
+}
+template<class L, int W>
+inline Twin<L, W> operator-(const Twin<L, W>& x, const Twin<L, W>& y)
+{
+    return Twin<L, W>(x.a - y.a, x.b - y.b);
+}
+template<class L, int W>
+inline Twin<L, W> operator*(const Twin<L, W>& x, const Twin<L, W>& y)
+{
+    return Twin<L, W>(x.a*y.a, x.b*y.b);
+}
+template<class L, int W>
+inline Twin<L, W> operator/(const Twin<L, W>& x, const Twin<L, W>& y)
+{
+    return Twin<L, W>(x.a/y.a, x.b/y.b);
+}
+template<class L, int W>
+inline Twin<L, W> operator-(const Twin<L, W>& x)
+{
+    return Twin<L, W>(-x.a, -x.b);
+}
+template<class L, int W>
+inline auto operator>(const Twin<L, W>& x, const Twin<L, W>& y)
+    -> TwinMask<decltype(x.a > y.a), W>
+{
+    return {x.a > y.a, x.b > y.b};
+}
+template<class L, int W>
+inline auto operator<=(const Twin<L, W>& x, const Twin<L, W>& y)
+    -> TwinMask<decltype(x.a <= y.a), W>
+{
+    return {x.a <= y.a, x.b <= y.b};
+}
+template<class M, int W>
+inline TwinMask<M, W> operator&&(const TwinMask<M, W>& x, const TwinMask<M, W>& y)
+{
+    return {x.a && y.a, x.b && y.b};
+}
+template<class M, int W>
+inline TwinMask<M, W> operator!(const TwinMask<M, W>& x)
+{
+    return {!x.a, !x.b};
+}
+template<class M, class L, int W>
+inline Twin<L, W> select
+(
+    const TwinMask<M, W>& m, const Twin<L, W>& x, const Twin<L, W>& y
+)
+{
+    return Twin<L, W>(select(m.a, x.a, y.a), select(m.b, x.b, y.b));
+}
+template<class L, int W>
+inline Twin<L, W> absL(const Twin<L, W>& x)
+{
+    return Twin<L, W>(absL(x.a), absL(x.b));
+}
+template<class L, int W>
+inline Twin<L, W> copysignL(const Twin<L, W>& mag, const Twin<L, W>& s)
+{
+    return Twin<L, W>(copysignL(mag.a, s.a), copysignL(mag.b, s.b));
+}
+template<class L, int W>
+inline Twin<L, W> sqrtL(const Twin<L, W>& x)
+{
+    return Twin<L, W>(sqrtL(x.a), sqrtL(x.b));
+}
+template<class L, int W>
+inline Twin<L, W> maxL(const Twin<L, W>& x, const Twin<L, W>& y)
+{
+    return Twin<L, W>(maxL(x.a, y.a), maxL(x.b, y.b));
+}
+
 } // End namespace dem
 } // End namespace aeolian
 
