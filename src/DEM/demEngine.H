@@ -413,6 +413,12 @@ public:
         //- Force a neighbour-list build at the next step
         void invalidate() { needBuild_ = true; }
 
+        //- Wrap the locals outside the periodic box into it (otherwise
+        //  done at the neighbour-list builds); true, and a build at the
+        //  next step, if one moved. Before a state is written, so that the
+        //  run goes on from the positions a restart reads
+        bool wrapLocals();
+
     // Coupling
 
         void setFluid(int i, const Vec<D>& uf, double alpha)

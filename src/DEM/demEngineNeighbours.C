@@ -151,16 +151,9 @@ void Engine<D>::refreshPeriodicGhosts()
 
 
 template<int D>
-void Engine<D>::build()
+bool Engine<D>::wrapLocals()
 {
-    // The live histories, by owner (cheap) while the local indices have
-    // not changed since the last build, else by key (dropGhosts)
-    if (indicesStable_) collectHistoryByOwner();
-
-    // Ghosts are rebuilt from scratch
-    dropGhosts();
-
-    // Wrap locals into the periodic box
+    bool moved = false;
     for (int i = 0; i < nLocal_; ++i)
     {
         for (int k = 0; k < D; ++k)
@@ -172,9 +165,27 @@ void Engine<D>::build()
             {
                 xk -= L*std::floor((xk - set_.lo[k])/L);
                 if (xk >= set_.hi[k]) xk -= L;
+                moved = true;
             }
         }
     }
+    if (moved) needBuild_ = true;
+    return moved;
+}
+
+
+template<int D>
+void Engine<D>::build()
+{
+    // The live histories, by owner (cheap) while the local indices have
+    // not changed since the last build, else by key (dropGhosts)
+    if (indicesStable_) collectHistoryByOwner();
+
+    // Ghosts are rebuilt from scratch
+    dropGhosts();
+
+    // Wrap locals into the periodic box
+    wrapLocals();
 
     // Skins of the locals: the base skin, or for a grain that would use it
     // up within skinSteps steps its travel over them, twice, up to

@@ -1601,6 +1601,12 @@ void Foam::aeolianCloud::storeParcelsD()
     // migration the next step's locate() would do: results unchanged)
     locateD<D>();
 
+    // (serial: the periodic positions wrapped now, as a restart's first
+    // build wraps those it reads, so that the run goes on from the written
+    // state and a restart reproduces it bitwise; in parallel locate() has
+    // wrapped them)
+    if (!exch<D>()) eng<D>().wrapLocals();
+
     // Rebuild the parcel list from the engine (particles may have been
     // removed, or have moved between processors, since the last write)
     const engineD<D>& e = eng<D>();
