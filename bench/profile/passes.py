@@ -10,8 +10,8 @@ import re
 import sys
 
 PASSES = [
-    ("DEM pairs, two at a time", r"pairsSSE2"),
-    ("DEM pairs one by one (the couples with an onset or a release, the remainder), walls", r"computeContacts"),
+    ("DEM pairs, several at a time (the vector lanes)", r"pairsLanes"),
+    ("DEM pairs one by one (the pairs with an onset or a release, the remainder), walls", r"computeContacts"),
     ("DEM onsets and releases: the release time's root", r"releaseTime|NormalOscillator::evolve"),
     ("libm: exp, log, pow, sin, cos (the onsets' and releases' exponentials, Di Felice's exponent, the gas)", r"libm\.so"),
     ("DEM update (gravity, drag, spin)", r"integrateLocals|Engine<\d>::integrate\b"),

@@ -104,7 +104,7 @@ public:
         long nReflections = 0;          // specular reflections so far
         long nSteps = 0;
         long nOverlapWarnings = 0;      // steps with overlap/d > overlapWarn
-        long nPairsVectorised = 0;      // pair evaluations two at a time
+        long nPairsVectorised = 0;      // pair evaluations in vector lanes
     };
 
 private:

@@ -7,8 +7,8 @@
 Description
     Engine<D>: the pair and wall contacts of a step: the exact normal
     oscillator, the tangential spring with Coulomb friction, the
-    two-pairs-at-a-time SSE2 path (bitwise the one-pair path), the
-    samplers' view of each contact.
+    several-pairs-at-a-time paths in vector lanes (bitwise the one-pair
+    path), the samplers' view of each contact.
 
 \*---------------------------------------------------------------------------*/
 
@@ -1323,7 +1323,7 @@ void Engine<D>::computeContacts()
 
     std::size_t c0 = 0;
 #ifdef AEOLIAN_DEM_SSE2
-    // A contact over the whole step of the two-pair passes, for the
+    // A contact over the whole step of the vector passes, for the
     // sampler: pair c, its normal force fn (along -n on a), normal n and
     // tangential impulse Ft over the step (as pair() makes them)
     auto sampleLane = [&]
@@ -1347,13 +1347,15 @@ void Engine<D>::computeContacts()
         s.fixedB = invM_[b] == 0;
         sampler_->contact(s);
     };
-    // Two pairs at a time (2D, one species, an unclamped law without
+    // Several pairs at a time (2D, one species, an unclamped law without
     // rolling friction): the same operations in the same order as pair(),
-    // on both lanes of SSE2 registers (the law's step and the tangential
-    // spring are one text for both), so the results (and the samples) are
-    // bitwise those of pair(); a couple of pairs that is not in the common
-    // case (both in contact over the whole step, or without impulse)
-    // goes through pair().
+    // on every lane (the law's step and the tangential spring are one
+    // text for all), so the results (and the samples) are bitwise those
+    // of pair(); a pair that is not in the common case (in contact over
+    // the whole step, or without impulse) goes through pair(). Eight
+    // pairs with AVX2 (two registers of four side by side: two
+    // independent chains of operations), four with SSE2; in 3D four and
+    // two (the 3D vectors leave no registers for a second chain)
     if
     (
         D == 2 && Mono && set_.vectorisePairs && !osc0.clamp()

@@ -23,8 +23,9 @@ Description
 #include <limits>
 #include <initializer_list>
 
-// (demLanes.H: AEOLIAN_DEM_SSE2, two pairs at a time in the 2D pair loop;
-// x86-64 always has SSE2; -DAEOLIAN_DEM_NO_SSE2 keeps the plain loop)
+// (demLanes.H: AEOLIAN_DEM_SSE2 and, in a build with -mavx2,
+// AEOLIAN_DEM_AVX2: the pair loops' vector lanes; x86-64 always has SSE2;
+// -DAEOLIAN_DEM_NO_SSE2 keeps the plain loop, -DAEOLIAN_DEM_NO_AVX2 SSE2)
 #include "demLanes.H"
 
 namespace aeolian

@@ -39,10 +39,11 @@ struct Settings
                                         // (TangentialOscillator); false:
                                         // the explicit spring, the
                                         // spin implicit in its own dashpots
-    bool vectorisePairs = true;         // 2D: two pairs at a time and the
-                                        // grains' update with x, y in one
-                                        // register (SSE2), bitwise the same
-                                        // as the plain loops
+    bool vectorisePairs = true;         // several pairs at a time in
+                                        // vector lanes (AVX2 or SSE2) and,
+                                        // in 2D, the grains' update with
+                                        // x, y in one register, bitwise the
+                                        // same as the plain loops
     Vec<D> g = Vec<D>::zero();          // gravity [m/s^2]
     bool periodic[D] = {};              // periodic directions
     Vec<D> lo = Vec<D>::zero();         // periodic box (periodic dirs only)

@@ -583,7 +583,8 @@ int main(int argc, char* argv[])
     {
         // A bed of 600 grains falling onto the wall and settling (impacts,
         // releases, sliding and sticking, contacts across the periodic
-        // boundary): the pair loop that takes two pairs at a time gives
+        // boundary): the pair loop that takes several pairs at a time (the
+        // vector lanes of the build: AVX2 or SSE2) gives
         // bitwise the same grains as the one that takes them one by one
         // (every 10th step sampled: the samples of the contacts, in the
         // order the sampler sees them, are compared too)
@@ -697,7 +698,7 @@ int main(int argc, char* argv[])
             CHECK(n1 > 1000000, "%s: only %ld pair evaluations vectorised",
                 name, n1);
 #endif
-            std::printf("  %s: %ld pair evaluations two at a time, all %zu"
+            std::printf("  %s: %ld pair evaluations in vector lanes, all %zu"
                 " values and %zu sample values equal\n", name, n1,
                 s1.size(), samples[1].size());
         };

@@ -13,7 +13,7 @@ Description
     exact fixed point, the conservation of momentum and angular momentum of
     a free cluster, a pair across the periodic z boundary, a restart from
     exported histories, a packing that comes to rest at the paper's step,
-    and the two-pair path bitwise the one-pair path.
+    and the vector-lane pair path bitwise the one-pair path.
 
 \*---------------------------------------------------------------------------*/
 
@@ -476,7 +476,7 @@ int main(int argc, char* argv[])
     {
         // A 3D heap falling onto the floor and settling (impacts, releases,
         // sliding and sticking, pairs across the periodic x and z
-        // boundaries): the pair loop that takes two pairs at a time gives
+        // boundaries): the pair loop that takes several pairs at a time gives
         // bitwise the same grains and contact samples as the one that
         // takes them one by one, with either contact law
         struct Recorder : ContactSampler<3>
@@ -538,7 +538,7 @@ int main(int argc, char* argv[])
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
             CHECK(n1 > 100000, "%s: only %ld pair evaluations vectorised", name, n1);
 #endif
-            std::printf("  %s: %ld pair evaluations two at a time, all %zu values and %zu sample values equal\n",
+            std::printf("  %s: %ld pair evaluations in vector lanes, all %zu values and %zu sample values equal\n",
                 name, n1, s1.size(), q1.size());
         };
         compare("linear spring-dashpot");
