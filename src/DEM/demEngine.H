@@ -170,6 +170,10 @@ private:
     struct DragCoef { double f, dtg1, dt2g2; };
     std::vector<DragCoef> dragCoef_;
 
+    // Scratch of the vector-lane contact pass: the pairs not rejected at
+    // once, in order
+    std::vector<int> pairWork_;
+
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;
     std::vector<Spin> timp_;

@@ -650,7 +650,8 @@ namespace
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
-        double& maxRatio, long& nContacts, long& nVectorised
+        double& maxRatio, long& nContacts, long& nVectorised,
+        int* __restrict work
     )
     {
         typedef Pack<L> P;
@@ -668,10 +669,12 @@ namespace
         const L invDsum(invDsum0);
         const L mu(pm.mu);
 
-        // One pass over the groups of W pairs: the quick rejection of
-        // each lane, then the lanes not rejected (the accumulations keep
-        // the order of pair())
+        // Pass 1, without branches: the quick rejection of every pair, W
+        // at a time. A rejected pair's force and spring are zeroed here;
+        // the others are listed, in order, for pass 2 (most listed pairs
+        // are apart: the skin)
         std::size_t c = 0;
+        std::size_t nw = 0;
         for (; c + W <= np; c += W)
         {
             L DX, DY, DVX, DVY, DAX, DAY;
@@ -683,13 +686,38 @@ namespace
             (
                 DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
             );
-            const int apart = am.bits();
-            if (apart == all)
+            P::store(pFn + c, select(am, L(0.0), pf));
+            if (Friction)
             {
-                P::store(pFn + c, L(0.0));
-                if (Friction) P::store(pDt + c, L(0.0));
-                continue;
+                P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
             }
+            const int apart = am.bits();
+            for (int k = 0; k < W; ++k)
+            {
+                work[nw] = int(c) + k;
+                nw += !((apart >> k) & 1);
+            }
+        }
+        const std::size_t cEnd = c;
+
+        // Pass 2: the pairs not rejected, W at a time (the accumulations
+        // keep the order of pair())
+        std::size_t q = 0;
+        for (; q + W <= nw; q += W)
+        {
+            const int* id = work + q;
+            int ia[W], ib[W];
+            for (int k = 0; k < W; ++k)
+            {
+                ia[k] = pa[id[k]];
+                ib[k] = pb[id[k]];
+            }
+            L DX, DY, DVX, DVY, DAX, DAY;
+            P::difference(x, ib, ia, DX, DY);
+            P::difference(v, ia, ib, DVX, DVY);
+            P::difference(ap, ia, ib, DAX, DAY);
+            const L pf = P::gather(pFn, id);
+            const int apart = 0;
 
             const L dist2 = (L(0.0) + DX*DX) + DY*DY;
             const L aFn = pf*invMsum;
@@ -712,8 +740,11 @@ namespace
             );
             if (none == all)
             {
-                P::store(pFn + c, L(0.0));
-                if (Friction) P::store(pDt + c, L(0.0));
+                for (int k = 0; k < W; ++k)
+                {
+                    pFn[id[k]] = 0;
+                    if (Friction) pDt[id[k]] = 0;
+                }
                 continue;
             }
 
@@ -725,7 +756,7 @@ namespace
             L IX = negJ*NX, IY = negJ*NY;
             L MX = negP*NX, MY = negP*NY;
             L T(0.0), dT(0.0), TD(0.0), FtX(0.0), FtY(0.0);
-            const L dT0 = Friction ? P::load(pDt + c) : L(0.0);
+            const L dT0 = Friction ? P::gather(pDt, id) : L(0.0);
             if (Friction)
             {
                 // lever arms (delta > 0 in the lanes kept); t = z x n =
@@ -733,8 +764,8 @@ namespace
                 const L l = r0v - half*delta;
                 const L TX = -NY;
                 const L vt =
-                    (((L(0.0) + DVX*TX) + DVY*NX) + P::gather(w, pa + c)*l)
-                  + P::gather(w, pb + c)*l;
+                    (((L(0.0) + DVX*TX) + DVY*NX) + P::gather(w, ia)*l)
+                  + P::gather(w, ib)*l;
                 const L fnAbs = absL(fn);
                 dT = dT0;
                 M slide;
@@ -758,10 +789,18 @@ namespace
             // they were in the lanes with an onset or a release (pair()
             // reads them below)
             const M wm = P::mask(whole), nm = P::mask(none);
-            P::store(pFn + c, select(wm, fn, select(nm, L(0.0), pf)));
-            if (Friction)
             {
-                P::store(pDt + c, select(wm, dT, select(nm, L(0.0), dT0)));
+                double fnS[W], dTS[W];
+                P::store(fnS, select(wm, fn, select(nm, L(0.0), pf)));
+                if (Friction)
+                {
+                    P::store(dTS, select(wm, dT, select(nm, L(0.0), dT0)));
+                }
+                for (int k = 0; k < W; ++k)
+                {
+                    pFn[id[k]] = fnS[k];
+                    if (Friction) pDt[id[k]] = dTS[k];
+                }
             }
             // (the largest overlap: a maximum, in any order)
             maxRatio = std::max(maxRatio, P::max(select(wm, ratio, L(0.0))));
@@ -785,7 +824,7 @@ namespace
             const int onset = all & ~(whole | none);
             for (int k = 0; k < W; ++k)
             {
-                const std::size_t ck = c + k;
+                const std::size_t ck = id[k];
                 if (!(whole & (1 << k)))
                 {
                     // an onset or a release within the step
@@ -824,7 +863,9 @@ namespace
                 }
             }
         }
-        return c;
+        // (the last fewer than W: one by one, in order)
+        for (; q < nw; ++q) pair(work[q]);
+        return cEnd;
     }
 
     //- The x, y and z components of p[i[k]] (3D) as lanes
@@ -1362,6 +1403,7 @@ void Engine<D>::computeContacts()
      && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
+        pairWork_.resize(np);
         // (the casts are the identity in 2D, the only case that gets here)
 #ifdef AEOLIAN_DEM_AVX2
         typedef Twin<Lane4, 4> PairLane;
@@ -1380,7 +1422,7 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(timp), tdamp,
             PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
             r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
-            stats_.nPairsVectorised
+            stats_.nPairsVectorised, pairWork_.data()
         );
     }
     if
