@@ -52,7 +52,9 @@ namespace
         const __m128d hg = _mm_mul_pd(gv, _mm_set1_pd(0.5*dt*dt));
         __m128d nf = zero;
         double nfw = 0, mv = moved;
-        for (int i = 0; i < n; ++i)
+
+        // One grain
+        auto one = [&](const int i) __attribute__((always_inline))
         {
             if (hasFixed && invM[i] == 0)
             {
@@ -65,7 +67,7 @@ namespace
                 wdot[i] = 0;
                 timp[i] = 0;
                 tdamp[i] = 0;
-                continue;
+                return;
             }
             const int sp = spc[i];
             const __m128d im = _mm_set1_pd(invM[i]);
@@ -128,7 +130,155 @@ namespace
             const __m128d d2 = _mm_mul_pd(d, d);
             const double s0 = skin0[i];
             mv = std::max(mv, ((0 + lane0(d2)) + lane1(d2)) - 0.25*s0*s0);
+        };
+
+#ifdef AEOLIAN_DEM_AVX2
+        // Two grains at a time, x and y of both in one AVX2 register (the
+        // per-grain values broadcast to their halves): each grain's
+        // operations those of one() in its order
+        const __m256d zero4 = _mm256_setzero_pd();
+        const __m256d dt4 = _mm256_set1_pd(dt);
+        const __m256d invDt4 = _mm256_set1_pd(invDt);
+        const __m256d dtg4 = _mm256_set_m128d(dtg, dtg);
+        const __m256d hg4 = _mm256_set_m128d(hg, hg);
+        const __m128d one2 = _mm_set1_pd(1.0);
+        const __m128d invDt2 = _mm_set1_pd(invDt);
+        const __m128d quarter2 = _mm_set1_pd(0.25);
+        __m256d nf4 = zero4;
+        __m128d nfw2 = zero, mv2 = _mm_set1_pd(mv);
+        auto pairOf = [](const double a, const double b)
+        {
+            return _mm256_set_pd(b, b, a, a);
+        };
+        auto two = [&](const int i) __attribute__((always_inline))
+        {
+            const int sp0 = spc[i], sp1 = spc[i + 1];
+            const __m256d im = pairOf(invM[i], invM[i + 1]);
+            const __m256d v0 = _mm256_loadu_pd(v[i].c);
+            __m256d v1 = _mm256_add_pd
+            (
+                _mm256_add_pd(v0, dtg4),
+                _mm256_mul_pd(_mm256_loadu_pd(imp[i].c), im)
+            );
+            __m256d x1 = _mm256_add_pd
+            (
+                _mm256_add_pd
+                (
+                    _mm256_add_pd
+                    (
+                        _mm256_loadu_pd(x[i].c), _mm256_mul_pd(v0, dt4)
+                    ),
+                    hg4
+                ),
+                _mm256_mul_pd(_mm256_loadu_pd(mom[i].c), im)
+            );
+            _mm256_storeu_pd(imp[i].c, zero4);
+            _mm256_storeu_pd(mom[i].c, zero4);
+            if (Drag)
+            {
+                const __m256d ur =
+                    _mm256_sub_pd(_mm256_loadu_pd(uf[i].c), v0);
+                const __m256d A =
+                    _mm256_mul_pd(_mm256_sub_pd(v1, v0), invDt4);
+                const __m256d f = pairOf(coef[3*i], coef[3*i + 3]);
+                const __m256d g1 = pairOf(coef[3*i + 1], coef[3*i + 4]);
+                const __m256d g2 = pairOf(coef[3*i + 2], coef[3*i + 5]);
+                const __m256d dvd = _mm256_sub_pd
+                (
+                    _mm256_mul_pd(ur, f), _mm256_mul_pd(A, g1)
+                );
+                v1 = _mm256_add_pd(v1, dvd);
+                x1 = _mm256_add_pd
+                (
+                    x1,
+                    _mm256_add_pd(_mm256_mul_pd(ur, g1), _mm256_mul_pd(A, g2))
+                );
+                _mm256_storeu_pd
+                (
+                    dragImpulse[i].c,
+                    _mm256_add_pd
+                    (
+                        _mm256_loadu_pd(dragImpulse[i].c),
+                        _mm256_mul_pd(dvd, pairOf(sm[sp0], sm[sp1]))
+                    )
+                );
+            }
+            const __m128d S = _mm_set_pd(si[sp1], si[sp0]);
+            const __m128d w0 = _mm_loadu_pd(w + i);
+            const __m128d w1 = _mm_add_pd
+            (
+                w0,
+                _mm_mul_pd
+                (
+                    _mm_div_pd
+                    (
+                        S, _mm_add_pd(one2, _mm_mul_pd(S, _mm_loadu_pd(tdamp + i)))
+                    ),
+                    _mm_loadu_pd(timp + i)
+                )
+            );
+            _mm_storeu_pd(w + i, w1);
+            _mm_storeu_pd(wdot + i, _mm_mul_pd(invDt2, _mm_sub_pd(w1, w0)));
+            _mm_storeu_pd(timp + i, zero);
+            _mm_storeu_pd(tdamp + i, zero);
+            _mm256_storeu_pd
+            (
+                aPrev[i].c, _mm256_mul_pd(_mm256_sub_pd(v1, v0), invDt4)
+            );
+            _mm256_storeu_pd(v[i].c, v1);
+            _mm256_storeu_pd(x[i].c, x1);
+
+            nf4 = _mm256_add_pd
+            (
+                nf4,
+                _mm256_add_pd(_mm256_sub_pd(x1, x1), _mm256_sub_pd(v1, v1))
+            );
+            nfw2 = _mm_add_pd
+            (
+                nfw2,
+                _mm_andnot_pd(_mm_set1_pd(-0.0), _mm_sub_pd(w1, w1))
+            );
+            const __m256d d = _mm256_sub_pd(x1, _mm256_loadu_pd(x0[i].c));
+            const __m256d d2 = _mm256_mul_pd(d, d);
+            const __m128d lo = _mm256_castpd256_pd128(d2);
+            const __m128d hi = _mm256_extractf128_pd(d2, 1);
+            // (each grain's (0 + d_x^2) + d_y^2, as one())
+            const __m128d s2 = _mm_add_pd
+            (
+                _mm_add_pd(zero, _mm_unpacklo_pd(lo, hi)),
+                _mm_unpackhi_pd(lo, hi)
+            );
+            const __m128d S0 = _mm_loadu_pd(skin0 + i);
+            mv2 = _mm_max_pd
+            (
+                mv2,
+                _mm_sub_pd(s2, _mm_mul_pd(_mm_mul_pd(quarter2, S0), S0))
+            );
+        };
+        int i = 0;
+        for (; i + 1 < n; i += 2)
+        {
+            if (hasFixed && (invM[i] == 0 || invM[i + 1] == 0))
+            {
+                one(i);
+                one(i + 1);
+                continue;
+            }
+            two(i);
         }
+        for (; i < n; ++i) one(i);
+        {
+            const __m128d nfl = _mm_add_pd
+            (
+                _mm256_castpd256_pd128(nf4), _mm256_extractf128_pd(nf4, 1)
+            );
+            nf = _mm_add_pd(nf, nfl);
+            nfw += lane0(nfw2) + lane1(nfw2);
+            mv = std::max(mv, std::max(lane0(mv2), lane1(mv2)));
+        }
+#else
+        for (int i = 0; i < n; ++i) one(i);
+#endif
         notFinite += nfw + lane0(nf) + lane1(nf);
         moved = mv;
     }
