@@ -419,19 +419,12 @@ namespace
             Lane4& X, Lane4& Y
         )
         {
-            const __m128d e0 =
-                _mm_sub_pd(_mm_loadu_pd(p[i[0]].c), _mm_loadu_pd(p[j[0]].c));
-            const __m128d e1 =
-                _mm_sub_pd(_mm_loadu_pd(p[i[1]].c), _mm_loadu_pd(p[j[1]].c));
-            const __m128d e2 =
-                _mm_sub_pd(_mm_loadu_pd(p[i[2]].c), _mm_loadu_pd(p[j[2]].c));
-            const __m128d e3 =
-                _mm_sub_pd(_mm_loadu_pd(p[i[3]].c), _mm_loadu_pd(p[j[3]].c));
-            // (x0 y0 x2 y2) and (x1 y1 x3 y3)
-            const __m256d A = _mm256_set_m128d(e2, e0);
-            const __m256d B = _mm256_set_m128d(e3, e1);
-            X = Lane4(_mm256_unpacklo_pd(A, B));
-            Y = Lane4(_mm256_unpackhi_pd(A, B));
+            // (pairs 0, 1 and 2, 3 as two SSE2 halves)
+            Lane2 X0, Y0, X1, Y1;
+            Pack<Lane2>::difference(p, i, j, X0, Y0);
+            Pack<Lane2>::difference(p, i + 2, j + 2, X1, Y1);
+            X = Lane4(_mm256_set_m128d(X1.v, X0.v));
+            Y = Lane4(_mm256_set_m128d(Y1.v, Y0.v));
         }
         static inline Lane4 load(const double* p)
         {
