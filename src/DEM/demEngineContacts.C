@@ -544,7 +544,7 @@ namespace
     //  lanes with no impulse (bits none: apart, or a free flight that does
     //  not reach contact within the step); a lane in neither has an onset
     //  or a release within the step (pair() does it)
-    template<class Law, class L = Lane2> struct PairLanes;
+    template<class Law, class L> struct PairLanes;
 
     template<class L>
     struct PairLanes<NormalOscillator, L>
