@@ -351,8 +351,8 @@ namespace
 #ifdef AEOLIAN_DEM_SSE2
 namespace
 {
-    //- Loads and stores of W pairs' values in a lane type: Lane2 (SSE2)
-    //  and Lane4 (AVX2)
+    //- Loads and stores of W pairs' values in a lane type: Lane2 (SSE2),
+    //  Lane4 (AVX2) and Lane8 (AVX-512)
     template<class L> struct Pack;
 
     template<>
@@ -469,6 +469,78 @@ namespace
             xy[1] = _mm256_castpd256_pd128(hi);
             xy[2] = _mm256_extractf128_pd(lo, 1);
             xy[3] = _mm256_extractf128_pd(hi, 1);
+        }
+    };
+#endif
+
+#ifdef AEOLIAN_DEM_AVX512
+    template<>
+    struct Pack<Lane8>
+    {
+        typedef Mask8 M;
+        static const int W = 8;
+
+        static inline __m512d join(const Lane4 lo, const Lane4 hi)
+        {
+            return _mm512_insertf64x4(_mm512_castpd256_pd512(lo.v), hi.v, 1);
+        }
+        static inline void difference
+        (
+            const Vec<2>* __restrict p, const int* i, const int* j,
+            Lane8& X, Lane8& Y
+        )
+        {
+            // (pairs 0-3 and 4-7 as two AVX2 halves)
+            Lane4 X0, Y0, X1, Y1;
+            Pack<Lane4>::difference(p, i, j, X0, Y0);
+            Pack<Lane4>::difference(p, i + 4, j + 4, X1, Y1);
+            X = Lane8(join(X0, X1));
+            Y = Lane8(join(Y0, Y1));
+        }
+        static inline Lane8 load(const double* p)
+        {
+            return Lane8(_mm512_loadu_pd(p));
+        }
+        static inline void store(double* p, const Lane8 a)
+        {
+            _mm512_storeu_pd(p, a.v);
+        }
+        static inline Lane8 gather(const double* s, const int* i)
+        {
+            return Lane8
+            (
+                _mm512_set_pd
+                (
+                    s[i[7]], s[i[6]], s[i[5]], s[i[4]],
+                    s[i[3]], s[i[2]], s[i[1]], s[i[0]]
+                )
+            );
+        }
+        static inline M mask(const int b)
+        {
+            return M{__mmask8(b)};
+        }
+        static inline double max(const Lane8 a)
+        {
+            const __m256d m = _mm256_max_pd
+            (
+                _mm512_castpd512_pd256(a.v), _mm512_extractf64x4_pd(a.v, 1)
+            );
+            return Pack<Lane4>::max(Lane4(m));
+        }
+        static inline void interleave(const Lane8 X, const Lane8 Y, __m128d* xy)
+        {
+            // (x0 y0 x2 y2 x4 y4 x6 y6) and (x1 y1 x3 y3 x5 y5 x7 y7)
+            const __m512d lo = _mm512_unpacklo_pd(X.v, Y.v);
+            const __m512d hi = _mm512_unpackhi_pd(X.v, Y.v);
+            xy[0] = _mm512_extractf64x2_pd(lo, 0);
+            xy[1] = _mm512_extractf64x2_pd(hi, 0);
+            xy[2] = _mm512_extractf64x2_pd(lo, 1);
+            xy[3] = _mm512_extractf64x2_pd(hi, 1);
+            xy[4] = _mm512_extractf64x2_pd(lo, 2);
+            xy[5] = _mm512_extractf64x2_pd(hi, 2);
+            xy[6] = _mm512_extractf64x2_pd(lo, 3);
+            xy[7] = _mm512_extractf64x2_pd(hi, 3);
         }
     };
 #endif
@@ -620,9 +692,10 @@ namespace
 
 
     //- W pairs at a time, 2D, one species, in a lane type L of W lanes
-    //  (Lane2: SSE2, Lane4: AVX2): the operations of pair() in the same
-    //  order on every lane (bitwise the same results: the law's normal
-    //  step and the tangential spring are one text for all). Returns the
+    //  (Lane2: SSE2, Lane4: AVX2, Lane8: AVX-512): the operations of
+    //  pair() in the same order on every lane (bitwise the same results:
+    //  the law's normal step and the tangential spring are one text for
+    //  all). Returns the
     //  number of pairs done (a multiple of W). A lane may be apart, in
     //  contact over the whole step, or with no impulse in the step; a lane
     //  in any other case (onset or release within the step) goes through
@@ -895,6 +968,24 @@ namespace
                 Lane4(_mm256_set_pd(a3.c[0], a2.c[0], a1.c[0], a0.c[0])),
                 Lane4(_mm256_set_pd(a3.c[1], a2.c[1], a1.c[1], a0.c[1])),
                 Lane4(_mm256_set_pd(a3.c[2], a2.c[2], a1.c[2], a0.c[2]))
+            };
+        }
+    };
+#endif
+
+#ifdef AEOLIAN_DEM_AVX512
+    template<>
+    struct Gather3<Lane8>
+    {
+        static inline V3L<Lane8> get(const Vec<3>* __restrict p, const int* i)
+        {
+            const V3L<Lane4> a = Gather3<Lane4>::get(p, i);
+            const V3L<Lane4> b = Gather3<Lane4>::get(p, i + 4);
+            return V3L<Lane8>
+            {
+                Lane8(Pack<Lane8>::join(a.x, b.x)),
+                Lane8(Pack<Lane8>::join(a.y, b.y)),
+                Lane8(Pack<Lane8>::join(a.z, b.z))
             };
         }
     };
@@ -1387,9 +1478,10 @@ void Engine<D>::computeContacts()
     // text for all), so the results (and the samples) are bitwise those
     // of pair(); a pair that is not in the common case (in contact over
     // the whole step, or without impulse) goes through pair(). Eight
-    // pairs with AVX2 (two registers of four side by side: two
-    // independent chains of operations), four with SSE2; in 3D four and
-    // two (the 3D vectors leave no registers for a second chain)
+    // pairs with AVX-512 (one register), eight with AVX2 (two registers
+    // of four side by side: two independent chains of operations), four
+    // with SSE2; in 3D eight, four and two (the 3D vectors leave no
+    // registers for a second chain)
     if
     (
         D == 2 && Mono && set_.vectorisePairs && !osc0.clamp()
@@ -1398,7 +1490,9 @@ void Engine<D>::computeContacts()
     {
         pairWork_.resize(np);
         // (the casts are the identity in 2D, the only case that gets here)
-#ifdef AEOLIAN_DEM_AVX2
+#if defined(AEOLIAN_DEM_AVX512)
+        typedef Lane8 PairLane;
+#elif defined(AEOLIAN_DEM_AVX2)
         typedef Twin<Lane4, 4> PairLane;
 #else
         typedef Twin<Lane2, 2> PairLane;
@@ -1425,7 +1519,9 @@ void Engine<D>::computeContacts()
     )
     {
         // (the casts are the identity in 3D, the only case that gets here)
-#ifdef AEOLIAN_DEM_AVX2
+#if defined(AEOLIAN_DEM_AVX512)
+        typedef Lane8 PairLane;
+#elif defined(AEOLIAN_DEM_AVX2)
         typedef Lane4 PairLane;
 #else
         typedef Lane2 PairLane;

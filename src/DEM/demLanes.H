@@ -9,8 +9,9 @@ Description
     template on its lane type, so that one text gives the one-pair path
     (double, its masks bool) and the several-pairs-at-a-time paths (Lane2,
     an SSE2 register of two doubles, its masks Mask2; Lane4, an AVX2
-    register of four, its masks Mask4) with the same operations in the
-    same order: bitwise the same results by construction.
+    register of four, its masks Mask4; Lane8, an AVX-512 register of
+    eight, its masks Mask8) with the same operations in the same order:
+    bitwise the same results by construction.
 
     A lane type has +, -, *, / and the comparisons > and <= (a mask), and
     the functions select(mask, a, b), absL, copysignL, sqrtL, maxL. A
@@ -26,7 +27,17 @@ Description
 #include <cmath>
 
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
+    // (GCC 12's AVX-512 intrinsics start some results from an undefined
+    // register, which it then reports as maybe uninitialised where they
+    // are inlined: a false report, kept out for the header's lines)
+    #if defined(__GNUC__) && !defined(__clang__)
+        #pragma GCC diagnostic push
+        #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+    #endif
     #include <immintrin.h>
+    #if defined(__GNUC__) && !defined(__clang__)
+        #pragma GCC diagnostic pop
+    #endif
     #define AEOLIAN_DEM_SSE2
 #endif
 
@@ -216,6 +227,94 @@ inline Lane4 sqrtL(const Lane4 a) { return Lane4(_mm256_sqrt_pd(a.v)); }
 inline Lane4 maxL(const Lane4 a, const Lane4 b)
 {
     return Lane4(_mm256_max_pd(a.v, b.v));
+}
+
+#endif
+
+
+// * * * * * * * * * * * * * * * AVX-512 lanes  * * * * * * * * * * * * * * //
+
+// (a build for a CPU with AVX-512 F and DQ, -mavx512f -mavx512dq: etc/bashrc
+// sets them where the build machine has them; the same IEEE operations as
+// the scalar path, without FMA)
+#if defined(AEOLIAN_DEM_AVX2) && defined(__AVX512F__) && defined(__AVX512DQ__) \
+ && !defined(AEOLIAN_DEM_NO_AVX512)
+
+#define AEOLIAN_DEM_AVX512
+
+//- Eight doubles, one per pair
+struct Lane8
+{
+    __m512d v;
+    Lane8() {}
+    explicit Lane8(const __m512d a) : v(a) {}
+    //- The same value in all lanes
+    Lane8(const double a) : v(_mm512_set1_pd(a)) {}
+};
+
+//- A comparison's result: bit k set where lane k holds
+struct Mask8
+{
+    __mmask8 m;
+    int bits() const { return int(m); }
+};
+
+inline Lane8 operator+(const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_add_pd(a.v, b.v));
+}
+inline Lane8 operator-(const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_sub_pd(a.v, b.v));
+}
+inline Lane8 operator*(const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_mul_pd(a.v, b.v));
+}
+inline Lane8 operator/(const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_div_pd(a.v, b.v));
+}
+inline Lane8 operator-(const Lane8 a)
+{
+    return Lane8(_mm512_xor_pd(a.v, _mm512_set1_pd(-0.0)));
+}
+inline Mask8 operator>(const Lane8 a, const Lane8 b)
+{
+    return Mask8{_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)};
+}
+inline Mask8 operator<=(const Lane8 a, const Lane8 b)
+{
+    return Mask8{_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)};
+}
+inline Mask8 operator&&(const Mask8 a, const Mask8 b)
+{
+    return Mask8{__mmask8(a.m & b.m)};
+}
+inline Mask8 operator!(const Mask8 a)
+{
+    return Mask8{__mmask8(~a.m)};
+}
+inline Lane8 select(const Mask8 m, const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_mask_blend_pd(m.m, b.v, a.v));
+}
+inline Lane8 absL(const Lane8 a)
+{
+    return Lane8(_mm512_andnot_pd(_mm512_set1_pd(-0.0), a.v));
+}
+inline Lane8 copysignL(const Lane8 mag, const Lane8 s)
+{
+    const __m512d sign = _mm512_set1_pd(-0.0);
+    return Lane8
+    (
+        _mm512_or_pd(_mm512_andnot_pd(sign, mag.v), _mm512_and_pd(sign, s.v))
+    );
+}
+inline Lane8 sqrtL(const Lane8 a) { return Lane8(_mm512_sqrt_pd(a.v)); }
+inline Lane8 maxL(const Lane8 a, const Lane8 b)
+{
+    return Lane8(_mm512_max_pd(a.v, b.v));
 }
 
 #endif
