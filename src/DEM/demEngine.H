@@ -228,6 +228,7 @@ private:
         std::vector<Tangent> tangents;
         std::vector<Vec<D>> bx, vecs;
         std::vector<double> br, bs;
+        std::array<std::vector<double>, D> bxc;     // bx by component
         std::vector<char> fast;
         std::vector<std::size_t> permutation;
         std::vector<std::array<int, 2>> candidates;

@@ -322,6 +322,18 @@ void Engine<D>::build()
         bs[s] = i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
         if (bs[s] > set_.skin) fastSorted.push_back(s);
     }
+#ifdef AEOLIAN_DEM_AVX512
+    // (the positions by component, for the fast grains' scans in lanes)
+    if (!fastSorted.empty())
+    {
+        for (int k = 0; k < D; ++k)
+        {
+            std::vector<double>& xc = S.bxc[k];
+            xc.resize(n);
+            for (int s = 0; s < n; ++s) xc[s] = bx[s][k];
+        }
+    }
+#endif
     std::vector<char>& fast = S.fast;
     fast.assign(n, 0);
     for (const int s : fastSorted) fast[s] = 1;
@@ -376,10 +388,6 @@ void Engine<D>::build()
     {
         const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
         return magSqr(bx[sq] - bx[sp]) < rc*rc;
-    };
-    auto add = [&](int sp, int sq)
-    {
-        if (within(sp, sq)) addPair(sp, sq);
     };
 
     // The occupied bins, in order (from the sorted particles: a tall box
@@ -450,18 +458,21 @@ void Engine<D>::build()
     }
     for (std::size_t k = 0; k < nc; ++k) addPair(cand[k][0], cand[k][1]);
 
-    // Fast grains: every candidate within the widest cutoff, over as many
-    // bins as it spans (a pair of two fast grains from the first of them)
+    // Fast grains: every candidate within the grain's widest cutoff (its
+    // radius and half its skin, and the largest radius and half the widest
+    // skin of a partner), over as many bins as that spans (a pair of two
+    // fast grains from the first of them). The bins of a row along x are
+    // consecutive in the sorted order: one run of candidates per row, first
+    // listed without a branch, then added in the order they were found
     if (!fastSorted.empty())
     {
-        int m[D];
-        for (int k = 0; k < D; ++k)
-        {
-            const double w = inv[k] > 0 ? 1/inv[k] : 1;
-            m[k] = int(std::ceil((2*rMax_ + sMax)/w));
-        }
+        double w[D];
+        for (int k = 0; k < D; ++k) w[k] = inv[k] > 0 ? 1/inv[k] : 1;
+        const double partner = rMax_ + 0.5*sMax;
+        nc = 0;
         for (const int sp : fastSorted)
         {
+            const double reach = br[sp] + 0.5*bs[sp] + partner;
             int c[D];
             {
                 long bb = binOf[order[sp]];
@@ -470,24 +481,85 @@ void Engine<D>::build()
             int lo[D], hi[D], o[D];
             for (int k = 0; k < D; ++k)
             {
-                lo[k] = std::max(0, c[k] - m[k]);
-                hi[k] = std::min(nb[k] - 1, c[k] + m[k]);
+                const int m = int(std::ceil(reach/w[k]));
+                lo[k] = std::max(0, c[k] - m);
+                hi[k] = std::min(nb[k] - 1, c[k] + m);
                 o[k] = lo[k];
             }
             while (true)
             {
-                long bIdx = 0;
-                for (int k = D - 1; k >= 0; --k) bIdx = bIdx*nb[k] + o[k];
-                for (int sq = start[bIdx]; sq < start[bIdx + 1]; ++sq)
+                long row = 0;
+                for (int k = D - 1; k >= 1; --k) row = row*nb[k] + o[k];
+                row *= nb[0];
+                const int q0 = start[row + lo[0]];
+                const int q1 = start[row + hi[0] + 1];
+                if (cand.size() < nc + (q1 - q0)) cand.resize(2*(nc + q1 - q0));
+                int sq = q0;
+#ifdef AEOLIAN_DEM_AVX512
+                // (eight candidates at a time, the last fewer under a mask:
+                // within() on the lanes, its operations in its order, and
+                // the same exclusions)
                 {
-                    if (sq == sp || (fast[sq] && sq < sp)) continue;
-                    add(sp, sq);
+                    const __m512d half = _mm512_set1_pd(0.5);
+                    const __m512d rp = _mm512_set1_pd(br[sp]);
+                    const __m512d sp2 = _mm512_set1_pd(bs[sp]);
+                    __m512d xp[D];
+                    for (int k = 0; k < D; ++k) xp[k] = _mm512_set1_pd(bx[sp][k]);
+                    for (; sq < q1; sq += 8)
+                    {
+                        const __mmask8 in = q1 - sq >= 8
+                            ? __mmask8(0xff) : __mmask8((1u << (q1 - sq)) - 1);
+                        __m512d d2 = _mm512_setzero_pd();
+                        for (int k = 0; k < D; ++k)
+                        {
+                            const __m512d e = _mm512_sub_pd
+                            (
+                                _mm512_maskz_loadu_pd(in, S.bxc[k].data() + sq),
+                                xp[k]
+                            );
+                            d2 = _mm512_add_pd(d2, _mm512_mul_pd(e, e));
+                        }
+                        const __m512d rc = _mm512_add_pd
+                        (
+                            _mm512_add_pd
+                            (
+                                rp, _mm512_maskz_loadu_pd(in, br.data() + sq)
+                            ),
+                            _mm512_mul_pd
+                            (
+                                half,
+                                _mm512_add_pd
+                                (
+                                    sp2, _mm512_maskz_loadu_pd(in, bs.data() + sq)
+                                )
+                            )
+                        );
+                        unsigned m = _mm512_mask_cmp_pd_mask
+                        (
+                            in, d2, _mm512_mul_pd(rc, rc), _CMP_LT_OQ
+                        );
+                        while (m)
+                        {
+                            // (not itself, nor a fast grain before it)
+                            const int q = sq + __builtin_ctz(m);
+                            m &= m - 1;
+                            if (q == sp || (fast[q] && q < sp)) continue;
+                            cand[nc++] = {{sp, q}};
+                        }
+                    }
                 }
-                int k = 0;
+#endif
+                for (; sq < q1; ++sq)
+                {
+                    cand[nc] = {{sp, sq}};
+                    nc += (sq != sp) & !(fast[sq] & (sq < sp)) & within(sp, sq);
+                }
+                int k = 1;
                 while (k < D && ++o[k] > hi[k]) { o[k] = lo[k]; ++k; }
                 if (k == D) break;
             }
         }
+        for (std::size_t k = 0; k < nc; ++k) addPair(cand[k][0], cand[k][1]);
     }
 
     // Walls
