@@ -546,6 +546,73 @@ int main(int argc, char* argv[])
         compare("Hertz-Mindlin");
     });
 
+    run("fastGrainsListEveryPairWithinCutoff3D", [&]()
+    {
+        // A lattice of grains in a box periodic in x and z, most of them
+        // fast (each with a skin of its own, up to maxSkin x skin): the
+        // neighbour list holds exactly the pairs that a search of all
+        // pairs finds within the cutoff r_a + r_b + (s_a + s_b)/2 (the
+        // nearest periodic image), each once
+        Settings<3> s; s.dt = 2e-6; s.skin = 0.6*d0; s.maxSkin = 12;
+        s.skinSteps = 30; s.g = V3::zero();
+        s.periodic[0] = true; s.periodic[2] = true;
+        const int nx = 15, ny = 6, nz = 12;
+        const double a = 0.4e-3;
+        s.lo = v3(0, -1, 0); s.hi = v3(nx*a, 1, nz*a);
+        Engine<3> e(s, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        std::mt19937 rng(7u);
+        std::uniform_real_distribution<double> u(-1, 1), f(0, 1);
+        std::vector<V3> xs, vs;
+        for (int i = 0; i < nx*ny*nz; ++i)
+        {
+            const int ix = i % nx, iz = (i/nx) % nz, iy = i/(nx*nz);
+            const V3 x = v3((ix + 0.5 + 0.05*u(rng))*a, (iy + 1)*a,
+                (iz + 0.5 + 0.05*u(rng))*a);
+            // (a third slow, the others up to 20 m/s)
+            const double speed = f(rng) < 1.0/3 ? 0.05 : 20*f(rng);
+            const V3 v = speed*unit(v3(u(rng), u(rng), u(rng)));
+            e.add(i + 1, sp, x, v, V3::zero());
+            xs.push_back(x); vs.push_back(v);
+        }
+        e.step();
+        // the skins as the build sets them (no acceleration yet)
+        const double T = s.skinSteps*s.dt, r0 = 0.5*d0;
+        double cap = s.maxSkin*s.skin;
+        for (const int k : {0, 2})
+        {
+            const double L = s.hi[k] - s.lo[k];
+            cap = std::min(cap, std::max(s.skin, 0.5*L*(1 - 1e-9) - d0));
+        }
+        std::vector<double> sk(xs.size(), s.skin);
+        int nFast = 0;
+        for (std::size_t i = 0; i < xs.size(); ++i)
+        {
+            const double travel = T*mag(vs[i]);
+            if (2*travel > s.skin) { sk[i] = std::min(cap, 2*travel); ++nFast; }
+        }
+        long nAll = 0;
+        for (std::size_t i = 0; i < xs.size(); ++i)
+        {
+            for (std::size_t j = i + 1; j < xs.size(); ++j)
+            {
+                V3 dx = xs[j] - xs[i];
+                for (const int k : {0, 2})
+                {
+                    const double L = s.hi[k] - s.lo[k];
+                    dx[k] -= L*std::round(dx[k]/L);
+                }
+                const double rc = r0 + r0 + 0.5*(sk[i] + sk[j]);
+                if (magSqr(dx) < rc*rc) ++nAll;
+            }
+        }
+        std::printf("  %zu grains, %d fast: %ld pairs listed, %ld within the cutoff\n",
+            xs.size(), nFast, e.nPairCandidates(), nAll);
+        CHECK(nFast > int(xs.size())/2, "only %d fast grains", nFast);
+        CHECK(e.nPairCandidates() == nAll, "%ld pairs listed, %ld within the cutoff",
+            e.nPairCandidates(), nAll);
+    });
+
     run("packingComesToRest3D", [&]()
     {
         // A 3D bed of 480 grains (friction 0.4, x and z periodic) settling
