@@ -977,10 +977,30 @@ namespace
     template<>
     struct Gather3<Lane8>
     {
+        //- Four grains' (x, y, z) loaded whole (under a mask of three
+        //  lanes) and turned into the x, y and z of the four
+        static inline V3L<Lane4> four(const Vec<3>* __restrict p, const int* i)
+        {
+            const __m256d a0 = _mm256_maskz_loadu_pd(0x7, p[i[0]].c);
+            const __m256d a1 = _mm256_maskz_loadu_pd(0x7, p[i[1]].c);
+            const __m256d a2 = _mm256_maskz_loadu_pd(0x7, p[i[2]].c);
+            const __m256d a3 = _mm256_maskz_loadu_pd(0x7, p[i[3]].c);
+            // (x0 x1 z0 z1), (y0 y1 0 0), (x2 x3 z2 z3), (y2 y3 0 0)
+            const __m256d t0 = _mm256_unpacklo_pd(a0, a1);
+            const __m256d t1 = _mm256_unpackhi_pd(a0, a1);
+            const __m256d t2 = _mm256_unpacklo_pd(a2, a3);
+            const __m256d t3 = _mm256_unpackhi_pd(a2, a3);
+            return V3L<Lane4>
+            {
+                Lane4(_mm256_permute2f128_pd(t0, t2, 0x20)),
+                Lane4(_mm256_permute2f128_pd(t1, t3, 0x20)),
+                Lane4(_mm256_permute2f128_pd(t0, t2, 0x31))
+            };
+        }
         static inline V3L<Lane8> get(const Vec<3>* __restrict p, const int* i)
         {
-            const V3L<Lane4> a = Gather3<Lane4>::get(p, i);
-            const V3L<Lane4> b = Gather3<Lane4>::get(p, i + 4);
+            const V3L<Lane4> a = four(p, i);
+            const V3L<Lane4> b = four(p, i + 4);
             return V3L<Lane8>
             {
                 Lane8(Pack<Lane8>::join(a.x, b.x)),
