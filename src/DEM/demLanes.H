@@ -234,11 +234,12 @@ inline Lane4 maxL(const Lane4 a, const Lane4 b)
 
 // * * * * * * * * * * * * * * * AVX-512 lanes  * * * * * * * * * * * * * * //
 
-// (a build for a CPU with AVX-512 F and DQ, -mavx512f -mavx512dq: etc/bashrc
-// sets them where the build machine has them; the same IEEE operations as
-// the scalar path, without FMA)
+// (a build for a CPU with AVX-512 F, DQ and VL, -mavx512f -mavx512dq
+// -mavx512vl: etc/bashrc sets them where the build machine has them; the
+// same IEEE operations as the scalar path, without FMA; VL for the masked
+// loads of the 3D grains' vectors)
 #if defined(AEOLIAN_DEM_AVX2) && defined(__AVX512F__) && defined(__AVX512DQ__) \
- && !defined(AEOLIAN_DEM_NO_AVX512)
+ && defined(__AVX512VL__) && !defined(AEOLIAN_DEM_NO_AVX512)
 
 #define AEOLIAN_DEM_AVX512
 
