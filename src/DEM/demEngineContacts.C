@@ -591,6 +591,22 @@ namespace
         }
     };
 
+    //- The bits of the W pairs (a[k], b[k]) with a grain not of species
+    //  s0 (the lanes' species; the other species are fixed grains)
+    inline int otherSpecies
+    (
+        const int* __restrict spc, const int s0, const int* a,
+        const int* b, const int W
+    )
+    {
+        int bits = 0;
+        for (int k = 0; k < W; ++k)
+        {
+            bits |= int((spc[a[k]] != s0) | (spc[b[k]] != s0)) << k;
+        }
+        return bits;
+    }
+
     //- The quick rejection of pair() on the lanes, in the order of
     //  relativeTravel(): set in a lane apart by more than it can close
     //  within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and ap_a -
@@ -701,11 +717,16 @@ namespace
     //  in any other case (onset or release within the step) goes through
     //  pair(), in its turn among the group's lanes (the accumulations keep
     //  the order of the pairs).
-    template<class L, class Law, bool Friction, bool Sample, class F, class G>
+    template
+    <
+        class L, class Law, bool Friction, bool Sample, bool Mixed,
+        class F, class G
+    >
     inline std::size_t pairsLanes2D
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict spc, const int s0,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
         const Vec<2>* __restrict ap, const double* __restrict w,
@@ -748,16 +769,22 @@ namespace
             P::difference(v, pa + c, pb + c, DVX, DVY);
             P::difference(ap, pa + c, pb + c, DAX, DAY);
             const L pf = P::load(pFn + c);
-            const M am = quickRejection<L, M>
+            M am = quickRejection<L, M>
             (
                 DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
             );
+            // (Mixed: a pair with a grain of another species, a fixed one,
+            // is never rejected here: pair() does it all in pass 2)
+            const int apart =
+                Mixed
+              ? am.bits() & ~otherSpecies(spc, s0, pa + c, pb + c, W)
+              : am.bits();
+            if (Mixed) am = P::mask(apart);
             P::store(pFn + c, select(am, L(0.0), pf));
             if (Friction)
             {
                 P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
             }
-            const int apart = am.bits();
             for (int k = 0; k < W; ++k)
             {
                 work[nw] = int(c) + k;
@@ -804,6 +831,13 @@ namespace
                 delta, ddelta, Fe, apart, whole, none, J, Pm, negKt, etat,
                 negInvKt
             );
+            if (Mixed)
+            {
+                // (a pair with a grain of another species: pair(), below)
+                const int other = otherSpecies(spc, s0, ia, ib, W);
+                whole &= ~other;
+                none &= ~other;
+            }
             if (none == all)
             {
                 for (int k = 0; k < W; ++k)
@@ -1053,11 +1087,16 @@ namespace
     //  the operations of pair() in the same order on every lane (the law's
     //  normal step and tangential3D are one text for all), as pairsLanes2D
     //  in 2D
-    template<class L, class Law, bool Friction, bool Sample, class F, class G>
+    template
+    <
+        class L, class Law, bool Friction, bool Sample, bool Mixed,
+        class F, class G
+    >
     inline std::size_t pairsLanes3D
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict spc, const int s0,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
         const Vec<3>* __restrict ap, const Vec<3>* __restrict w,
@@ -1093,7 +1132,11 @@ namespace
             const L vs = sumAbs(DV);
             const L as = sumAbs(DA) + absL(pf*invMsum);
             const L rr = rs + (vs + halfDt*as)*dt;
-            const int apart = (dist2 > rr*rr).bits();
+            // (Mixed: a pair with a grain of another species, a fixed one,
+            // goes through pair(), below)
+            const int other =
+                Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
+            const int apart = (dist2 > rr*rr).bits() & ~other;
             if (apart == all)
             {
                 P::store(pFn + c, L(0.0));
@@ -1117,6 +1160,8 @@ namespace
                 delta, ddelta, Fe, apart, whole, none, J, Pm, negKt, etat,
                 negInvKt
             );
+            whole &= ~other;
+            none &= ~other;
             if (none == all)
             {
                 P::store(pFn + c, L(0.0));
@@ -1234,6 +1279,25 @@ void Engine<D>::computeContacts()
     const double r0 = ns ? 0.5*species_[0].d : 0;
     const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
     const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
+
+    // The vector lanes' species: the only one (Mono), or the only one that
+    // moves, the others fixed (a rough bed's glued grains: their pairs go
+    // through pair(), the moving ones' through the lanes)
+    int sL = Mono ? 0 : -1;
+    if (!Mono)
+    {
+        for (int s = 0; s < ns; ++s)
+        {
+            if (species_[s].fixed) continue;
+            sL = sL < 0 ? s : ns;
+        }
+        if (sL == ns) sL = -1;
+    }
+    const int sLs = sL < 0 ? 0 : sL*ns + sL;
+    const Law oscL = sL < 0 ? osc0 : pairLaw[sLs];
+    const double rL = sL < 0 ? r0 : 0.5*species_[sL].d;
+    const double invMsumL = sL < 0 ? invMsum0 : 2.0/species_[sL].mass();
+    const double invDsumL = sL < 0 ? invDsum0 : pairInvDsum_[sLs];
 
     // Pairs (local pointers: the accumulations do not force reloads)
     const int* __restrict pa = pa_.data();
@@ -1492,7 +1556,8 @@ void Engine<D>::computeContacts()
         s.fixedB = invM_[b] == 0;
         sampler_->contact(s);
     };
-    // Several pairs at a time (2D, one species, an unclamped law without
+    // Several pairs at a time (one species, or one moving species among
+    // fixed ones, whose pairs go through pair(); an unclamped law without
     // rolling friction): the same operations in the same order as pair(),
     // on every lane (the law's step and the tangential spring are one
     // text for all), so the results (and the samples) are bitwise those
@@ -1504,7 +1569,7 @@ void Engine<D>::computeContacts()
     // registers for a second chain)
     if
     (
-        D == 2 && Mono && set_.vectorisePairs && !osc0.clamp()
+        D == 2 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
      && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
@@ -1517,9 +1582,9 @@ void Engine<D>::computeContacts()
 #else
         typedef Twin<Lane2, 2> PairLane;
 #endif
-        c0 = pairsLanes2D<PairLane, Law, Friction, Sample>
+        c0 = pairsLanes2D<PairLane, Law, Friction, Sample, !Mono>
         (
-            np, pair, sampleLane, pa, pb, pta, ptb,
+            np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
             reinterpret_cast<const Vec<2>*>(x),
             reinterpret_cast<const Vec<2>*>(v),
             reinterpret_cast<const Vec<2>*>(ap),
@@ -1527,14 +1592,14 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
-            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
-            r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
+            PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
+            rL, invMsumL, invDsumL, pm, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
         );
     }
     if
     (
-        D == 3 && Mono && set_.vectorisePairs && !osc0.clamp()
+        D == 3 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
      && !(pairMat_.muR > 0) && !(Friction && exactT)
     )
     {
@@ -1546,9 +1611,9 @@ void Engine<D>::computeContacts()
 #else
         typedef Lane2 PairLane;
 #endif
-        c0 = pairsLanes3D<PairLane, Law, Friction, Sample>
+        c0 = pairsLanes3D<PairLane, Law, Friction, Sample, !Mono>
         (
-            np, pair, sampleLane, pa, pb, pta, ptb,
+            np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
             reinterpret_cast<const Vec<3>*>(x),
             reinterpret_cast<const Vec<3>*>(v),
             reinterpret_cast<const Vec<3>*>(ap),
@@ -1556,8 +1621,8 @@ void Engine<D>::computeContacts()
             reinterpret_cast<Vec<3>*>(pDt),
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
             reinterpret_cast<Vec<3>*>(timp), tdamp,
-            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
-            r0, invMsum0, invDsum0, pm, maxRatio, nContacts,
+            PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
+            rL, invMsumL, invDsumL, pm, maxRatio, nContacts,
             stats_.nPairsVectorised
         );
     }

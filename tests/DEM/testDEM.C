@@ -55,16 +55,27 @@ static Material law(double k = k0, double eta = eta0, double mu = 0.4)
 // A periodic box 0.02 m wide over a bottom wall at y = 0, and 600 grains
 // in 12 rows of 50 (jittered lattice, rows 1.05 d apart) above it;
 // 'agitated': random velocities (+-0.05 m/s) and spins (+-5 rad/s)
-static void bed600(Engine<2>& e, bool agitated)
+static void bed600(Engine<2>& e, bool agitated, bool fixedRow = false)
 {
     const int sp = e.addSpecies(d0, rho0);
     e.addWall(v2(0, 0), v2(0, 1), "bottom");
     std::mt19937 rng(7u);
     std::uniform_real_distribution<double> u(-0.05, 0.05);
+    // ('fixedRow': a row of 50 glued grains on the wall, the bed a
+    // diameter higher)
+    if (fixedRow)
+    {
+        const int sf = e.addSpecies(d0, rho0, true);
+        for (int col = 0; col < 50; ++col)
+        {
+            e.add(601 + col, sf, v2((col + 0.5)*0.02/50, 0.5*d0), v2(0, 0), 0.0);
+        }
+    }
+    const double y0 = fixedRow ? d0 : 0;
     for (int i = 0; i < 600; ++i)
     {
         const int col = i % 50, row = i/50;
-        const V2 x = v2((col + 0.5 + u(rng))*0.02/50, (row + 0.6)*1.05*d0);
+        const V2 x = v2((col + 0.5 + u(rng))*0.02/50, y0 + (row + 0.6)*1.05*d0);
         if (agitated) e.add(i + 1, sp, x, v2(u(rng), u(rng)), 100*u(rng));
         else e.add(i + 1, sp, x, v2(0, 0), 0.0);
     }
@@ -600,6 +611,7 @@ int main(int argc, char* argv[])
                     v.push_back(s.fn[k]); v.push_back(s.ft[k]);
                 }
                 v.push_back(s.shared);
+                v.push_back(s.fixedA || s.fixedB);
             }
         };
         // (and with a drag law: the grains' update with its exact drag
@@ -613,6 +625,9 @@ int main(int argc, char* argv[])
         } stokes;
         std::vector<double> samples[2];
         bool withDrag = false;
+        // (and on a row of glued grains: their pairs one by one, the
+        // others' several at a time)
+        bool fixedRow = false;
         // (and with the Hertz-Mindlin law: its step is one text for both)
         Material mat = law();
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
@@ -620,7 +635,7 @@ int main(int argc, char* argv[])
             Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
             Engine<2> e(s, mat, mat);
-            bed600(e, true);
+            bed600(e, true, fixedRow);
             if (withDrag)
             {
                 e.setDrag(&stokes);
@@ -703,6 +718,21 @@ int main(int argc, char* argv[])
                 s1.size(), samples[1].size());
         };
         compare("linear spring-dashpot");
+        {
+            // (the samples record 12 values each, the last whether a
+            // partner is fixed: the glued row's contacts are there)
+            fixedRow = true;
+            compare("linear spring-dashpot on a glued row");
+            long nFixed = 0;
+            for (std::size_t i = 11; i < samples[1].size(); i += 12)
+            {
+                nFixed += samples[1][i] != 0;
+            }
+            CHECK(samples[1].size() % 12 == 0 && nFixed > 10000,
+                "glued row: %ld samples of contacts with glued grains", nFixed);
+            std::printf("  glued row: %ld contact samples with a glued grain\n", nFixed);
+            fixedRow = false;
+        }
 
         // Hertz-Mindlin (a sand-like modulus resolved at the bed's step)
         mat.law = ContactLaw::hertzMindlin;

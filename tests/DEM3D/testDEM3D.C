@@ -75,25 +75,40 @@ static Settings<3> heapSettings()
     return s;
 }
 
-static void heap480(Engine<3>& e, unsigned seed, bool agitated)
+static void heap480
+(
+    Engine<3>& e, unsigned seed, bool agitated, bool fixedLayer = false
+)
 {
     const int sp = e.addSpecies(d0, rho0);
     e.addWall(V3::zero(), v3(0, 1, 0), "floor");
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
+    // ('fixedLayer': 8 x 6 glued grains on the floor, the heap a diameter
+    // higher)
+    if (fixedLayer)
+    {
+        const int sf = e.addSpecies(d0, rho0, true);
+        for (int i = 0; i < 48; ++i)
+        {
+            e.add(481 + i, sf, v3((i % 8 + 0.5)*0.4e-3, 0.5*d0,
+                (i/8 + 0.5)*0.4e-3), V3::zero(), V3::zero());
+        }
+    }
+    const double y0 = fixedLayer ? d0 : 0;
     for (int i = 0; i < 480; ++i)
     {
         const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
         if (agitated)
         {
             e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
-                (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                y0 + (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
                 0.05*v3(u(rng), u(rng), u(rng)), 100*v3(u(rng), u(rng), u(rng)));
         }
         else
         {
             e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
-                (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                y0 + (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
                 V3::zero(), V3::zero());
         }
     }
@@ -490,16 +505,20 @@ int main(int argc, char* argv[])
                     v.push_back(s.xa[k]); v.push_back(s.xb[k]);
                     v.push_back(s.fn[k]); v.push_back(s.ft[k]);
                 }
+                v.push_back(s.fixedA || s.fixedB);
             }
         };
         Material mat = law();
+        // (and on a layer of glued grains: their pairs one by one, the
+        // others' several at a time)
+        bool fixedLayer = false;
         auto settle = [&](bool vec, std::vector<double>& state,
             std::vector<double>& samples, long& nVec)
         {
             Settings<3> s = heapSettings();
             s.vectorisePairs = vec;
             Engine<3> e(s, mat, mat);
-            heap480(e, 3u, true);
+            heap480(e, 3u, true, fixedLayer);
             Recorder rec;
             e.setSampler(&rec);
             for (int n = 0; n < 8000; ++n) e.step(n % 10 == 0);
@@ -542,6 +561,21 @@ int main(int argc, char* argv[])
                 name, n1, s1.size(), q1.size());
         };
         compare("linear spring-dashpot");
+        {
+            // (the samples record 15 values each, the last whether a
+            // partner is fixed: the glued layer's contacts are there)
+            fixedLayer = true;
+            std::vector<double> s1, q1;
+            long n1 = 0;
+            settle(false, s1, q1, n1);
+            long nFixed = 0;
+            for (std::size_t i = 14; i < q1.size(); i += 15) nFixed += q1[i] != 0;
+            CHECK(q1.size() % 15 == 0 && nFixed > 1000,
+                "glued layer: %ld samples of contacts with glued grains", nFixed);
+            std::printf("  glued layer: %ld contact samples with a glued grain\n", nFixed);
+            compare("linear spring-dashpot on a glued layer");
+            fixedLayer = false;
+        }
         mat = hertzLaw();
         compare("Hertz-Mindlin");
     });
