@@ -7,6 +7,7 @@
 
 #include "demNormalOscillator.H"
 #include <algorithm>
+#include <math.h>
 
 namespace aeolian
 {
@@ -41,7 +42,17 @@ void NormalOscillator::modes
 {
     // c = cos(wd t), s = sin(wd t)/wd (under-damped), the hyperbolic
     // counterparts (over-damped) or c = 1, s = t (critical); e = e^{-g t}
-    if (regime_ > 0)      { c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_; }
+    if (regime_ > 0)
+    {
+#ifdef __GLIBC__
+        // (one call for both: glibc's sincos is its sin and cos, bitwise)
+        double sn;
+        ::sincos(wd_*t, &sn, &c);
+        s = sn/wd_;
+#else
+        c = std::cos(wd_*t);  s = std::sin(wd_*t)/wd_;
+#endif
+    }
     else if (regime_ < 0) { c = std::cosh(wd_*t); s = std::sinh(wd_*t)/wd_; }
     else                  { c = 1; s = t; }
     e = std::exp(-gamma_*t);
