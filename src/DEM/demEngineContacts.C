@@ -591,6 +591,23 @@ namespace
         }
     };
 
+    //- Rolling friction on the lanes (muR > 0): the cap's factor
+    //  muR r_a r_b/(r_a + r_b) and the pair's moment of inertia I_a I_b/
+    //  (I_a + I_b), of the lanes' species, as pair() makes them
+    struct RollingLanes
+    {
+        bool on;
+        double capFactor, Ieff;
+
+        RollingLanes(const double muR, const double r, const double invM)
+        :
+            on(muR > 0), capFactor(muR*(r*r/(r + r))), Ieff(0)
+        {
+            const double I = 0.4*r*r/invM;
+            Ieff = I*I/(I + I);
+        }
+    };
+
     //- The bits of the W pairs (a[k], b[k]) with a grain not of species
     //  s0 (the lanes' species; the other species are fixed grains)
     inline int otherSpecies
@@ -737,6 +754,7 @@ namespace
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
+        const RollingLanes& roll,
         double& maxRatio, long& nContacts, long& nVectorised,
         int* __restrict work
     )
@@ -855,7 +873,7 @@ namespace
             const L negP = -Pm;
             L IX = negJ*NX, IY = negJ*NY;
             L MX = negP*NX, MY = negP*NY;
-            L T(0.0), dT(0.0), TD(0.0), FtX(0.0), FtY(0.0);
+            L T(0.0), dT(0.0), TD(0.0), FtX(0.0), FtY(0.0), JR(0.0);
             const L dT0 = Friction ? P::gather(pDt, id) : L(0.0);
             if (Friction)
             {
@@ -882,6 +900,16 @@ namespace
                 T = dt*(l*fc);
                 // the spin's own damping of the sticking lanes (see pair())
                 TD = select(slide, L(0.0), ((dt*etat)*l)*l);
+                if (roll.on)
+                {
+                    // rolling friction: the relative spin's impulse, at
+                    // most the cap (rollingImpulse())
+                    const L wr = P::gather(w, ia) - P::gather(w, ib);
+                    const L capJ = L(roll.capFactor)*absL(J);
+                    const L mw = absL(wr)*L(roll.Ieff);
+                    const L m = select(capJ > mw, mw, capJ);
+                    JR = select(wr > L(0.0), -m, select(L(0.0) > wr, m, L(0.0)));
+                }
             }
 
             // The forces and springs of the group: the new ones of the
@@ -909,9 +937,10 @@ namespace
             nVectorised += nWhole;
 
             // The accumulations, lane by lane in the order of the pairs
-            double fnL[W], tL[W], tdL[W];
+            double fnL[W], tL[W], tdL[W], jrL[W];
             __m128d IL[W], ML[W];
             P::store(tL, T); P::store(tdL, TD);
+            if (Friction && roll.on) P::store(jrL, JR);
             P::interleave(IX, IY, IL);
             P::interleave(MX, MY, ML);
             __m128d NL[W], FL[W];
@@ -936,6 +965,7 @@ namespace
                 {
                     timp[ta] += tL[k]; timp[tb] += tL[k];
                     tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
+                    if (roll.on) { timp[ta] += jrL[k]; timp[tb] -= jrL[k]; }
                 }
                 // (imp and mom component by component, as pair())
                 _mm_storeu_pd
@@ -1105,8 +1135,8 @@ namespace
         Vec<3>* __restrict timp, double* __restrict tdamp,
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0, const double invMsum0, const double invDsum0,
-        const Material& pm, double& maxRatio, long& nContacts,
-        long& nVectorised
+        const Material& pm, const RollingLanes& roll, double& maxRatio,
+        long& nContacts, long& nVectorised
     )
     {
         typedef Pack<L> P;
@@ -1172,7 +1202,7 @@ namespace
             const L fn = J*invDt;
             const L ratio = delta*invDsum;
             V3L<L> I = (-J)*N, M = (-Pm)*N;
-            V3L<L> T{L(0.0), L(0.0), L(0.0)}, Ft = T, dT = T;
+            V3L<L> T{L(0.0), L(0.0), L(0.0)}, Ft = T, dT = T, JR = T;
             L TD(0.0);
             if (Friction)
             {
@@ -1192,6 +1222,27 @@ namespace
                 M = M + halfDt*Ft;
                 T = dt*crossL(l*N, ft);
                 TD = select(slide, L(0.0), dt*etat*l*l);
+                if (roll.on)
+                {
+                    // rolling friction: the impulse against the relative
+                    // spin's part in the tangent plane, at most the cap
+                    // (rollingImpulse())
+                    const V3L<L> wr =
+                        gather3<L>(w, pa + c) - gather3<L>(w, pb + c);
+                    const V3L<L> wt = wr - dotL(wr, N)*N;
+                    const L mw = sqrtL(dotL(wt, wt));
+                    const L capJ = L(roll.capFactor)*absL(J);
+                    const L mI = mw*L(roll.Ieff);
+                    const L m = select(capJ > mI, mI, capJ);
+                    const Mk spun = mw > L(0.0);
+                    const L q = (-m)/select(spun, mw, L(1.0));
+                    JR = V3L<L>
+                    {
+                        select(spun, q*wt.x, L(0.0)),
+                        select(spun, q*wt.y, L(0.0)),
+                        select(spun, q*wt.z, L(0.0))
+                    };
+                }
             }
 
             // The forces of the group: the new ones of the lanes in
@@ -1206,13 +1257,14 @@ namespace
             nVectorised += nWhole;
 
             // The lanes in the order of the pairs
-            Vec<3> IL[W], ML[W], dTL[W], TL[W];
+            Vec<3> IL[W], ML[W], dTL[W], TL[W], JRL[W];
             double tdL[W];
             lanes3(I, IL); lanes3(M, ML);
             if (Friction)
             {
                 lanes3(dT, dTL); lanes3(T, TL);
                 P::store(tdL, TD);
+                if (roll.on) lanes3(JR, JRL);
             }
             Vec<3> NL[W], FL[W];
             double fnL[W];
@@ -1241,6 +1293,7 @@ namespace
                     pDt[ck] = dTL[k];
                     timp[ta] += TL[k]; timp[tb] += TL[k];
                     tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
+                    if (roll.on) { timp[ta] += JRL[k]; timp[tb] -= JRL[k]; }
                 }
                 imp[ta] += IL[k]; mom[ta] += ML[k];
                 imp[tb] -= IL[k]; mom[tb] -= ML[k];
@@ -1298,6 +1351,13 @@ void Engine<D>::computeContacts()
     const double rL = sL < 0 ? r0 : 0.5*species_[sL].d;
     const double invMsumL = sL < 0 ? invMsum0 : 2.0/species_[sL].mass();
     const double invDsumL = sL < 0 ? invDsum0 : pairInvDsum_[sLs];
+#ifdef AEOLIAN_DEM_SSE2
+    const RollingLanes roll
+    (
+        Friction ? pm.muR : 0, rL,
+        ns ? invMassOf(sL < 0 ? 0 : sL) : 1
+    );
+#endif
 
     // Pairs (local pointers: the accumulations do not force reloads)
     const int* __restrict pa = pa_.data();
@@ -1557,8 +1617,8 @@ void Engine<D>::computeContacts()
         sampler_->contact(s);
     };
     // Several pairs at a time (one species, or one moving species among
-    // fixed ones, whose pairs go through pair(); an unclamped law without
-    // rolling friction): the same operations in the same order as pair(),
+    // fixed ones, whose pairs go through pair(); an unclamped law, with or
+    // without rolling friction): the same operations in the same order as pair(),
     // on every lane (the law's step and the tangential spring are one
     // text for all), so the results (and the samples) are bitwise those
     // of pair(); a pair that is not in the common case (in contact over
@@ -1570,7 +1630,7 @@ void Engine<D>::computeContacts()
     if
     (
         D == 2 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
-     && !(pairMat_.muR > 0) && !(Friction && exactT)
+     && !(Friction && exactT)
     )
     {
         pairWork_.resize(np);
@@ -1593,14 +1653,14 @@ void Engine<D>::computeContacts()
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
             PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
-            rL, invMsumL, invDsumL, pm, maxRatio, nContacts,
+            rL, invMsumL, invDsumL, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
         );
     }
     if
     (
         D == 3 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
-     && !(pairMat_.muR > 0) && !(Friction && exactT)
+     && !(Friction && exactT)
     )
     {
         // (the casts are the identity in 3D, the only case that gets here)
@@ -1622,7 +1682,7 @@ void Engine<D>::computeContacts()
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
             reinterpret_cast<Vec<3>*>(timp), tdamp,
             PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
-            rL, invMsumL, invDsumL, pm, maxRatio, nContacts,
+            rL, invMsumL, invDsumL, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised
         );
     }

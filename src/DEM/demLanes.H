@@ -28,11 +28,12 @@ Description
 
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
     // (GCC 12's AVX-512 intrinsics start some results from an undefined
-    // register, which it then reports as maybe uninitialised where they
+    // register, which it then reports as (maybe) uninitialised where they
     // are inlined: a false report, kept out for the header's lines)
     #if defined(__GNUC__) && !defined(__clang__)
         #pragma GCC diagnostic push
         #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+        #pragma GCC diagnostic ignored "-Wuninitialized"
     #endif
     #include <immintrin.h>
     #if defined(__GNUC__) && !defined(__clang__)

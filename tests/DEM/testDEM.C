@@ -731,7 +731,12 @@ int main(int argc, char* argv[])
             CHECK(samples[1].size() % 12 == 0 && nFixed > 10000,
                 "glued row: %ld samples of contacts with glued grains", nFixed);
             std::printf("  glued row: %ld contact samples with a glued grain\n", nFixed);
+            // (and with rolling friction, on the wall and on the glued row)
+            mat.muR = 0.1;
+            compare("linear spring-dashpot, rolling friction, on a glued row");
             fixedRow = false;
+            compare("linear spring-dashpot, rolling friction");
+            mat.muR = 0;
         }
 
         // Hertz-Mindlin (a sand-like modulus resolved at the bed's step)

@@ -574,7 +574,12 @@ int main(int argc, char* argv[])
                 "glued layer: %ld samples of contacts with glued grains", nFixed);
             std::printf("  glued layer: %ld contact samples with a glued grain\n", nFixed);
             compare("linear spring-dashpot on a glued layer");
+            // (and with rolling friction, on the floor and on the glued layer)
+            mat.muR = 0.1;
+            compare("linear spring-dashpot, rolling friction, on a glued layer");
             fixedLayer = false;
+            compare("linear spring-dashpot, rolling friction");
+            mat.muR = 0;
         }
         mat = hertzLaw();
         compare("Hertz-Mindlin");
