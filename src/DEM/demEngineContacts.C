@@ -1324,18 +1324,14 @@ void Engine<D>::computeContacts()
     double maxRatio = 0;
     long nContacts = 0;
 
-    // One species (the paper's case): the law's constants stay in
-    // registers instead of being looked up per pair
+    // One species (the paper's case), or one that moves among fixed ones
+    // (a rough bed's glued grains): its law's constants stay in registers
+    // instead of being looked up per pair. sL: that species, the one of
+    // the vector lanes (-1: none; the fixed ones' pairs go through pair(),
+    // the moving ones' through the lanes); pair() uses the constants only
+    // with Mono (sL = 0)
     const std::vector<Law>& pairLaw = pairLaws(static_cast<const Law*>(0));
     const std::vector<Law>& wallLaw = wallLaws(static_cast<const Law*>(0));
-    const Law osc0 = ns ? pairLaw[0] : Law();
-    const double r0 = ns ? 0.5*species_[0].d : 0;
-    const double invMsum0 = ns ? 2.0/species_[0].mass() : 0;
-    const double invDsum0 = pairInvDsum_.empty() ? 0 : pairInvDsum_[0];
-
-    // The vector lanes' species: the only one (Mono), or the only one that
-    // moves, the others fixed (a rough bed's glued grains: their pairs go
-    // through pair(), the moving ones' through the lanes)
     int sL = Mono ? 0 : -1;
     if (!Mono)
     {
@@ -1346,16 +1342,16 @@ void Engine<D>::computeContacts()
         }
         if (sL == ns) sL = -1;
     }
-    const int sLs = sL < 0 ? 0 : sL*ns + sL;
-    const Law oscL = sL < 0 ? osc0 : pairLaw[sLs];
-    const double rL = sL < 0 ? r0 : 0.5*species_[sL].d;
-    const double invMsumL = sL < 0 ? invMsum0 : 2.0/species_[sL].mass();
-    const double invDsumL = sL < 0 ? invDsum0 : pairInvDsum_[sLs];
+    const int s0 = sL < 0 ? 0 : sL;
+    const Law osc0 = ns ? pairLaw[s0*ns + s0] : Law();
+    const double r0 = ns ? 0.5*species_[s0].d : 0;
+    const double invMsum0 = ns ? 2.0/species_[s0].mass() : 0;
+    const double invDsum0 =
+        pairInvDsum_.empty() ? 0 : pairInvDsum_[s0*ns + s0];
 #ifdef AEOLIAN_DEM_SSE2
     const RollingLanes roll
     (
-        Friction ? pm.muR : 0, rL,
-        ns ? invMassOf(sL < 0 ? 0 : sL) : 1
+        Friction ? pm.muR : 0, r0, ns ? invMassOf(s0) : 1
     );
 #endif
 
@@ -1629,7 +1625,7 @@ void Engine<D>::computeContacts()
     // registers for a second chain)
     if
     (
-        D == 2 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
+        D == 2 && sL >= 0 && set_.vectorisePairs && !osc0.clamp()
      && !(Friction && exactT)
     )
     {
@@ -1652,14 +1648,14 @@ void Engine<D>::computeContacts()
             reinterpret_cast<double*>(pDt),
             reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
             reinterpret_cast<double*>(timp), tdamp,
-            PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
-            rL, invMsumL, invDsumL, pm, roll, maxRatio, nContacts,
+            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
+            r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
         );
     }
     if
     (
-        D == 3 && sL >= 0 && set_.vectorisePairs && !oscL.clamp()
+        D == 3 && sL >= 0 && set_.vectorisePairs && !osc0.clamp()
      && !(Friction && exactT)
     )
     {
@@ -1681,8 +1677,8 @@ void Engine<D>::computeContacts()
             reinterpret_cast<Vec<3>*>(pDt),
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
             reinterpret_cast<Vec<3>*>(timp), tdamp,
-            PairLanes<Law, PairLane>(oscL, pm, invKtPair), dt, oscL.meff(),
-            rL, invMsumL, invDsumL, pm, roll, maxRatio, nContacts,
+            PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
+            r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised
         );
     }
