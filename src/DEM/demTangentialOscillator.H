@@ -87,6 +87,11 @@ class TangentialOscillator
             const double fn = f(d, v);
             return kn*v + etan*(Fe - fn)*invMeff;
         }
+        //- The second derivative of the normal force
+        double ddf(double d, double v) const
+        {
+            return (kn*(Fe - f(d, v)) - etan*df(d, v))*invMeff;
+        }
         void at(double t, double& d, double& v) const
         {
             // (the ends of the path are known)
@@ -153,31 +158,65 @@ class TangentialOscillator
         return tangentDot(e, kt_*u + (etat_*invMt_)*(Fe - cap*e)) - mu*sg*dfn;
     }
 
+    //- A root function's value and its rate
+    struct RootValue
+    {
+        double f, df;
+    };
+
     //- First time in (lo, hi] at which f turns positive, given f(lo) <= 0
-    //  < f(hi) (f(lo) = 0: on the boundary, moving inwards): Illinois
-    //  steps, bisection while the lower end is not strictly inside
+    //  < f(hi) (f(lo) = 0: on the boundary, moving inwards), to 1e-13 of
+    //  the step: Newton steps on the function's exact rate, from the
+    //  secant's point, safeguarded by bisection (a step that leaves the
+    //  bracket or does not halve the one before); the doubled step where
+    //  Newton converges only linearly (a double root); a converged Newton
+    //  step that ends below the root takes the first point past it
     template<class F>
     double firstRoot(const F& f, double lo, double flo, double hi, double fhi)
     const
     {
-        int side = 0;
-        for (int it = 0; it < 200 && hi - lo > 1e-13*dt_; ++it)
+        const double tol = 1e-13*dt_;
+        double t = (flo < 0) ? (lo*fhi - hi*flo)/(fhi - flo) : 0.5*(lo + hi);
+        if (!(t > lo && t < hi)) t = 0.5*(lo + hi);
+        double stepOld = hi - lo, stepLast = stepOld;
+        double above = 0;
+        for (int it = 0; it < 120 && hi - lo > tol; ++it)
         {
-            double t = (flo < 0) ? (lo*fhi - hi*flo)/(fhi - flo) : 0.5*(lo + hi);
-            if (!(t > lo && t < hi)) t = 0.5*(lo + hi);
-            const double ft = f(t);
-            if (ft > 0)
+            const RootValue r = f(t);
+            if (r.f > 0) hi = t; else lo = t;
+            if (!(hi - lo > tol)) break;
+            double step = (r.df != 0) ? r.f/r.df : 2*(hi - lo);
+            if (std::abs(step) < 0.5*tol)
             {
-                hi = t; fhi = ft;
-                if (side == 1 && flo < 0) flo *= 0.5;
-                side = 1;
+                // (on the root: the end, or the first point past it)
+                if (r.f > 0) return t;
+                step = -tol;
             }
-            else
+            // Newton converging only linearly from above, to a double
+            // root (a tangency: most often the lower end itself, a contact
+            // at the Coulomb limit that turns back at once): the doubled
+            // step, to the root of the parabola
+            const bool doubled =
+                r.f > 0 && step > 0 && above > 0 && step > 0.3*above;
+            if (doubled) step *= 2;
+            above = (r.f > 0 && !doubled) ? step : 0;
+            double tn = t - step;
+            if (doubled && !(tn > lo))
             {
-                lo = t; flo = ft;
-                if (side == -1) fhi *= 0.5;
-                side = -1;
+                // (the root at the lower end: the first point past it)
+                tn = lo + tol;
             }
+            else if
+            (
+                !(tn > lo && tn < hi)
+             || (!doubled && 2*std::abs(step) > std::abs(stepOld))
+            )
+            {
+                tn = 0.5*(lo + hi);
+            }
+            stepOld = stepLast;
+            stepLast = tn - t;
+            t = tn;
         }
         return hi;
     }
@@ -195,7 +234,7 @@ class TangentialOscillator
         for (int k = 1; k <= nk; ++k)
         {
             const double tk = (k == nk) ? tEnd : t + (tEnd - t)*k/nk;
-            const double fk = f(tk);
+            const double fk = f(tk).f;
             if (fk > 0)
             {
                 lo = tPrev; flo = fPrev; hi = tk; fhi = fk;
@@ -367,7 +406,7 @@ inline void TangentialOscillator::step
             {
                 double d, v;
                 N.at(tau, d, v);
-                return -sg*N.f(d, v);
+                return RootValue{-sg*N.f(d, v), -sg*N.df(d, v)};
             };
             double lo, flo, hi, fhi;
             if
@@ -393,7 +432,13 @@ inline void TangentialOscillator::step
                 N.at(tau, d, v);
                 const T gx = kt_*sx + etat_*ux;
                 const double c = mu*N.f(d, v);
-                return tangentDot(gx, gx) - c*c;
+                // (u' = (Fe - g)/m_t while sticking)
+                const T dgx = kt_*ux + (etat_*invMt_)*(Fe - gx);
+                return RootValue
+                {
+                    tangentDot(gx, gx) - c*c,
+                    2*(tangentDot(gx, dgx) - c*(mu*N.df(d, v)))
+                };
             };
             const T gx0 = kt_*s0 + etat_*uS;
             const double f0 = std::min(tangentDot(gx0, gx0) - cap*cap, 0.0);
@@ -429,7 +474,19 @@ inline void TangentialOscillator::step
             double d, v;
             const T ux = slipAt(tau, d, v);
             const double c = mu*sg*N.f(d, v);
-            return -slideExcess(e, ux, Fe, c, mu, sg, N.df(d, v));
+            const double dfn = N.df(d, v);
+            // (u' = (Fe - c e)/m_t while sliding, c' = mu sg f_n')
+            const T dux = invMt_*(Fe - c*e);
+            const double dc = mu*sg*dfn;
+            return RootValue
+            {
+                -slideExcess(e, ux, Fe, c, mu, sg, dfn),
+                -(
+                    kt_*tangentDot(e, dux)
+                  - (etat_*invMt_)*dc*tangentDot(e, e)
+                  - mu*sg*N.ddf(d, v)
+                 )
+            };
         };
         {
             double lo, flo, hi, fhi;
