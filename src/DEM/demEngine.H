@@ -105,6 +105,9 @@ public:
         long nSteps = 0;
         long nOverlapWarnings = 0;      // steps with overlap/d > overlapWarn
         long nPairsVectorised = 0;      // pair evaluations in vector lanes
+        long nPairsRejectedVectorised = 0;  // listed pairs rejected in
+                                        // vector lanes before pair() (the
+                                        // exact tangential contact)
     };
 
 private:

@@ -724,6 +724,68 @@ namespace
     };
 
 
+    //- The quick rejection of pair() on the lanes alone, 2D, one species
+    //  (the exact tangential contact, which pair() steps one pair at a
+    //  time): W pairs at a time, without branches, the rejected pairs'
+    //  force, springs, last tangential force and impulse direction zeroed
+    //  as pair() zeroes them, the others listed in order in work (nw of
+    //  them) for pair(). Returns the number of pairs done (a multiple of
+    //  W); pair() takes the rest
+    template<class L, bool Mixed>
+    inline std::size_t rejectLanes2D
+    (
+        const std::size_t np,
+        const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict spc, const int s0,
+        const Vec<2>* __restrict x, const Vec<2>* __restrict v,
+        const Vec<2>* __restrict ap, double* __restrict pFn,
+        double* __restrict pDt, double* __restrict pGt,
+        Vec<2>* __restrict pNp, const double dt0, const double r0,
+        const double invMsum0, int* __restrict work, std::size_t& nw,
+        long& nRejected
+    )
+    {
+        typedef Pack<L> P;
+        typedef typename P::M M;
+        const int W = P::W;
+        const L rs(2*r0);
+        const L dt(dt0);
+        const L halfDt(0.5*dt0);
+        const L invMsum(invMsum0);
+        std::size_t c = 0;
+        nw = 0;
+        for (; c + W <= np; c += W)
+        {
+            L DX, DY, DVX, DVY, DAX, DAY;
+            P::difference(x, pb + c, pa + c, DX, DY);
+            P::difference(v, pa + c, pb + c, DVX, DVY);
+            P::difference(ap, pa + c, pb + c, DAX, DAY);
+            const L pf = P::load(pFn + c);
+            M am = quickRejection<L, M>
+            (
+                DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
+            );
+            const int apart =
+                Mixed
+              ? am.bits() & ~otherSpecies(spc, s0, pa + c, pb + c, W)
+              : am.bits();
+            if (Mixed) am = P::mask(apart);
+            nRejected += __builtin_popcount(unsigned(apart));
+            P::store(pFn + c, select(am, L(0.0), pf));
+            P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
+            P::store(pGt + c, select(am, L(0.0), P::load(pGt + c)));
+            for (int k = 0; k < W; ++k)
+            {
+                const bool in = !((apart >> k) & 1);
+                if (!in) pNp[c + k] = Vec<2>::zero();
+                work[nw] = int(c) + k;
+                nw += in;
+            }
+        }
+        return c;
+    }
+
+
     //- W pairs at a time, 2D, one species, in a lane type L of W lanes
     //  (Lane2: SSE2, Lane4: AVX2, Lane8: AVX-512): the operations of
     //  pair() in the same order on every lane (bitwise the same results:
@@ -1652,6 +1714,36 @@ void Engine<D>::computeContacts()
             r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
         );
+    }
+    if
+    (
+        D == 2 && sL >= 0 && set_.vectorisePairs && Friction && exactT
+    )
+    {
+        // The exact tangential contact: the lanes' quick rejection, then
+        // pair() for the pairs not rejected, in order (bitwise pair()
+        // for all: the rejection is its test, lane by lane)
+        pairWork_.resize(np);
+#if defined(AEOLIAN_DEM_AVX512)
+        typedef Lane8 PairLane;
+#elif defined(AEOLIAN_DEM_AVX2)
+        typedef Twin<Lane4, 4> PairLane;
+#else
+        typedef Twin<Lane2, 2> PairLane;
+#endif
+        std::size_t nw = 0;
+        c0 = rejectLanes2D<PairLane, !Mono>
+        (
+            np, pa, pb, spc, sL,
+            reinterpret_cast<const Vec<2>*>(x),
+            reinterpret_cast<const Vec<2>*>(v),
+            reinterpret_cast<const Vec<2>*>(ap), pFn,
+            reinterpret_cast<double*>(pDt), reinterpret_cast<double*>(pGt),
+            reinterpret_cast<Vec<2>*>(pNp), dt, r0, invMsum0,
+            pairWork_.data(), nw, stats_.nPairsRejectedVectorised
+        );
+        const int* __restrict work = pairWork_.data();
+        for (std::size_t q = 0; q < nw; ++q) pair(work[q]);
     }
     if
     (

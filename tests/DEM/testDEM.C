@@ -630,10 +630,15 @@ int main(int argc, char* argv[])
         bool fixedRow = false;
         // (and with the Hertz-Mindlin law: its step is one text for both)
         Material mat = law();
+        // (and with the exact tangential contact: its pairs one by one
+        // after the lanes' quick rejection)
+        bool exact = false;
+        long nRejected[2] = {0, 0};
         auto settle = [&](bool vec, std::vector<double>& state, long& nVec)
         {
             Settings<2> s = bedSettings();
             s.vectorisePairs = vec;
+            s.exactTangential = exact;
             Engine<2> e(s, mat, mat);
             bed600(e, true, fixedRow);
             if (withDrag)
@@ -660,6 +665,7 @@ int main(int argc, char* argv[])
                 state.push_back(e.dragImpulse(i)[1]);
             }
             nVec = e.stats().nPairsVectorised;
+            nRejected[vec] = e.stats().nPairsRejectedVectorised;
         };
         // values that differ bitwise (of the common length)
         auto bitwiseDiffer = [](const std::vector<double>& a, const std::vector<double>& b)
@@ -707,14 +713,26 @@ int main(int argc, char* argv[])
                && !samples[0].empty(),
                 "%s samples: %zu vs %zu values, %ld differ", name,
                 samples[1].size(), samples[0].size(), sDiffer);
-            CHECK(n2 == 0, "%s: %ld pairs vectorised with vectorisePairs off",
-                name, n2);
+            CHECK(n2 == 0 && nRejected[0] == 0,
+                "%s: %ld pairs vectorised, %ld rejected in lanes, with"
+                " vectorisePairs off", name, n2, nRejected[0]);
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-            CHECK(n1 > 1000000, "%s: only %ld pair evaluations vectorised",
-                name, n1);
+            if (exact)
+            {
+                CHECK(n1 == 0 && nRejected[1] > 1000000,
+                    "%s: %ld pair evaluations vectorised, %ld rejected in"
+                    " lanes", name, n1, nRejected[1]);
+                n1 = nRejected[1];
+            }
+            else
+            {
+                CHECK(n1 > 1000000, "%s: only %ld pair evaluations vectorised",
+                    name, n1);
+            }
 #endif
-            std::printf("  %s: %ld pair evaluations in vector lanes, all %zu"
+            std::printf("  %s: %ld %s in vector lanes, all %zu"
                 " values and %zu sample values equal\n", name, n1,
+                exact ? "pair rejections" : "pair evaluations",
                 s1.size(), samples[1].size());
         };
         compare("linear spring-dashpot");
@@ -737,6 +755,16 @@ int main(int argc, char* argv[])
             fixedRow = false;
             compare("linear spring-dashpot, rolling friction");
             mat.muR = 0;
+        }
+        {
+            exact = true;
+            compare("exact tangential contact (pairs rejected in lanes)");
+            fixedRow = true;
+            mat.muR = 0.1;
+            compare("exact tangential contact, rolling friction, on a glued row");
+            fixedRow = false;
+            mat.muR = 0;
+            exact = false;
         }
 
         // Hertz-Mindlin (a sand-like modulus resolved at the bed's step)
