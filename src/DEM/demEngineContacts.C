@@ -724,14 +724,15 @@ namespace
     };
 
 
-    //- The quick rejection of pair() on the lanes alone, 2D, one species
-    //  (the exact tangential contact, which pair() steps one pair at a
-    //  time): W pairs at a time, without branches, the rejected pairs'
-    //  force, springs, last tangential force and impulse direction zeroed
-    //  as pair() zeroes them, the others listed in order in work (nw of
-    //  them) for pair(). Returns the number of pairs done (a multiple of
-    //  W); pair() takes the rest
-    template<class L, bool Mixed>
+    //- The quick rejection of pair() on the lanes, 2D, one species: W
+    //  pairs at a time, without branches, the rejected pairs' force and
+    //  (Friction) spring zeroed as pair() zeroes them, and (Exact: the
+    //  exact tangential contact) their last tangential force and impulse
+    //  direction, the others listed in order in work (nw of them; most
+    //  listed pairs are apart: the skin). Returns the number of pairs done
+    //  (a multiple of W); pair() takes the rest. nRejected counts the
+    //  rejected pairs (Exact only)
+    template<class L, bool Mixed, bool Friction, bool Exact>
     inline std::size_t rejectLanes2D
     (
         const std::size_t np,
@@ -765,19 +766,27 @@ namespace
             (
                 DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
             );
+            // (Mixed: a pair with a grain of another species, a fixed one,
+            // is never rejected here: pair() does it all)
             const int apart =
                 Mixed
               ? am.bits() & ~otherSpecies(spc, s0, pa + c, pb + c, W)
               : am.bits();
             if (Mixed) am = P::mask(apart);
-            nRejected += __builtin_popcount(unsigned(apart));
             P::store(pFn + c, select(am, L(0.0), pf));
-            P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
-            P::store(pGt + c, select(am, L(0.0), P::load(pGt + c)));
+            if (Friction)
+            {
+                P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
+            }
+            if (Exact)
+            {
+                nRejected += __builtin_popcount(unsigned(apart));
+                P::store(pGt + c, select(am, L(0.0), P::load(pGt + c)));
+            }
             for (int k = 0; k < W; ++k)
             {
                 const bool in = !((apart >> k) & 1);
-                if (!in) pNp[c + k] = Vec<2>::zero();
+                if (Exact && !in) pNp[c + k] = Vec<2>::zero();
                 work[nw] = int(c) + k;
                 nw += in;
             }
@@ -836,42 +845,15 @@ namespace
         const L invDsum(invDsum0);
         const L mu(pm.mu);
 
-        // Pass 1, without branches: the quick rejection of every pair, W
-        // at a time. A rejected pair's force and spring are zeroed here;
-        // the others are listed, in order, for pass 2 (most listed pairs
-        // are apart: the skin)
-        std::size_t c = 0;
+        // Pass 1: the quick rejection of every pair, W at a time; the
+        // others listed, in order, for pass 2
         std::size_t nw = 0;
-        for (; c + W <= np; c += W)
-        {
-            L DX, DY, DVX, DVY, DAX, DAY;
-            P::difference(x, pb + c, pa + c, DX, DY);
-            P::difference(v, pa + c, pb + c, DVX, DVY);
-            P::difference(ap, pa + c, pb + c, DAX, DAY);
-            const L pf = P::load(pFn + c);
-            M am = quickRejection<L, M>
-            (
-                DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
-            );
-            // (Mixed: a pair with a grain of another species, a fixed one,
-            // is never rejected here: pair() does it all in pass 2)
-            const int apart =
-                Mixed
-              ? am.bits() & ~otherSpecies(spc, s0, pa + c, pb + c, W)
-              : am.bits();
-            if (Mixed) am = P::mask(apart);
-            P::store(pFn + c, select(am, L(0.0), pf));
-            if (Friction)
-            {
-                P::store(pDt + c, select(am, L(0.0), P::load(pDt + c)));
-            }
-            for (int k = 0; k < W; ++k)
-            {
-                work[nw] = int(c) + k;
-                nw += !((apart >> k) & 1);
-            }
-        }
-        const std::size_t cEnd = c;
+        long nRejected = 0;
+        const std::size_t cEnd = rejectLanes2D<L, Mixed, Friction, false>
+        (
+            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, nullptr, nullptr, dt0,
+            r0, invMsum0, work, nw, nRejected
+        );
 
         // Pass 2: the pairs not rejected, W at a time (the accumulations
         // keep the order of pair())
@@ -1732,7 +1714,7 @@ void Engine<D>::computeContacts()
         typedef Twin<Lane2, 2> PairLane;
 #endif
         std::size_t nw = 0;
-        c0 = rejectLanes2D<PairLane, !Mono>
+        c0 = rejectLanes2D<PairLane, !Mono, true, true>
         (
             np, pa, pb, spc, sL,
             reinterpret_cast<const Vec<2>*>(x),
