@@ -1157,6 +1157,89 @@ namespace
         return L(0.0) + absL(a.x) + absL(a.y) + absL(a.z);
     }
 
+    //- The quick rejection of pair() in 3D on the lanes of the W pairs
+    //  (a[k], b[k]), in the order of relativeTravel(): the bits of the
+    //  lanes apart by more than they can close within the step; D = x_b -
+    //  x_a, DV, DA: v_a - v_b and ap_a - ap_b, pf: the pairs' forces of
+    //  the last step (at f), dist2 = |D|^2
+    template<class L>
+    inline __attribute__((always_inline)) int apart3D
+    (
+        const Vec<3>* __restrict x, const Vec<3>* __restrict v,
+        const Vec<3>* __restrict ap, const double* f, const int* a,
+        const int* b, const L invMsum, const L rs, const L dt,
+        const L halfDt, V3L<L>& D, V3L<L>& DV, V3L<L>& DA, L& pf, L& dist2
+    )
+    {
+        D = gather3<L>(x, b) - gather3<L>(x, a);
+        DV = gather3<L>(v, a) - gather3<L>(v, b);
+        DA = gather3<L>(ap, a) - gather3<L>(ap, b);
+        pf = Pack<L>::load(f);
+        dist2 = dotL(D, D);
+        const L vs = sumAbs(DV);
+        const L as = sumAbs(DA) + absL(pf*invMsum);
+        const L rr = rs + (vs + halfDt*as)*dt;
+        return (dist2 > rr*rr).bits();
+    }
+
+    //- The quick rejection of pair() on the lanes alone, 3D, one species
+    //  (the exact tangential contact, which pair() steps one pair at a
+    //  time): W pairs at a time, as the pass of pairsLanes3D, the rejected
+    //  pairs' force, spring, last tangential force and impulse direction
+    //  zeroed as pair() zeroes them, the others listed in order in work
+    //  (nw of them). Returns the number of pairs done (a multiple of W);
+    //  pair() takes the rest
+    template<class L, bool Mixed>
+    inline std::size_t rejectLanes3D
+    (
+        const std::size_t np,
+        const int* __restrict pa, const int* __restrict pb,
+        const int* __restrict spc, const int s0,
+        const Vec<3>* __restrict x, const Vec<3>* __restrict v,
+        const Vec<3>* __restrict ap, double* __restrict pFn,
+        Vec<3>* __restrict pDt, Vec<3>* __restrict pGt,
+        Vec<3>* __restrict pNp, const double dt0, const double r0,
+        const double invMsum0, int* __restrict work, std::size_t& nw,
+        long& nRejected
+    )
+    {
+        typedef Pack<L> P;
+        const int W = P::W;
+        const L dt(dt0), halfDt(0.5*dt0), invMsum(invMsum0), rs(2*r0);
+        const Vec<3> zero3 = Vec<3>::zero();
+        std::size_t c = 0;
+        nw = 0;
+        for (; c + W <= np; c += W)
+        {
+            V3L<L> D, DV, DA;
+            L pf, dist2;
+            // (Mixed: a pair with a grain of another species, a fixed one,
+            // is never rejected here: pair() does it all)
+            const int other =
+                Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
+            const int apart = apart3D
+            (
+                x, v, ap, pFn + c, pa + c, pb + c, invMsum, rs, dt, halfDt,
+                D, DV, DA, pf, dist2
+            ) & ~other;
+            nRejected += __builtin_popcount(unsigned(apart));
+            P::store(pFn + c, select(P::mask(apart), L(0.0), pf));
+            for (int k = 0; k < W; ++k)
+            {
+                const bool in = !((apart >> k) & 1);
+                if (!in)
+                {
+                    pDt[c + k] = zero3; pGt[c + k] = zero3;
+                    pNp[c + k] = zero3;
+                }
+                work[nw] = int(c) + k;
+                nw += in;
+            }
+        }
+        return c;
+    }
+
+
     //- W pairs at a time, 3D, one species, in a lane type L of W lanes:
     //  the operations of pair() in the same order on every lane (the law's
     //  normal step and tangential3D are one text for all), as pairsLanes2D
@@ -1198,19 +1281,17 @@ namespace
         std::size_t c = 0;
         for (; c + W <= np; c += W)
         {
-            const V3L<L> D = gather3<L>(x, pb + c) - gather3<L>(x, pa + c);
-            const V3L<L> DV = gather3<L>(v, pa + c) - gather3<L>(v, pb + c);
-            const V3L<L> DA = gather3<L>(ap, pa + c) - gather3<L>(ap, pb + c);
-            const L pf = P::load(pFn + c);
-            const L dist2 = dotL(D, D);
-            const L vs = sumAbs(DV);
-            const L as = sumAbs(DA) + absL(pf*invMsum);
-            const L rr = rs + (vs + halfDt*as)*dt;
+            V3L<L> D, DV, DA;
+            L pf, dist2;
             // (Mixed: a pair with a grain of another species, a fixed one,
             // goes through pair(), below)
             const int other =
                 Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
-            const int apart = (dist2 > rr*rr).bits() & ~other;
+            const int apart = apart3D
+            (
+                x, v, ap, pFn + c, pa + c, pb + c, invMsum, rs, dt, halfDt,
+                D, DV, DA, pf, dist2
+            ) & ~other;
             if (apart == all)
             {
                 P::store(pFn + c, L(0.0));
@@ -1722,6 +1803,34 @@ void Engine<D>::computeContacts()
             reinterpret_cast<const Vec<2>*>(ap), pFn,
             reinterpret_cast<double*>(pDt), reinterpret_cast<double*>(pGt),
             reinterpret_cast<Vec<2>*>(pNp), dt, r0, invMsum0,
+            pairWork_.data(), nw, stats_.nPairsRejectedVectorised
+        );
+        const int* __restrict work = pairWork_.data();
+        for (std::size_t q = 0; q < nw; ++q) pair(work[q]);
+    }
+    if
+    (
+        D == 3 && sL >= 0 && set_.vectorisePairs && Friction && exactT
+    )
+    {
+        // (as in 2D)
+        pairWork_.resize(np);
+#if defined(AEOLIAN_DEM_AVX512)
+        typedef Lane8 PairLane;
+#elif defined(AEOLIAN_DEM_AVX2)
+        typedef Lane4 PairLane;
+#else
+        typedef Lane2 PairLane;
+#endif
+        std::size_t nw = 0;
+        c0 = rejectLanes3D<PairLane, !Mono>
+        (
+            np, pa, pb, spc, sL,
+            reinterpret_cast<const Vec<3>*>(x),
+            reinterpret_cast<const Vec<3>*>(v),
+            reinterpret_cast<const Vec<3>*>(ap), pFn,
+            reinterpret_cast<Vec<3>*>(pDt), reinterpret_cast<Vec<3>*>(pGt),
+            reinterpret_cast<Vec<3>*>(pNp), dt, r0, invMsum0,
             pairWork_.data(), nw, stats_.nPairsRejectedVectorised
         );
         const int* __restrict work = pairWork_.data();

@@ -512,11 +512,16 @@ int main(int argc, char* argv[])
         // (and on a layer of glued grains: their pairs one by one, the
         // others' several at a time)
         bool fixedLayer = false;
+        // (and with the exact tangential contact: its pairs one by one
+        // after the lanes' quick rejection)
+        bool exact = false;
+        long nRejected[2] = {0, 0};
         auto settle = [&](bool vec, std::vector<double>& state,
             std::vector<double>& samples, long& nVec)
         {
             Settings<3> s = heapSettings();
             s.vectorisePairs = vec;
+            s.exactTangential = exact;
             Engine<3> e(s, mat, mat);
             heap480(e, 3u, true, fixedLayer);
             Recorder rec;
@@ -534,6 +539,7 @@ int main(int argc, char* argv[])
                 }
             }
             nVec = e.stats().nPairsVectorised;
+            nRejected[vec] = e.stats().nPairsRejectedVectorised;
         };
         auto differ = [](const std::vector<double>& a, const std::vector<double>& b)
         {
@@ -553,12 +559,25 @@ int main(int argc, char* argv[])
             const long ds = differ(s1, s2), dq = differ(q1, q2);
             CHECK(ds == 0, "%s: %ld of %zu values differ", name, ds, s1.size());
             CHECK(dq == 0 && !q1.empty(), "%s: %ld of %zu sample values differ", name, dq, q1.size());
-            CHECK(n2 == 0, "%s: %ld vectorised with vectorisePairs off", name, n2);
+            CHECK(n2 == 0 && nRejected[0] == 0,
+                "%s: %ld vectorised, %ld rejected in lanes, with vectorisePairs off",
+                name, n2, nRejected[0]);
 #if defined(__SSE2__) && !defined(AEOLIAN_DEM_NO_SSE2)
-            CHECK(n1 > 100000, "%s: only %ld pair evaluations vectorised", name, n1);
+            if (exact)
+            {
+                CHECK(n1 == 0 && nRejected[1] > 100000,
+                    "%s: %ld pair evaluations vectorised, %ld rejected in lanes",
+                    name, n1, nRejected[1]);
+                n1 = nRejected[1];
+            }
+            else
+            {
+                CHECK(n1 > 100000, "%s: only %ld pair evaluations vectorised", name, n1);
+            }
 #endif
-            std::printf("  %s: %ld pair evaluations in vector lanes, all %zu values and %zu sample values equal\n",
-                name, n1, s1.size(), q1.size());
+            std::printf("  %s: %ld %s in vector lanes, all %zu values and %zu sample values equal\n",
+                name, n1, exact ? "pair rejections" : "pair evaluations",
+                s1.size(), q1.size());
         };
         compare("linear spring-dashpot");
         {
@@ -580,6 +599,16 @@ int main(int argc, char* argv[])
             fixedLayer = false;
             compare("linear spring-dashpot, rolling friction");
             mat.muR = 0;
+        }
+        {
+            exact = true;
+            compare("exact tangential contact (pairs rejected in lanes)");
+            fixedLayer = true;
+            mat.muR = 0.1;
+            compare("exact tangential contact, rolling friction, on a glued layer");
+            fixedLayer = false;
+            mat.muR = 0;
+            exact = false;
         }
         mat = hertzLaw();
         compare("Hertz-Mindlin");
