@@ -32,9 +32,10 @@ Description
     the slip, capped and scaled back to the cap), so both converge to the
     same collision. The transitions (stick to slide, slide to stick, f_n
     through zero, onset and release of the normal contact) are located
-    inside the step by a bracketed root search, to 1e-13 of the step (the
-    sticking and sliding conditions checked at the middle and the end of a
-    phase, the normal force's sign at its end). In
+    inside the step by a bracketed root search (Newton steps on the root
+    function's exact rate, safeguarded by bisection), to 1e-13 of the
+    step (the sticking and sliding conditions checked at the middle and
+    the end of a phase, the normal force's sign at its end). In
     3D the sliding direction is held over a sliding phase within a step
     (exact for a collision in a plane; otherwise turned once a step).
 
