@@ -1430,6 +1430,58 @@ namespace
         }
         return c;
     }
+
+    //- The lane types of the pair passes: eight pairs with AVX-512 (one
+    //  register); in 2D eight with AVX2 (two registers of four side by
+    //  side: two independent chains of operations) and four with SSE2; in
+    //  3D four and two (the 3D vectors leave no registers for a second
+    //  chain)
+#if defined(AEOLIAN_DEM_AVX512)
+    typedef Lane8 PairLane2D;
+    typedef Lane8 PairLane3D;
+#elif defined(AEOLIAN_DEM_AVX2)
+    typedef Twin<Lane4, 4> PairLane2D;
+    typedef Lane4 PairLane3D;
+#else
+    typedef Twin<Lane2, 2> PairLane2D;
+    typedef Lane2 PairLane3D;
+#endif
+
+    //- The exact tangential contact's quick rejection on the lanes of the
+    //  dimension (rejectLanes2D, rejectLanes3D)
+    template<bool Mixed>
+    inline std::size_t rejectLanesExact
+    (
+        const std::size_t np, const int* pa, const int* pb, const int* spc,
+        const int s0, const Vec<2>* x, const Vec<2>* v, const Vec<2>* ap,
+        double* pFn, double* pDt, double* pGt, Vec<2>* pNp,
+        const double dt, const double r0, const double invMsum, int* work,
+        std::size_t& nw, long& nRejected
+    )
+    {
+        return rejectLanes2D<PairLane2D, Mixed, true, true>
+        (
+            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            invMsum, work, nw, nRejected
+        );
+    }
+
+    template<bool Mixed>
+    inline std::size_t rejectLanesExact
+    (
+        const std::size_t np, const int* pa, const int* pb, const int* spc,
+        const int s0, const Vec<3>* x, const Vec<3>* v, const Vec<3>* ap,
+        double* pFn, Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
+        const double dt, const double r0, const double invMsum, int* work,
+        std::size_t& nw, long& nRejected
+    )
+    {
+        return rejectLanes3D<PairLane3D, Mixed>
+        (
+            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            invMsum, work, nw, nRejected
+        );
+    }
 }
 #endif
 
@@ -1743,11 +1795,8 @@ void Engine<D>::computeContacts()
     // on every lane (the law's step and the tangential spring are one
     // text for all), so the results (and the samples) are bitwise those
     // of pair(); a pair that is not in the common case (in contact over
-    // the whole step, or without impulse) goes through pair(). Eight
-    // pairs with AVX-512 (one register), eight with AVX2 (two registers
-    // of four side by side: two independent chains of operations), four
-    // with SSE2; in 3D eight, four and two (the 3D vectors leave no
-    // registers for a second chain)
+    // the whole step, or without impulse) goes through pair() (the lanes:
+    // PairLane2D, PairLane3D)
     if
     (
         D == 2 && sL >= 0 && set_.vectorisePairs && !osc0.clamp()
@@ -1756,13 +1805,7 @@ void Engine<D>::computeContacts()
     {
         pairWork_.resize(np);
         // (the casts are the identity in 2D, the only case that gets here)
-#if defined(AEOLIAN_DEM_AVX512)
-        typedef Lane8 PairLane;
-#elif defined(AEOLIAN_DEM_AVX2)
-        typedef Twin<Lane4, 4> PairLane;
-#else
-        typedef Twin<Lane2, 2> PairLane;
-#endif
+        typedef PairLane2D PairLane;
         c0 = pairsLanes2D<PairLane, Law, Friction, Sample, !Mono>
         (
             np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
@@ -1778,60 +1821,17 @@ void Engine<D>::computeContacts()
             stats_.nPairsVectorised, pairWork_.data()
         );
     }
-    if
-    (
-        D == 2 && sL >= 0 && set_.vectorisePairs && Friction && exactT
-    )
+    if (sL >= 0 && set_.vectorisePairs && Friction && exactT)
     {
         // The exact tangential contact: the lanes' quick rejection, then
         // pair() for the pairs not rejected, in order (bitwise pair()
         // for all: the rejection is its test, lane by lane)
         pairWork_.resize(np);
-#if defined(AEOLIAN_DEM_AVX512)
-        typedef Lane8 PairLane;
-#elif defined(AEOLIAN_DEM_AVX2)
-        typedef Twin<Lane4, 4> PairLane;
-#else
-        typedef Twin<Lane2, 2> PairLane;
-#endif
         std::size_t nw = 0;
-        c0 = rejectLanes2D<PairLane, !Mono, true, true>
+        c0 = rejectLanesExact<!Mono>
         (
-            np, pa, pb, spc, sL,
-            reinterpret_cast<const Vec<2>*>(x),
-            reinterpret_cast<const Vec<2>*>(v),
-            reinterpret_cast<const Vec<2>*>(ap), pFn,
-            reinterpret_cast<double*>(pDt), reinterpret_cast<double*>(pGt),
-            reinterpret_cast<Vec<2>*>(pNp), dt, r0, invMsum0,
-            pairWork_.data(), nw, stats_.nPairsRejectedVectorised
-        );
-        const int* __restrict work = pairWork_.data();
-        for (std::size_t q = 0; q < nw; ++q) pair(work[q]);
-    }
-    if
-    (
-        D == 3 && sL >= 0 && set_.vectorisePairs && Friction && exactT
-    )
-    {
-        // (as in 2D)
-        pairWork_.resize(np);
-#if defined(AEOLIAN_DEM_AVX512)
-        typedef Lane8 PairLane;
-#elif defined(AEOLIAN_DEM_AVX2)
-        typedef Lane4 PairLane;
-#else
-        typedef Lane2 PairLane;
-#endif
-        std::size_t nw = 0;
-        c0 = rejectLanes3D<PairLane, !Mono>
-        (
-            np, pa, pb, spc, sL,
-            reinterpret_cast<const Vec<3>*>(x),
-            reinterpret_cast<const Vec<3>*>(v),
-            reinterpret_cast<const Vec<3>*>(ap), pFn,
-            reinterpret_cast<Vec<3>*>(pDt), reinterpret_cast<Vec<3>*>(pGt),
-            reinterpret_cast<Vec<3>*>(pNp), dt, r0, invMsum0,
-            pairWork_.data(), nw, stats_.nPairsRejectedVectorised
+            np, pa, pb, spc, sL, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            invMsum0, pairWork_.data(), nw, stats_.nPairsRejectedVectorised
         );
         const int* __restrict work = pairWork_.data();
         for (std::size_t q = 0; q < nw; ++q) pair(work[q]);
@@ -1843,13 +1843,7 @@ void Engine<D>::computeContacts()
     )
     {
         // (the casts are the identity in 3D, the only case that gets here)
-#if defined(AEOLIAN_DEM_AVX512)
-        typedef Lane8 PairLane;
-#elif defined(AEOLIAN_DEM_AVX2)
-        typedef Lane4 PairLane;
-#else
-        typedef Lane2 PairLane;
-#endif
+        typedef PairLane3D PairLane;
         c0 = pairsLanes3D<PairLane, Law, Friction, Sample, !Mono>
         (
             np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
