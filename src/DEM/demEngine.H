@@ -176,6 +176,9 @@ private:
     // Scratch of the vector-lane contact pass: the pairs not rejected at
     // once, in order
     std::vector<int> pairWork_;
+    // Each grain's bound of its travel within the step (the lanes' quick
+    // rejection in 3D)
+    std::vector<double> pairTravel_;
 
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;

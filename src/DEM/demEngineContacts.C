@@ -624,25 +624,6 @@ namespace
         return bits;
     }
 
-    //- The quick rejection of pair() on the lanes, in the order of
-    //  relativeTravel(): set in a lane apart by more than it can close
-    //  within the step (DX, DY: x_b - x_a; DV, DA: v_a - v_b and ap_a -
-    //  ap_b; pf: the pairs' forces of the last step)
-    template<class L, class M>
-    inline M quickRejection
-    (
-        const L DX, const L DY, const L DVX, const L DVY, const L DAX,
-        const L DAY, const L pf, const L invMsum, const L rs, const L dt,
-        const L halfDt
-    )
-    {
-        const L dist2 = (L(0.0) + DX*DX) + DY*DY;
-        const L vs = (L(0.0) + absL(DVX)) + absL(DVY);
-        const L as = ((L(0.0) + absL(DAX)) + absL(DAY)) + absL(pf*invMsum);
-        const L rr = rs + (vs + halfDt*as)*dt;
-        return dist2 > rr*rr;
-    }
-
     //- A law on the lanes of a lane type: its normal step and its
     //  tangential coefficients. normal(): the impulse J and position moment
     //  P of the lanes in contact over the whole step (bits whole), the
@@ -724,6 +705,75 @@ namespace
     };
 
 
+    //- The lanes' quick rejection takes relativeTravel()'s test only for
+    //  the pairs further apart than farGap (the centres' distance over the
+    //  sum of the radii) that grainTravel()'s bound does not reject: those
+    //  of fast grains. A pair nearer than that which it does not reject
+    //  (a near contact of slow grains) goes on to the law, which finds
+    //  whether it touches within the step
+    const double farGap = 1.01;
+
+    //- Each grain's bound of its own travel within the step dt, (|v|_1
+    //  + dt/2 |ap|_1) dt, widened by 1e-12 of itself (more than the
+    //  round-off of the sums): the lanes' first, cheap test bounds a
+    //  pair's closing by the sum of its grains' travels, which bounds the
+    //  relative travel of relativeTravel() from above. A pair it rejects
+    //  pair() rejects, and the law finds that each pair that pair() rejects
+    //  and the lanes do not has no impulse: the results are the same
+    template<int D>
+    inline void grainTravel
+    (
+        const std::size_t n, const Vec<D>* __restrict v,
+        const Vec<D>* __restrict ap, const double dt, double* __restrict t
+    )
+    {
+        const double halfDt = 0.5*dt, dtWide = dt*(1 + 1e-12);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            double vs = 0, as = 0;
+            for (int k = 0; k < D; ++k)
+            {
+                vs += std::abs(v[i][k]);
+                as += std::abs(ap[i][k]);
+            }
+            t[i] = (vs + halfDt*as)*dtWide;
+        }
+    }
+
+    //- The pairs c, ..., c + W - 1 not in apart appended to work in
+    //  order (nw of them)
+    template<class L>
+    inline void listKept
+    (
+        const int apart, const std::size_t c, int* __restrict work,
+        std::size_t& nw
+    )
+    {
+        for (int k = 0; k < Pack<L>::W; ++k)
+        {
+            work[nw] = int(c) + k;
+            nw += !((apart >> k) & 1);
+        }
+    }
+
+#ifdef AEOLIAN_DEM_AVX512
+    template<>
+    inline void listKept<Lane8>
+    (
+        const int apart, const std::size_t c, int* __restrict work,
+        std::size_t& nw
+    )
+    {
+        const __mmask8 keep = __mmask8(~apart & 0xFF);
+        const __m256i idx = _mm256_add_epi32
+        (
+            _mm256_set1_epi32(int(c)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
+        );
+        _mm256_mask_compressstoreu_epi32(work + nw, keep, idx);
+        nw += __builtin_popcount(unsigned(keep));
+    }
+#endif
+
     //- The quick rejection of pair() on the lanes, 2D, one species: W
     //  pairs at a time, without branches, the rejected pairs' force and
     //  (Friction) spring zeroed as pair() zeroes them, and (Exact: the
@@ -757,15 +807,19 @@ namespace
         nw = 0;
         for (; c + W <= np; c += W)
         {
+            // apart by more than the pair can close within the step
+            // (relativeTravel(), in its order; in 2D each grain's vectors
+            // are one load: no cheaper first test pays, apart3D)
             L DX, DY, DVX, DVY, DAX, DAY;
             P::difference(x, pb + c, pa + c, DX, DY);
             P::difference(v, pa + c, pb + c, DVX, DVY);
             P::difference(ap, pa + c, pb + c, DAX, DAY);
             const L pf = P::load(pFn + c);
-            M am = quickRejection<L, M>
-            (
-                DX, DY, DVX, DVY, DAX, DAY, pf, invMsum, rs, dt, halfDt
-            );
+            const L dist2 = (L(0.0) + DX*DX) + DY*DY;
+            const L vs = (L(0.0) + absL(DVX)) + absL(DVY);
+            const L as = ((L(0.0) + absL(DAX)) + absL(DAY)) + absL(pf*invMsum);
+            const L rr = rs + (vs + halfDt*as)*dt;
+            M am = dist2 > rr*rr;
             // (Mixed: a pair with a grain of another species, a fixed one,
             // is never rejected here: pair() does it all)
             const int apart =
@@ -783,13 +837,14 @@ namespace
                 nRejected += __builtin_popcount(unsigned(apart));
                 P::store(pGt + c, select(am, L(0.0), P::load(pGt + c)));
             }
-            for (int k = 0; k < W; ++k)
+            if (Exact)
             {
-                const bool in = !((apart >> k) & 1);
-                if (Exact && !in) pNp[c + k] = Vec<2>::zero();
-                work[nw] = int(c) + k;
-                nw += in;
+                for (int k = 0; k < W; ++k)
+                {
+                    if ((apart >> k) & 1) pNp[c + k] = Vec<2>::zero();
+                }
             }
+            listKept<L>(apart, c, work, nw);
         }
         return c;
     }
@@ -1157,46 +1212,91 @@ namespace
         return L(0.0) + absL(a.x) + absL(a.y) + absL(a.z);
     }
 
-    //- The quick rejection of pair() in 3D on the lanes of the W pairs
-    //  (a[k], b[k]), in the order of relativeTravel(): the bits of the
-    //  lanes apart by more than they can close within the step; D = x_b -
-    //  x_a, DV, DA: v_a - v_b and ap_a - ap_b, pf: the pairs' forces of
-    //  the last step (at f), dist2 = |D|^2
+    //- The quick rejection in 3D on the lanes of the W pairs (a[k],
+    //  b[k]): the bits of the lanes apart by more than their grains can
+    //  close within the step (grainTravel(): tr), or, for the lanes apart
+    //  at the start that this does not reject, by more than they can
+    //  close (relativeTravel(), in its order); pf, the pairs' forces of
+    //  the last step, at f, bound their acceleration with invMsum; hdt =
+    //  dt^2/2
     template<class L>
     inline __attribute__((always_inline)) int apart3D
     (
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
-        const Vec<3>* __restrict ap, const double* f, const int* a,
-        const int* b, const L invMsum, const L rs, const L dt,
-        const L halfDt, V3L<L>& D, V3L<L>& DV, V3L<L>& DA, L& pf, L& dist2
+        const Vec<3>* __restrict ap, const double* __restrict tr,
+        const double* f, const int* a, const int* b, const L invMsum,
+        const L rs, const L rsFar, const L dt, const L halfDt, const L hdt
     )
     {
-        D = gather3<L>(x, b) - gather3<L>(x, a);
-        DV = gather3<L>(v, a) - gather3<L>(v, b);
-        DA = gather3<L>(ap, a) - gather3<L>(ap, b);
-        pf = Pack<L>::load(f);
-        dist2 = dotL(D, D);
-        const L vs = sumAbs(DV);
-        const L as = sumAbs(DA) + absL(pf*invMsum);
-        const L rr = rs + (vs + halfDt*as)*dt;
-        return (dist2 > rr*rr).bits();
+        const V3L<L> D = gather3<L>(x, b) - gather3<L>(x, a);
+        const L aFn = absL(Pack<L>::load(f)*invMsum);
+        const L dist2 = dotL(D, D);
+        const L rr =
+            rs + ((Pack<L>::gather(tr, a) + Pack<L>::gather(tr, b)) + aFn*hdt);
+        const typename Pack<L>::M am = dist2 > rr*rr;
+        if (!((dist2 > rsFar*rsFar) && !am).bits()) return am.bits();
+        const L vs = sumAbs(gather3<L>(v, a) - gather3<L>(v, b));
+        const L as = sumAbs(gather3<L>(ap, a) - gather3<L>(ap, b)) + aFn;
+        const L rt = rs + (vs + halfDt*as)*dt;
+        return (dist2 > rt*rt).bits();
     }
 
-    //- The quick rejection of pair() on the lanes alone, 3D, one species
-    //  (the exact tangential contact, which pair() steps one pair at a
-    //  time): W pairs at a time, as the pass of pairsLanes3D, the rejected
-    //  pairs' force, spring, last tangential force and impulse direction
-    //  zeroed as pair() zeroes them, the others listed in order in work
-    //  (nw of them). Returns the number of pairs done (a multiple of W);
-    //  pair() takes the rest
-    template<class L, bool Mixed>
+    //- The rejected pairs' vectors in z zeroed, 3D (nz arrays: the
+    //  springs, and for the exact contact also its last tangential force
+    //  and impulse direction), of the group of W pairs from c (bits apart)
+    template<class L>
+    inline void zeroRejected3D
+    (
+        const int apart, const std::size_t c, Vec<3>* const* z, const int nz
+    )
+    {
+        for (int k = 0; k < Pack<L>::W; ++k)
+        {
+            if (!((apart >> k) & 1)) continue;
+            for (int j = 0; j < nz; ++j) z[j][c + k] = Vec<3>::zero();
+        }
+    }
+
+#ifdef AEOLIAN_DEM_AVX512
+    //- (the group's 24 doubles of each array by three masked stores, each
+    //  bit of apart spread over three)
+    template<>
+    inline void zeroRejected3D<Lane8>
+    (
+        const int apart, const std::size_t c, Vec<3>* const* z, const int nz
+    )
+    {
+        if (!apart) return;
+        unsigned m = unsigned(apart);
+        m = (m | (m << 8)) & 0x00F00Fu;
+        m = (m | (m << 4)) & 0x0C30C3u;
+        m = ((m | (m << 2)) & 0x249249u)*7u;
+        const __m512d zero = _mm512_setzero_pd();
+        for (int j = 0; j < nz; ++j)
+        {
+            double* d = z[j][c].c;
+            _mm512_mask_storeu_pd(d, __mmask8(m), zero);
+            _mm512_mask_storeu_pd(d + 8, __mmask8(m >> 8), zero);
+            _mm512_mask_storeu_pd(d + 16, __mmask8(m >> 16), zero);
+        }
+    }
+#endif
+
+    //- The quick rejection of pair() on the lanes alone, 3D, one species:
+    //  W pairs at a time, the rejected pairs' force and spring (and, for
+    //  the exact tangential contact, Exact, its last tangential force and
+    //  impulse direction) zeroed as pair() zeroes them, the others listed
+    //  in order in work (nw of them). Returns the number of pairs done (a
+    //  multiple of W); pair() takes the rest
+    template<class L, bool Mixed, bool Friction, bool Exact>
     inline std::size_t rejectLanes3D
     (
         const std::size_t np,
         const int* __restrict pa, const int* __restrict pb,
         const int* __restrict spc, const int s0,
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
-        const Vec<3>* __restrict ap, double* __restrict pFn,
+        const Vec<3>* __restrict ap, const double* __restrict tr,
+        double* __restrict pFn,
         Vec<3>* __restrict pDt, Vec<3>* __restrict pGt,
         Vec<3>* __restrict pNp, const double dt0, const double r0,
         const double invMsum0, int* __restrict work, std::size_t& nw,
@@ -1205,36 +1305,30 @@ namespace
     {
         typedef Pack<L> P;
         const int W = P::W;
-        const L dt(dt0), halfDt(0.5*dt0), invMsum(invMsum0), rs(2*r0);
-        const Vec<3> zero3 = Vec<3>::zero();
+        const L dt(dt0), halfDt(0.5*dt0), hdt(0.5*dt0*dt0);
+        const L invMsum(invMsum0), rs(2*r0), rsFar(farGap*2*r0);
+        Vec<3>* const z[3] = {pDt, pGt, pNp};
+        const int nz = Exact ? 3 : Friction ? 1 : 0;
         std::size_t c = 0;
         nw = 0;
         for (; c + W <= np; c += W)
         {
-            V3L<L> D, DV, DA;
-            L pf, dist2;
             // (Mixed: a pair with a grain of another species, a fixed one,
             // is never rejected here: pair() does it all)
             const int other =
                 Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
             const int apart = apart3D
             (
-                x, v, ap, pFn + c, pa + c, pb + c, invMsum, rs, dt, halfDt,
-                D, DV, DA, pf, dist2
+                x, v, ap, tr, pFn + c, pa + c, pb + c, invMsum, rs, rsFar,
+                dt, halfDt, hdt
             ) & ~other;
-            nRejected += __builtin_popcount(unsigned(apart));
-            P::store(pFn + c, select(P::mask(apart), L(0.0), pf));
-            for (int k = 0; k < W; ++k)
-            {
-                const bool in = !((apart >> k) & 1);
-                if (!in)
-                {
-                    pDt[c + k] = zero3; pGt[c + k] = zero3;
-                    pNp[c + k] = zero3;
-                }
-                work[nw] = int(c) + k;
-                nw += in;
-            }
+            if (Exact) nRejected += __builtin_popcount(unsigned(apart));
+            P::store
+            (
+                pFn + c, select(P::mask(apart), L(0.0), P::load(pFn + c))
+            );
+            zeroRejected3D<L>(apart, c, z, nz);
+            listKept<L>(apart, c, work, nw);
         }
         return c;
     }
@@ -1243,7 +1337,9 @@ namespace
     //- W pairs at a time, 3D, one species, in a lane type L of W lanes:
     //  the operations of pair() in the same order on every lane (the law's
     //  normal step and tangential3D are one text for all), as pairsLanes2D
-    //  in 2D
+    //  in 2D: pass 1 the quick rejection of every pair, pass 2 the pairs
+    //  not rejected, W at a time (in a settling heap about half the listed
+    //  pairs touch, in saltation a tenth)
     template
     <
         class L, class Law, bool Friction, bool Sample, bool Mixed,
@@ -1256,48 +1352,55 @@ namespace
         const int* __restrict spc, const int s0,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
-        const Vec<3>* __restrict ap, const Vec<3>* __restrict w,
+        const Vec<3>* __restrict ap, const double* __restrict tr,
+        const Vec<3>* __restrict w,
         double* __restrict pFn, Vec<3>* __restrict pDt,
         Vec<3>* __restrict imp, Vec<3>* __restrict mom,
         Vec<3>* __restrict timp, double* __restrict tdamp,
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0, const double invMsum0, const double invDsum0,
         const Material& pm, const RollingLanes& roll, double& maxRatio,
-        long& nContacts, long& nVectorised
+        long& nContacts, long& nVectorised, int* __restrict work
     )
     {
         typedef Pack<L> P;
         typedef typename P::M Mk;
         const int W = P::W;
         const int all = (1 << W) - 1;
-        const int seq[8] = {0, 1, 2, 3, 4, 5, 6, 7};
         const L half(0.5), dt(dt0), invDt(1.0/dt0), halfDt(0.5*dt0);
         const L meff(meff0), invMsum(invMsum0), rs(2*r0), r0v(r0);
         const L mu(pm.mu), invDsum(invDsum0);
         const Vec<3> zero3 = Vec<3>::zero();
 
-        // One pass over the groups of W pairs: the quick rejection of each
-        // lane (relativeTravel()'s bound), then the lanes not rejected
-        std::size_t c = 0;
-        for (; c + W <= np; c += W)
+        // Pass 1: the quick rejection of every pair, W at a time; the
+        // others listed, in order, for pass 2
+        std::size_t nw = 0;
+        long nRejected = 0;
+        const std::size_t cEnd = rejectLanes3D<L, Mixed, Friction, false>
+        (
+            np, pa, pb, spc, s0, x, v, ap, tr, pFn, pDt, nullptr, nullptr,
+            dt0,
+            r0, invMsum0, work, nw, nRejected
+        );
+
+        // Pass 2: the pairs not rejected, W at a time (the accumulations
+        // keep the order of pair())
+        std::size_t q = 0;
+        for (; q + W <= nw; q += W)
         {
-            V3L<L> D, DV, DA;
-            L pf, dist2;
-            // (Mixed: a pair with a grain of another species, a fixed one,
-            // goes through pair(), below)
-            const int other =
-                Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
-            const int apart = apart3D
-            (
-                x, v, ap, pFn + c, pa + c, pb + c, invMsum, rs, dt, halfDt,
-                D, DV, DA, pf, dist2
-            ) & ~other;
-            if (apart == all)
+            const int* id = work + q;
+            int ia[W], ib[W];
+            for (int k = 0; k < W; ++k)
             {
-                P::store(pFn + c, L(0.0));
-                if (Friction) for (int k = 0; k < W; ++k) pDt[c + k] = zero3;
-                continue;
+                ia[k] = pa[id[k]];
+                ib[k] = pb[id[k]];
             }
+            const V3L<L> D = gather3<L>(x, ib) - gather3<L>(x, ia);
+            const V3L<L> DV = gather3<L>(v, ia) - gather3<L>(v, ib);
+            const V3L<L> DA = gather3<L>(ap, ia) - gather3<L>(ap, ib);
+            const L pf = P::gather(pFn, id);
+            const L dist2 = dotL(D, D);
+            const int apart = 0;
 
             const L aFn = pf*invMsum;
             const L dist = sqrtL(dist2);
@@ -1315,12 +1418,20 @@ namespace
                 delta, ddelta, Fe, apart, whole, none, J, Pm, negKt, etat,
                 negInvKt
             );
-            whole &= ~other;
-            none &= ~other;
+            if (Mixed)
+            {
+                // (a pair with a grain of another species: pair(), below)
+                const int other = otherSpecies(spc, s0, ia, ib, W);
+                whole &= ~other;
+                none &= ~other;
+            }
             if (none == all)
             {
-                P::store(pFn + c, L(0.0));
-                if (Friction) for (int k = 0; k < W; ++k) pDt[c + k] = zero3;
+                for (int k = 0; k < W; ++k)
+                {
+                    pFn[id[k]] = 0;
+                    if (Friction) pDt[id[k]] = zero3;
+                }
                 continue;
             }
 
@@ -1333,9 +1444,9 @@ namespace
             {
                 // lever arms (delta > 0 in the lanes kept)
                 const L l = r0v - half*delta;
-                dT = gather3<L>(pDt + c, seq);
-                const V3L<L> wab =
-                    l*gather3<L>(w, pa + c) + l*gather3<L>(w, pb + c);
+                dT = gather3<L>(pDt, id);
+                const V3L<L> wa = gather3<L>(w, ia), wb = gather3<L>(w, ib);
+                const V3L<L> wab = l*wa + l*wb;
                 Mk slide;
                 const V3L<L> ft = tangential3D<L, Mk>
                 (
@@ -1352,8 +1463,7 @@ namespace
                     // rolling friction: the impulse against the relative
                     // spin's part in the tangent plane, at most the cap
                     // (rollingImpulse())
-                    const V3L<L> wr =
-                        gather3<L>(w, pa + c) - gather3<L>(w, pb + c);
+                    const V3L<L> wr = wa - wb;
                     const V3L<L> wt = wr - dotL(wr, N)*N;
                     const L mw = sqrtL(dotL(wt, wt));
                     const L capJ = L(roll.capFactor)*absL(J);
@@ -1375,7 +1485,11 @@ namespace
             // were in the lanes with an onset or a release (pair() reads
             // them below)
             const Mk wm = P::mask(whole), nm = P::mask(none);
-            P::store(pFn + c, select(wm, fn, select(nm, L(0.0), pf)));
+            {
+                double fnS[W];
+                P::store(fnS, select(wm, fn, select(nm, L(0.0), pf)));
+                for (int k = 0; k < W; ++k) pFn[id[k]] = fnS[k];
+            }
             maxRatio = std::max(maxRatio, P::max(select(wm, ratio, L(0.0))));
             const int nWhole = __builtin_popcount(unsigned(whole));
             nContacts += nWhole;
@@ -1400,7 +1514,7 @@ namespace
             }
             for (int k = 0; k < W; ++k)
             {
-                const std::size_t ck = c + k;
+                const std::size_t ck = id[k];
                 if (none & (1 << k))
                 {
                     if (Friction) pDt[ck] = zero3;
@@ -1428,7 +1542,9 @@ namespace
                 }
             }
         }
-        return c;
+        // (the last fewer than W: one by one, in order)
+        for (; q < nw; ++q) pair(work[q]);
+        return cEnd;
     }
 
     //- The lane types of the pair passes: eight pairs with AVX-512 (one
@@ -1454,7 +1570,7 @@ namespace
     (
         const std::size_t np, const int* pa, const int* pb, const int* spc,
         const int s0, const Vec<2>* x, const Vec<2>* v, const Vec<2>* ap,
-        double* pFn, double* pDt, double* pGt, Vec<2>* pNp,
+        const double* tr, double* pFn, double* pDt, double* pGt, Vec<2>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
     )
@@ -1471,14 +1587,14 @@ namespace
     (
         const std::size_t np, const int* pa, const int* pb, const int* spc,
         const int s0, const Vec<3>* x, const Vec<3>* v, const Vec<3>* ap,
-        double* pFn, Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
+        const double* tr, double* pFn, Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
     )
     {
-        return rejectLanes3D<PairLane3D, Mixed>
+        return rejectLanes3D<PairLane3D, Mixed, true, true>
         (
-            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            np, pa, pb, spc, s0, x, v, ap, tr, pFn, pDt, pGt, pNp, dt, r0,
             invMsum, work, nw, nRejected
         );
     }
@@ -1828,9 +1944,15 @@ void Engine<D>::computeContacts()
         // for all: the rejection is its test, lane by lane)
         pairWork_.resize(np);
         std::size_t nw = 0;
+        if (D == 3)
+        {
+            pairTravel_.resize(x_.size());
+            grainTravel<D>(x_.size(), v, ap, dt, pairTravel_.data());
+        }
         c0 = rejectLanesExact<!Mono>
         (
-            np, pa, pb, spc, sL, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            np, pa, pb, spc, sL, x, v, ap, pairTravel_.data(), pFn, pDt,
+            pGt, pNp, dt, r0,
             invMsum0, pairWork_.data(), nw, stats_.nPairsRejectedVectorised
         );
         const int* __restrict work = pairWork_.data();
@@ -1842,6 +1964,9 @@ void Engine<D>::computeContacts()
      && !(Friction && exactT)
     )
     {
+        pairWork_.resize(np);
+        pairTravel_.resize(x_.size());
+        grainTravel<D>(x_.size(), v, ap, dt, pairTravel_.data());
         // (the casts are the identity in 3D, the only case that gets here)
         typedef PairLane3D PairLane;
         c0 = pairsLanes3D<PairLane, Law, Friction, Sample, !Mono>
@@ -1849,14 +1974,14 @@ void Engine<D>::computeContacts()
             np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
             reinterpret_cast<const Vec<3>*>(x),
             reinterpret_cast<const Vec<3>*>(v),
-            reinterpret_cast<const Vec<3>*>(ap),
+            reinterpret_cast<const Vec<3>*>(ap), pairTravel_.data(),
             reinterpret_cast<const Vec<3>*>(w), pFn,
             reinterpret_cast<Vec<3>*>(pDt),
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
             reinterpret_cast<Vec<3>*>(timp), tdamp,
             PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
             r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
-            stats_.nPairsVectorised
+            stats_.nPairsVectorised, pairWork_.data()
         );
     }
 #endif
