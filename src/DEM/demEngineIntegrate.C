@@ -22,6 +22,11 @@ namespace dem
 #ifdef AEOLIAN_DEM_SSE2
 namespace
 {
+    //- The sum of a spin's components (the finiteness test: no square
+    //  root)
+    inline double sumOf(const double w) { return w; }
+    inline double sumOf(const Vec<3>& w) { return (w.c[0] + w.c[1]) + w.c[2]; }
+
     //- The update of the locals in 2D (integrateLocals' second pass) with
     //  the x and y components of each vector in one SSE2 register: the
     //  operations of the plain loop in its order, so bitwise the same
@@ -467,7 +472,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         // a sum without compares, branches or overflow)
         Vec<D> xv = x1 - x1;
         xv += v1 - v1;
-        notFinite += Kinematics<D>::magT(w[i] - w[i]);
+        notFinite += sumOf(w[i] - w[i]);
         for (int k = 0; k < D; ++k) notFinite += xv[k];
         const double s0 = skin0[i];
         moved = std::max(moved, magSqr(x1 - x0[i]) - 0.25*s0*s0);
