@@ -740,6 +740,21 @@ namespace
         }
     }
 
+    //- The grains a and b of the W pairs listed at id
+    template<int W>
+    inline void pairGrains
+    (
+        const int* __restrict pa, const int* __restrict pb, const int* id,
+        int* a, int* b
+    )
+    {
+        for (int k = 0; k < W; ++k)
+        {
+            a[k] = pa[id[k]];
+            b[k] = pb[id[k]];
+        }
+    }
+
     //- The pairs c, ..., c + W - 1 not in apart appended to work in
     //  order (nw of them)
     template<class L>
@@ -917,11 +932,7 @@ namespace
         {
             const int* id = work + q;
             int ia[W], ib[W];
-            for (int k = 0; k < W; ++k)
-            {
-                ia[k] = pa[id[k]];
-                ib[k] = pb[id[k]];
-            }
+            pairGrains<W>(pa, pb, id, ia, ib);
             L DX, DY, DVX, DVY, DAX, DAY;
             P::difference(x, ib, ia, DX, DY);
             P::difference(v, ia, ib, DVX, DVY);
@@ -1379,8 +1390,7 @@ namespace
         const std::size_t cEnd = rejectLanes3D<L, Mixed, Friction, false>
         (
             np, pa, pb, spc, s0, x, v, ap, tr, pFn, pDt, nullptr, nullptr,
-            dt0,
-            r0, invMsum0, work, nw, nRejected
+            dt0, r0, invMsum0, work, nw, nRejected
         );
 
         // Pass 2: the pairs not rejected, W at a time (the accumulations
@@ -1390,11 +1400,7 @@ namespace
         {
             const int* id = work + q;
             int ia[W], ib[W];
-            for (int k = 0; k < W; ++k)
-            {
-                ia[k] = pa[id[k]];
-                ib[k] = pb[id[k]];
-            }
+            pairGrains<W>(pa, pb, id, ia, ib);
             const V3L<L> D = gather3<L>(x, ib) - gather3<L>(x, ia);
             const V3L<L> DV = gather3<L>(v, ia) - gather3<L>(v, ib);
             const V3L<L> DA = gather3<L>(ap, ia) - gather3<L>(ap, ib);
