@@ -179,6 +179,11 @@ private:
     // Each grain's bound of its travel within the step (the lanes' quick
     // rejection in 3D)
     std::vector<double> pairTravel_;
+    // Each pair's flag of a grain of another species than pairOtherSpecies_
+    // (the lanes' one, among fixed ones), valid until the next build
+    std::vector<unsigned char> pairOther_;
+    bool pairOtherValid_ = false;
+    int pairOtherSpecies_ = -1;
 
     // Step accumulators (locals)
     std::vector<Vec<D>> imp_, mom_;

@@ -608,19 +608,23 @@ namespace
         }
     };
 
-    //- The bits of the W pairs (a[k], b[k]) with a grain not of species
-    //  s0 (the lanes' species; the other species are fixed grains)
-    inline int otherSpecies
+    //- The bits of the W pairs from po whose flag is set (a pair with a
+    //  grain of another species than the lanes': pairOther_)
+    inline int otherBits(const unsigned char* __restrict po, const int W)
+    {
+        int bits = 0;
+        for (int k = 0; k < W; ++k) bits |= int(po[k] != 0) << k;
+        return bits;
+    }
+
+    //- The same of the W pairs listed at id
+    inline int otherBits
     (
-        const int* __restrict spc, const int s0, const int* a,
-        const int* b, const int W
+        const unsigned char* __restrict po, const int* id, const int W
     )
     {
         int bits = 0;
-        for (int k = 0; k < W; ++k)
-        {
-            bits |= int((spc[a[k]] != s0) | (spc[b[k]] != s0)) << k;
-        }
+        for (int k = 0; k < W; ++k) bits |= int(po[id[k]] != 0) << k;
         return bits;
     }
 
@@ -802,7 +806,7 @@ namespace
     (
         const std::size_t np,
         const int* __restrict pa, const int* __restrict pb,
-        const int* __restrict spc, const int s0,
+        const unsigned char* __restrict po,
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
         const Vec<2>* __restrict ap, double* __restrict pFn,
         double* __restrict pDt, double* __restrict pGt,
@@ -839,7 +843,7 @@ namespace
             // is never rejected here: pair() does it all)
             const int apart =
                 Mixed
-              ? am.bits() & ~otherSpecies(spc, s0, pa + c, pb + c, W)
+              ? am.bits() & ~otherBits(po + c, W)
               : am.bits();
             if (Mixed) am = P::mask(apart);
             P::store(pFn + c, select(am, L(0.0), pf));
@@ -884,7 +888,7 @@ namespace
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
-        const int* __restrict spc, const int s0,
+        const unsigned char* __restrict po,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
         const Vec<2>* __restrict ap, const double* __restrict w,
@@ -921,7 +925,7 @@ namespace
         long nRejected = 0;
         const std::size_t cEnd = rejectLanes2D<L, Mixed, Friction, false>
         (
-            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, nullptr, nullptr, dt0,
+            np, pa, pb, po, x, v, ap, pFn, pDt, nullptr, nullptr, dt0,
             r0, invMsum0, work, nw, nRejected
         );
 
@@ -962,7 +966,7 @@ namespace
             if (Mixed)
             {
                 // (a pair with a grain of another species: pair(), below)
-                const int other = otherSpecies(spc, s0, ia, ib, W);
+                const int other = otherBits(po, id, W);
                 whole &= ~other;
                 none &= ~other;
             }
@@ -1304,7 +1308,7 @@ namespace
     (
         const std::size_t np,
         const int* __restrict pa, const int* __restrict pb,
-        const int* __restrict spc, const int s0,
+        const unsigned char* __restrict po,
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
         const Vec<3>* __restrict ap, const double* __restrict tr,
         double* __restrict pFn,
@@ -1327,7 +1331,7 @@ namespace
             // (Mixed: a pair with a grain of another species, a fixed one,
             // is never rejected here: pair() does it all)
             const int other =
-                Mixed ? otherSpecies(spc, s0, pa + c, pb + c, W) : 0;
+                Mixed ? otherBits(po + c, W) : 0;
             const int apart = apart3D
             (
                 x, v, ap, tr, pFn + c, pa + c, pb + c, invMsum, rs, rsFar,
@@ -1360,7 +1364,7 @@ namespace
     (
         const std::size_t np, F& pair, G& sample,
         const int* __restrict pa, const int* __restrict pb,
-        const int* __restrict spc, const int s0,
+        const unsigned char* __restrict po,
         const int* __restrict pta, const int* __restrict ptb,
         const Vec<3>* __restrict x, const Vec<3>* __restrict v,
         const Vec<3>* __restrict ap, const double* __restrict tr,
@@ -1389,7 +1393,7 @@ namespace
         long nRejected = 0;
         const std::size_t cEnd = rejectLanes3D<L, Mixed, Friction, false>
         (
-            np, pa, pb, spc, s0, x, v, ap, tr, pFn, pDt, nullptr, nullptr,
+            np, pa, pb, po, x, v, ap, tr, pFn, pDt, nullptr, nullptr,
             dt0, r0, invMsum0, work, nw, nRejected
         );
 
@@ -1427,7 +1431,7 @@ namespace
             if (Mixed)
             {
                 // (a pair with a grain of another species: pair(), below)
-                const int other = otherSpecies(spc, s0, ia, ib, W);
+                const int other = otherBits(po, id, W);
                 whole &= ~other;
                 none &= ~other;
             }
@@ -1574,8 +1578,9 @@ namespace
     template<bool Mixed>
     inline std::size_t rejectLanesExact
     (
-        const std::size_t np, const int* pa, const int* pb, const int* spc,
-        const int s0, const Vec<2>* x, const Vec<2>* v, const Vec<2>* ap,
+        const std::size_t np, const int* pa, const int* pb,
+        const unsigned char* po, const Vec<2>* x, const Vec<2>* v,
+        const Vec<2>* ap,
         const double* tr, double* pFn, double* pDt, double* pGt, Vec<2>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
@@ -1583,7 +1588,7 @@ namespace
     {
         return rejectLanes2D<PairLane2D, Mixed, true, true>
         (
-            np, pa, pb, spc, s0, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
+            np, pa, pb, po, x, v, ap, pFn, pDt, pGt, pNp, dt, r0,
             invMsum, work, nw, nRejected
         );
     }
@@ -1591,8 +1596,9 @@ namespace
     template<bool Mixed>
     inline std::size_t rejectLanesExact
     (
-        const std::size_t np, const int* pa, const int* pb, const int* spc,
-        const int s0, const Vec<3>* x, const Vec<3>* v, const Vec<3>* ap,
+        const std::size_t np, const int* pa, const int* pb,
+        const unsigned char* po, const Vec<3>* x, const Vec<3>* v,
+        const Vec<3>* ap,
         const double* tr, double* pFn, Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
@@ -1600,7 +1606,7 @@ namespace
     {
         return rejectLanes3D<PairLane3D, Mixed, true, true>
         (
-            np, pa, pb, spc, s0, x, v, ap, tr, pFn, pDt, pGt, pNp, dt, r0,
+            np, pa, pb, po, x, v, ap, tr, pFn, pDt, pGt, pNp, dt, r0,
             invMsum, work, nw, nRejected
         );
     }
@@ -1642,6 +1648,28 @@ void Engine<D>::computeContacts()
         if (sL == ns) sL = -1;
     }
     const int s0 = sL < 0 ? 0 : sL;
+
+    // Mixed (a moving species among fixed ones): each pair's flag of a
+    // grain of another species, made once a list (the lanes leave those
+    // pairs to pair())
+#ifdef AEOLIAN_DEM_SSE2
+    if (!Mono && sL >= 0 && set_.vectorisePairs)
+    {
+        const std::size_t np = pa_.size();
+        if (!pairOtherValid_ || pairOtherSpecies_ != sL)
+        {
+            pairOther_.resize(np);
+            for (std::size_t c = 0; c < np; ++c)
+            {
+                pairOther_[c] =
+                    (spc_[pa_[c]] != sL) | (spc_[pb_[c]] != sL);
+            }
+            pairOtherValid_ = true;
+            pairOtherSpecies_ = sL;
+        }
+    }
+    const unsigned char* __restrict po = pairOther_.data();
+#endif
     const Law osc0 = ns ? pairLaw[s0*ns + s0] : Law();
     const double r0 = ns ? 0.5*species_[s0].d : 0;
     const double invMsum0 = ns ? 2.0/species_[s0].mass() : 0;
@@ -1930,7 +1958,7 @@ void Engine<D>::computeContacts()
         typedef PairLane2D PairLane;
         c0 = pairsLanes2D<PairLane, Law, Friction, Sample, !Mono>
         (
-            np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
+            np, pair, sampleLane, pa, pb, po, pta, ptb,
             reinterpret_cast<const Vec<2>*>(x),
             reinterpret_cast<const Vec<2>*>(v),
             reinterpret_cast<const Vec<2>*>(ap),
@@ -1957,7 +1985,7 @@ void Engine<D>::computeContacts()
         }
         c0 = rejectLanesExact<!Mono>
         (
-            np, pa, pb, spc, sL, x, v, ap, pairTravel_.data(), pFn, pDt,
+            np, pa, pb, po, x, v, ap, pairTravel_.data(), pFn, pDt,
             pGt, pNp, dt, r0,
             invMsum0, pairWork_.data(), nw, stats_.nPairsRejectedVectorised
         );
@@ -1977,7 +2005,7 @@ void Engine<D>::computeContacts()
         typedef PairLane3D PairLane;
         c0 = pairsLanes3D<PairLane, Law, Friction, Sample, !Mono>
         (
-            np, pair, sampleLane, pa, pb, spc, sL, pta, ptb,
+            np, pair, sampleLane, pa, pb, po, pta, ptb,
             reinterpret_cast<const Vec<3>*>(x),
             reinterpret_cast<const Vec<3>*>(v),
             reinterpret_cast<const Vec<3>*>(ap), pairTravel_.data(),

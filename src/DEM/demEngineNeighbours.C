@@ -715,6 +715,7 @@ void Engine<D>::build()
     moved_ = false;
     indicesStable_ = true;
     ++stats_.nRebuilds;
+    pairOtherValid_ = false;
 }
 
 // * * * * * * * * * * * * * * Instantiations  * * * * * * * * * * * * * * * //
