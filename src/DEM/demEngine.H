@@ -179,6 +179,7 @@ private:
     // Each grain's bound of its travel within the step (the lanes' quick
     // rejection in 3D)
     std::vector<double> pairTravel_;
+    int nFast_ = 0;             // grains and ghosts with a skin of their own
     // Each pair's flag of a grain of another species than pairOtherSpecies_
     // (the lanes' one, among fixed ones), valid until the next build
     std::vector<unsigned char> pairOther_;
@@ -278,6 +279,11 @@ private:
         }
 
         void buildLaws();
+
+        //- The grains' own travel bounds of a step dt (pairTravel_) for
+        //  the 3D lanes' first rejection test, or nullptr where it does
+        //  not pay
+        const double* travelBounds(double dt);
 
         //- The Hertz-Mindlin law of a pair of classes and of a class
         //  against the walls

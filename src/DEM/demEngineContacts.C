@@ -1231,9 +1231,10 @@ namespace
     //  b[k]): the bits of the lanes apart by more than their grains can
     //  close within the step (grainTravel(): tr), or, for the lanes apart
     //  at the start that this does not reject, by more than they can
-    //  close (relativeTravel(), in its order); pf, the pairs' forces of
-    //  the last step, at f, bound their acceleration with invMsum; hdt =
-    //  dt^2/2
+    //  close (relativeTravel(), in its order); without tr (most grains
+    //  fast, where the first test rejects few pairs) the second test
+    //  alone. pf, the pairs' forces of the last step, at f, bound their
+    //  acceleration with invMsum; hdt = dt^2/2
     template<class L>
     inline __attribute__((always_inline)) int apart3D
     (
@@ -1246,10 +1247,14 @@ namespace
         const V3L<L> D = gather3<L>(x, b) - gather3<L>(x, a);
         const L aFn = absL(Pack<L>::load(f)*invMsum);
         const L dist2 = dotL(D, D);
-        const L rr =
-            rs + ((Pack<L>::gather(tr, a) + Pack<L>::gather(tr, b)) + aFn*hdt);
-        const typename Pack<L>::M am = dist2 > rr*rr;
-        if (!((dist2 > rsFar*rsFar) && !am).bits()) return am.bits();
+        if (tr)
+        {
+            const L rr =
+                rs
+              + ((Pack<L>::gather(tr, a) + Pack<L>::gather(tr, b)) + aFn*hdt);
+            const typename Pack<L>::M am = dist2 > rr*rr;
+            if (!((dist2 > rsFar*rsFar) && !am).bits()) return am.bits();
+        }
         const L vs = sumAbs(gather3<L>(v, a) - gather3<L>(v, b));
         const L as = sumAbs(gather3<L>(ap, a) - gather3<L>(ap, b)) + aFn;
         const L rt = rs + (vs + halfDt*as)*dt;
@@ -1612,6 +1617,23 @@ namespace
     }
 }
 #endif
+
+
+template<int D>
+const double* Engine<D>::travelBounds(const double dt)
+{
+#ifdef AEOLIAN_DEM_SSE2
+    // (with a quarter of the grains or more fast, the first test of the
+    // 3D rejection rejects too few pairs to pay: none)
+    const std::size_t n = x_.size();
+    if (4*std::size_t(nFast_) >= n) return nullptr;
+    pairTravel_.resize(n);
+    grainTravel<D>(n, v_.data(), aPrev_.data(), dt, pairTravel_.data());
+    return pairTravel_.data();
+#else
+    return nullptr;
+#endif
+}
 
 
 template<int D>
@@ -1978,14 +2000,10 @@ void Engine<D>::computeContacts()
         // for all: the rejection is its test, lane by lane)
         pairWork_.resize(np);
         std::size_t nw = 0;
-        if (D == 3)
-        {
-            pairTravel_.resize(x_.size());
-            grainTravel<D>(x_.size(), v, ap, dt, pairTravel_.data());
-        }
+        const double* tr = D == 3 ? travelBounds(dt) : nullptr;
         c0 = rejectLanesExact<!Mono>
         (
-            np, pa, pb, po, x, v, ap, pairTravel_.data(), pFn, pDt,
+            np, pa, pb, po, x, v, ap, tr, pFn, pDt,
             pGt, pNp, dt, r0,
             invMsum0, pairWork_.data(), nw, stats_.nPairsRejectedVectorised
         );
@@ -1999,8 +2017,7 @@ void Engine<D>::computeContacts()
     )
     {
         pairWork_.resize(np);
-        pairTravel_.resize(x_.size());
-        grainTravel<D>(x_.size(), v, ap, dt, pairTravel_.data());
+        const double* tr = travelBounds(dt);
         // (the casts are the identity in 3D, the only case that gets here)
         typedef PairLane3D PairLane;
         c0 = pairsLanes3D<PairLane, Law, Friction, Sample, !Mono>
@@ -2008,7 +2025,7 @@ void Engine<D>::computeContacts()
             np, pair, sampleLane, pa, pb, po, pta, ptb,
             reinterpret_cast<const Vec<3>*>(x),
             reinterpret_cast<const Vec<3>*>(v),
-            reinterpret_cast<const Vec<3>*>(ap), pairTravel_.data(),
+            reinterpret_cast<const Vec<3>*>(ap), tr,
             reinterpret_cast<const Vec<3>*>(w), pFn,
             reinterpret_cast<Vec<3>*>(pDt),
             reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),

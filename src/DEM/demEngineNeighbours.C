@@ -322,6 +322,7 @@ void Engine<D>::build()
         bs[s] = i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
         if (bs[s] > set_.skin) fastSorted.push_back(s);
     }
+    nFast_ = int(fastSorted.size());
 #ifdef AEOLIAN_DEM_AVX512
     // (the positions by component, for the fast grains' scans in lanes)
     if (!fastSorted.empty())
