@@ -1579,14 +1579,15 @@ namespace
 #endif
 
     //- The exact tangential contact's quick rejection on the lanes of the
-    //  dimension (rejectLanes2D, rejectLanes3D)
+    //  dimension (rejectLanes2D, rejectLanes3D; tr, the grains' travel
+    //  bounds, for 3D: nullptr in 2D)
     template<bool Mixed>
     inline std::size_t rejectLanesExact
     (
         const std::size_t np, const int* pa, const int* pb,
         const unsigned char* po, const Vec<2>* x, const Vec<2>* v,
-        const Vec<2>* ap,
-        const double* tr, double* pFn, double* pDt, double* pGt, Vec<2>* pNp,
+        const Vec<2>* ap, const double* tr, double* pFn,
+        double* pDt, double* pGt, Vec<2>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
     )
@@ -1603,8 +1604,8 @@ namespace
     (
         const std::size_t np, const int* pa, const int* pb,
         const unsigned char* po, const Vec<3>* x, const Vec<3>* v,
-        const Vec<3>* ap,
-        const double* tr, double* pFn, Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
+        const Vec<3>* ap, const double* tr, double* pFn,
+        Vec<3>* pDt, Vec<3>* pGt, Vec<3>* pNp,
         const double dt, const double r0, const double invMsum, int* work,
         std::size_t& nw, long& nRejected
     )
@@ -1623,10 +1624,10 @@ template<int D>
 const double* Engine<D>::travelBounds(const double dt)
 {
 #ifdef AEOLIAN_DEM_SSE2
-    // (with a quarter of the grains or more fast, the first test of the
-    // 3D rejection rejects too few pairs to pay: none)
+    // (in 2D, or with a quarter of the grains or more fast, the first
+    // test rejects too few pairs to pay: none)
     const std::size_t n = x_.size();
-    if (4*std::size_t(nFast_) >= n) return nullptr;
+    if (D != 3 || 4*std::size_t(nFast_) >= n) return nullptr;
     pairTravel_.resize(n);
     grainTravel<D>(n, v_.data(), aPrev_.data(), dt, pairTravel_.data());
     return pairTravel_.data();
@@ -2000,12 +2001,11 @@ void Engine<D>::computeContacts()
         // for all: the rejection is its test, lane by lane)
         pairWork_.resize(np);
         std::size_t nw = 0;
-        const double* tr = D == 3 ? travelBounds(dt) : nullptr;
         c0 = rejectLanesExact<!Mono>
         (
-            np, pa, pb, po, x, v, ap, tr, pFn, pDt,
-            pGt, pNp, dt, r0,
-            invMsum0, pairWork_.data(), nw, stats_.nPairsRejectedVectorised
+            np, pa, pb, po, x, v, ap, travelBounds(dt), pFn, pDt, pGt, pNp,
+            dt, r0, invMsum0, pairWork_.data(), nw,
+            stats_.nPairsRejectedVectorised
         );
         const int* __restrict work = pairWork_.data();
         for (std::size_t q = 0; q < nw; ++q) pair(work[q]);

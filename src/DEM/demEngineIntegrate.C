@@ -19,14 +19,17 @@ namespace dem
 {
 // * * * * * * * * * * * * * * * * Evolution * * * * * * * * * * * * * * * * //
 
-#ifdef AEOLIAN_DEM_SSE2
 namespace
 {
     //- The sum of a spin's components (the finiteness test: no square
     //  root)
     inline double sumOf(const double w) { return w; }
     inline double sumOf(const Vec<3>& w) { return (w.c[0] + w.c[1]) + w.c[2]; }
+}
 
+#ifdef AEOLIAN_DEM_SSE2
+namespace
+{
     //- The update of the locals in 2D (integrateLocals' second pass) with
     //  the x and y components of each vector in one SSE2 register: the
     //  operations of the plain loop in its order, so bitwise the same
