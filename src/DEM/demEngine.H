@@ -60,6 +60,7 @@ Description
 #define aeolianDEM_demEngine_H
 
 #include "demVector.H"
+#include "demAccumulators.H"
 #include "demNormalOscillator.H"
 #include "demTangentialOscillator.H"
 #include "demHertzMindlin.H"
@@ -186,11 +187,10 @@ private:
     bool pairOtherValid_ = false;
     int pairOtherSpecies_ = -1;
 
-    // Step accumulators (locals)
-    std::vector<Vec<D>> imp_, mom_;
-    std::vector<Spin> timp_;
-    std::vector<double> tdamp_;     // per grain: sum of etat l^2 tIn over its
-                                    // sticking contacts (the spin's own damping)
+    // Step accumulators (locals and a sink): the impulse and position
+    // moment, the angular impulse and the spin's own damping
+    AlignedVector<Accum<D>> acc_;
+    AlignedVector<SpinAccum<Spin>> sacc_;
 
     // Pair list with history; accumulation targets of each pair; the
     // local particle whose search generated it
@@ -228,7 +228,7 @@ private:
     bool needBuild_ = true;
     bool reflectorsClear_ = false;      // no local within reach of a reflector
     bool moved_ = false;                // a local used up half its skin
-    bool accumulatorsZero_ = false;     // imp_, mom_, timp_ zero (locals)
+    bool accumulatorsZero_ = false;     // acc_, sacc_ zero (locals)
     double rMax_ = 0;
 
     // Scratch arrays of build(), kept between builds
@@ -500,14 +500,12 @@ public:
         //- A fixed grain's step: at rest, its accumulators cleared
         void fixedGrain(int i)
         {
-            imp_[i] = Vec<D>::zero();
-            mom_[i] = Vec<D>::zero();
+            acc_[i] = Accum<D>::zero();
             v_[i] = Vec<D>::zero();
             aPrev_[i] = Vec<D>::zero();
             wdotPrev_[i] = Rot<D>::zero();
             w_[i] = Rot<D>::zero();
-            timp_[i] = Rot<D>::zero();
-            tdamp_[i] = 0;
+            sacc_[i] = SpinAccum<Spin>{Rot<D>::zero(), 0};
         }
 
         //- Whether particle i is of a fixed class

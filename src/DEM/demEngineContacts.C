@@ -893,9 +893,8 @@ namespace
         const Vec<2>* __restrict x, const Vec<2>* __restrict v,
         const Vec<2>* __restrict ap, const double* __restrict w,
         double* __restrict pFn,
-        double* __restrict pDt, Vec<2>* __restrict imp,
-        Vec<2>* __restrict mom, double* __restrict timp,
-        double* __restrict tdamp,
+        double* __restrict pDt, Accum<2>* __restrict acc,
+        SpinAccum<double>* __restrict sacc,
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0,
         const double invMsum0, const double invDsum0, const Material& pm,
@@ -1050,11 +1049,16 @@ namespace
             nContacts += nWhole;
             nVectorised += nWhole;
 
-            // The accumulations, lane by lane in the order of the pairs
-            double fnL[W], tL[W], tdL[W], jrL[W];
-            __m128d IL[W], ML[W];
-            P::store(tL, T); P::store(tdL, TD);
-            if (Friction && roll.on) P::store(jrL, JR);
+            // The accumulations, lane by lane in the order of the pairs:
+            // each grain's records {imp, mom} and {timp, tdamp} with one
+            // vector operation each (component by component, as pair())
+            double fnL[W], jrL[W];
+            __m128d IL[W], ML[W], TL[W];
+            if (Friction)
+            {
+                P::interleave(T, TD, TL);
+                if (roll.on) P::store(jrL, JR);
+            }
             P::interleave(IX, IY, IL);
             P::interleave(MX, MY, ML);
             __m128d NL[W], FL[W];
@@ -1077,27 +1081,43 @@ namespace
                 const int ta = pta[ck], tb = ptb[ck];
                 if (Friction)
                 {
-                    timp[ta] += tL[k]; timp[tb] += tL[k];
-                    tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
-                    if (roll.on) { timp[ta] += jrL[k]; timp[tb] -= jrL[k]; }
+                    double* sa = &sacc[ta].timp;
+                    double* sb = &sacc[tb].timp;
+                    _mm_store_pd(sa, _mm_add_pd(_mm_load_pd(sa), TL[k]));
+                    _mm_store_pd(sb, _mm_add_pd(_mm_load_pd(sb), TL[k]));
+                    if (roll.on)
+                    {
+                        sacc[ta].timp += jrL[k];
+                        sacc[tb].timp -= jrL[k];
+                    }
                 }
-                // (imp and mom component by component, as pair())
-                _mm_storeu_pd
+#ifdef AEOLIAN_DEM_AVX2
+                const __m256d IM = _mm256_insertf128_pd
                 (
-                    imp[ta].c, _mm_add_pd(_mm_loadu_pd(imp[ta].c), IL[k])
+                    _mm256_castpd128_pd256(IL[k]), ML[k], 1
                 );
-                _mm_storeu_pd
+                double* aa = acc[ta].imp.c;
+                double* ab = acc[tb].imp.c;
+                _mm256_store_pd(aa, _mm256_add_pd(_mm256_load_pd(aa), IM));
+                _mm256_store_pd(ab, _mm256_sub_pd(_mm256_load_pd(ab), IM));
+#else
+                _mm_store_pd
                 (
-                    mom[ta].c, _mm_add_pd(_mm_loadu_pd(mom[ta].c), ML[k])
+                    acc[ta].imp.c, _mm_add_pd(_mm_load_pd(acc[ta].imp.c), IL[k])
                 );
-                _mm_storeu_pd
+                _mm_store_pd
                 (
-                    imp[tb].c, _mm_sub_pd(_mm_loadu_pd(imp[tb].c), IL[k])
+                    acc[ta].mom.c, _mm_add_pd(_mm_load_pd(acc[ta].mom.c), ML[k])
                 );
-                _mm_storeu_pd
+                _mm_store_pd
                 (
-                    mom[tb].c, _mm_sub_pd(_mm_loadu_pd(mom[tb].c), ML[k])
+                    acc[tb].imp.c, _mm_sub_pd(_mm_load_pd(acc[tb].imp.c), IL[k])
                 );
+                _mm_store_pd
+                (
+                    acc[tb].mom.c, _mm_sub_pd(_mm_load_pd(acc[tb].mom.c), ML[k])
+                );
+#endif
                 if (Sample)
                 {
                     double nk[2], Fk[2];
@@ -1218,6 +1238,46 @@ namespace
         {
             r[k].c[0] = X[k]; r[k].c[1] = Y[k]; r[k].c[2] = Z[k];
         }
+    }
+
+    //- Lane k of a as the jth entry of record r[k]
+    template<class L, int S>
+    inline void toRecords(const L& a, double (*r)[S], const int j)
+    {
+        const int W = Pack<L>::W;
+        double X[W];
+        Pack<L>::store(X, a);
+        for (int k = 0; k < W; ++k) r[k][j] = X[k];
+    }
+
+    //- A grain's record {timp, tdamp} (3D) plus the lane's record
+    inline void addRecord(double* __restrict t, const double (&a)[4])
+    {
+#ifdef AEOLIAN_DEM_AVX2
+        _mm256_storeu_pd(t, _mm256_add_pd(_mm256_loadu_pd(t), _mm256_loadu_pd(a)));
+#else
+        for (int j = 0; j < 4; ++j) t[j] += a[j];
+#endif
+    }
+
+    //- A grain's record {imp, mom} (3D) plus (minus) the lane's record
+    inline void addRecord(double* __restrict t, const double (&a)[6])
+    {
+#ifdef AEOLIAN_DEM_AVX2
+        _mm256_storeu_pd(t, _mm256_add_pd(_mm256_loadu_pd(t), _mm256_loadu_pd(a)));
+        _mm_storeu_pd(t + 4, _mm_add_pd(_mm_loadu_pd(t + 4), _mm_loadu_pd(a + 4)));
+#else
+        for (int j = 0; j < 6; ++j) t[j] += a[j];
+#endif
+    }
+    inline void subtractRecord(double* __restrict t, const double (&a)[6])
+    {
+#ifdef AEOLIAN_DEM_AVX2
+        _mm256_storeu_pd(t, _mm256_sub_pd(_mm256_loadu_pd(t), _mm256_loadu_pd(a)));
+        _mm_storeu_pd(t + 4, _mm_sub_pd(_mm_loadu_pd(t + 4), _mm_loadu_pd(a + 4)));
+#else
+        for (int j = 0; j < 6; ++j) t[j] -= a[j];
+#endif
     }
 
     //- |a| lane by lane, and a's sum from 0 (as relativeTravel())
@@ -1375,8 +1435,7 @@ namespace
         const Vec<3>* __restrict ap, const double* __restrict tr,
         const Vec<3>* __restrict w,
         double* __restrict pFn, Vec<3>* __restrict pDt,
-        Vec<3>* __restrict imp, Vec<3>* __restrict mom,
-        Vec<3>* __restrict timp, double* __restrict tdamp,
+        Accum<3>* __restrict acc, SpinAccum<Vec<3>>* __restrict sacc,
         const PairLanes<Law, L>& law, const double dt0, const double meff0,
         const double r0, const double invMsum0, const double invDsum0,
         const Material& pm, const RollingLanes& roll, double& maxRatio,
@@ -1510,14 +1569,19 @@ namespace
             nContacts += nWhole;
             nVectorised += nWhole;
 
-            // The lanes in the order of the pairs
-            Vec<3> IL[W], ML[W], dTL[W], TL[W], JRL[W];
-            double tdL[W];
-            lanes3(I, IL); lanes3(M, ML);
+            // The lanes in the order of the pairs; the impulses, moments,
+            // torques and damping as the grains' records {imp, mom} and
+            // {timp, tdamp} (IM, TT: one vector operation per record)
+            Vec<3> dTL[W], JRL[W];
+            double IM[W][6], TT[W][4];
+            toRecords(I.x, IM, 0); toRecords(I.y, IM, 1);
+            toRecords(I.z, IM, 2); toRecords(M.x, IM, 3);
+            toRecords(M.y, IM, 4); toRecords(M.z, IM, 5);
             if (Friction)
             {
-                lanes3(dT, dTL); lanes3(T, TL);
-                P::store(tdL, TD);
+                lanes3(dT, dTL);
+                toRecords(T.x, TT, 0); toRecords(T.y, TT, 1);
+                toRecords(T.z, TT, 2); toRecords(TD, TT, 3);
                 if (roll.on) lanes3(JR, JRL);
             }
             Vec<3> NL[W], FL[W];
@@ -1542,15 +1606,20 @@ namespace
                     continue;
                 }
                 const int ta = pta[ck], tb = ptb[ck];
+                // (component by component, as pair())
                 if (Friction)
                 {
                     pDt[ck] = dTL[k];
-                    timp[ta] += TL[k]; timp[tb] += TL[k];
-                    tdamp[ta] += tdL[k]; tdamp[tb] += tdL[k];
-                    if (roll.on) { timp[ta] += JRL[k]; timp[tb] -= JRL[k]; }
+                    addRecord(sacc[ta].timp.c, TT[k]);
+                    addRecord(sacc[tb].timp.c, TT[k]);
+                    if (roll.on)
+                    {
+                        sacc[ta].timp += JRL[k];
+                        sacc[tb].timp -= JRL[k];
+                    }
                 }
-                imp[ta] += IL[k]; mom[ta] += ML[k];
-                imp[tb] -= IL[k]; mom[tb] -= ML[k];
+                addRecord(acc[ta].imp.c, IM[k]);
+                subtractRecord(acc[tb].imp.c, IM[k]);
                 if (Sample)
                 {
                     sample(ck, fnL[k], NL[k].c, FL[k].c);
@@ -1727,10 +1796,8 @@ void Engine<D>::computeContacts()
     // contact oscillators of a grain share its inertia; see pair()), of
     // the locals and the ghosts (step(): countContacts, the exchange)
     const int* __restrict cnt = coord_.data();
-    Vec<D>* __restrict imp = imp_.data();
-    Vec<D>* __restrict mom = mom_.data();
-    Spin* __restrict timp = timp_.data();
-    double* __restrict tdamp = tdamp_.data();
+    Accum<D>* __restrict acc = acc_.data();
+    SpinAccum<Spin>* __restrict sacc = sacc_.data();
     const std::size_t np = pa_.size();
 
     // One pair, any case (the reference path)
@@ -1861,8 +1928,8 @@ void Engine<D>::computeContacts()
                 Ft = K::vector(-JtA, nA);
                 I += Ft;
                 M += K::vector(-turnedTo(Pt, n, nA), nA);
-                timp[ta] += K::torque(la, nA, -JtA);
-                timp[tb] += K::torque(lb, nA, -JtA);
+                sacc[ta].timp += K::torque(la, nA, -JtA);
+                sacc[tb].timp += K::torque(lb, nA, -JtA);
                 pGt[c] = res.active ? invDt*JtA : Rot<D>::zero();
                 pNp[c] = res.active ? nA : Vec<D>::zero();
             }
@@ -1881,8 +1948,8 @@ void Engine<D>::computeContacts()
             Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
-            timp[ta] += tIn*K::torque(la, n, ft);
-            timp[tb] += tIn*K::torque(lb, n, ft);
+            sacc[ta].timp += tIn*K::torque(la, n, ft);
+            sacc[tb].timp += tIn*K::torque(lb, n, ft);
             // The spin's own damping: a sticking contact's dashpot acts on
             // the spin with the coefficient etat l^2; summed over a
             // grain's contacts it makes the spin update implicit in the
@@ -1890,8 +1957,8 @@ void Engine<D>::computeContacts()
             // update is not stable without in a packing
             if (!slide)
             {
-                tdamp[ta] += tIn*tc.etat*la*la;
-                tdamp[tb] += tIn*tc.etat*lb*lb;
+                sacc[ta].tdamp += tIn*tc.etat*la*la;
+                sacc[tb].tdamp += tIn*tc.etat*lb*lb;
             }
             }
             if (pm.muR > 0)
@@ -1912,14 +1979,14 @@ void Engine<D>::computeContacts()
                     w[a] - w[b], n, pm.muR*(ra*rb/(ra + rb))*std::abs(res.J),
                     Ieff
                 );
-                timp[ta] += Jr;
-                timp[tb] -= Jr;
+                sacc[ta].timp += Jr;
+                sacc[tb].timp -= Jr;
             }
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
-        imp[ta] += I; mom[ta] += M;
-        imp[tb] -= I; mom[tb] -= M;
+        acc[ta].imp += I; acc[ta].mom += M;
+        acc[tb].imp -= I; acc[tb].mom -= M;
         pFn[c] = res.active ? fn : 0;
 
         if (Sample)
@@ -1987,8 +2054,8 @@ void Engine<D>::computeContacts()
             reinterpret_cast<const Vec<2>*>(ap),
             reinterpret_cast<const double*>(w), pFn,
             reinterpret_cast<double*>(pDt),
-            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
-            reinterpret_cast<double*>(timp), tdamp,
+            reinterpret_cast<Accum<2>*>(acc),
+            reinterpret_cast<SpinAccum<double>*>(sacc),
             PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
             r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
@@ -2028,8 +2095,8 @@ void Engine<D>::computeContacts()
             reinterpret_cast<const Vec<3>*>(ap), tr,
             reinterpret_cast<const Vec<3>*>(w), pFn,
             reinterpret_cast<Vec<3>*>(pDt),
-            reinterpret_cast<Vec<3>*>(imp), reinterpret_cast<Vec<3>*>(mom),
-            reinterpret_cast<Vec<3>*>(timp), tdamp,
+            reinterpret_cast<Accum<3>*>(acc),
+            reinterpret_cast<SpinAccum<Vec<3>>*>(sacc),
             PairLanes<Law, PairLane>(osc0, pm, invKtPair), dt, osc0.meff(),
             r0, invMsum0, invDsum0, pm, roll, maxRatio, nContacts,
             stats_.nPairsVectorised, pairWork_.data()
@@ -2094,7 +2161,7 @@ void Engine<D>::computeContacts()
                 Ft = K::vector(-Jt, n);
                 I += Ft;
                 M += K::vector(-Pt, n);
-                timp_[i] += K::torque(l, n, -Jt);
+                sacc_[i].timp += K::torque(l, n, -Jt);
                 wGt_[c] = res.active ? invDt*Jt : Rot<D>::zero();
             }
             else
@@ -2111,12 +2178,12 @@ void Engine<D>::computeContacts()
             Ft = tIn*K::vector(ft, n);
             I += Ft;
             M += (0.5*dt)*Ft;
-            timp_[i] += tIn*K::torque(l, n, ft);
-            if (!slide) tdamp_[i] += tIn*tc.etat*l*l;
+            sacc_[i].timp += tIn*K::torque(l, n, ft);
+            if (!slide) sacc_[i].tdamp += tIn*tc.etat*l*l;
             }
             if (wm.muR > 0)
             {
-                timp_[i] += rollingImpulse
+                sacc_[i].timp += rollingImpulse
                 (
                     w_[i], n, wm.muR*r_[i]*std::abs(res.J),
                     0.4*r_[i]*r_[i]/invM_[i]
@@ -2125,8 +2192,8 @@ void Engine<D>::computeContacts()
             ftVec = invDt*Ft;
             if (!res.active) dT = Rot<D>::zero();
         }
-        imp_[i] += I;
-        mom_[i] += M;
+        acc_[i].imp += I;
+        acc_[i].mom += M;
         wFn_[c] = res.active ? fn : 0;
 
         if (Sample)

@@ -43,9 +43,8 @@ namespace
         const int* __restrict spc,
         Vec<2>* __restrict x, Vec<2>* __restrict v, double* __restrict w,
         double* __restrict wdot, Vec<2>* __restrict aPrev,
-        Vec<2>* __restrict imp,
-        Vec<2>* __restrict mom, double* __restrict timp,
-        double* __restrict tdamp, const Vec<2>* __restrict x0,
+        Accum<2>* __restrict acc, SpinAccum<double>* __restrict sacc,
+        const Vec<2>* __restrict x0,
         const double* __restrict skin0, const Vec<2>* __restrict uf,
         const double* __restrict coef, Vec<2>* __restrict dragImpulse,
         const double* sm, const double* si, double& notFinite,
@@ -67,14 +66,13 @@ namespace
             if (hasFixed && invM[i] == 0)
             {
                 // (a fixed grain: at rest, nothing accumulated moves it)
-                _mm_storeu_pd(imp[i].c, zero);
-                _mm_storeu_pd(mom[i].c, zero);
+                _mm_storeu_pd(acc[i].imp.c, zero);
+                _mm_storeu_pd(acc[i].mom.c, zero);
                 _mm_storeu_pd(v[i].c, zero);
                 _mm_storeu_pd(aPrev[i].c, zero);
                 w[i] = 0;
                 wdot[i] = 0;
-                timp[i] = 0;
-                tdamp[i] = 0;
+                _mm_storeu_pd(&sacc[i].timp, zero);
                 return;
             }
             const int sp = spc[i];
@@ -83,7 +81,7 @@ namespace
             // v1 = v0 + dt g + im imp, x1 = x + dt v0 + dt^2/2 g + im mom
             __m128d v1 = _mm_add_pd
             (
-                _mm_add_pd(v0, dtg), _mm_mul_pd(_mm_loadu_pd(imp[i].c), im)
+                _mm_add_pd(v0, dtg), _mm_mul_pd(_mm_loadu_pd(acc[i].imp.c), im)
             );
             __m128d x1 = _mm_add_pd
             (
@@ -92,10 +90,10 @@ namespace
                     _mm_add_pd(_mm_loadu_pd(x[i].c), _mm_mul_pd(v0, dtv)),
                     hg
                 ),
-                _mm_mul_pd(_mm_loadu_pd(mom[i].c), im)
+                _mm_mul_pd(_mm_loadu_pd(acc[i].mom.c), im)
             );
-            _mm_storeu_pd(imp[i].c, zero);
-            _mm_storeu_pd(mom[i].c, zero);
+            _mm_storeu_pd(acc[i].imp.c, zero);
+            _mm_storeu_pd(acc[i].mom.c, zero);
             if (Drag)
             {
                 const __m128d ur = _mm_sub_pd(_mm_loadu_pd(uf[i].c), v0);
@@ -121,10 +119,9 @@ namespace
                 );
             }
             const double w0 = w[i];
-            w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+            w[i] += (si[sp]/(1 + si[sp]*sacc[i].tdamp))*sacc[i].timp;
             wdot[i] = invDt*(w[i] - w0);
-            timp[i] = 0;
-            tdamp[i] = 0;
+            _mm_storeu_pd(&sacc[i].timp, zero);
             _mm_storeu_pd(aPrev[i].c, _mm_mul_pd(_mm_sub_pd(v1, v0), invDtv));
             _mm_storeu_pd(v[i].c, v1);
             _mm_storeu_pd(x[i].c, x1);
@@ -163,10 +160,14 @@ namespace
             const int sp0 = spc[i], sp1 = spc[i + 1];
             const __m256d im = pairOf(invM[i], invM[i + 1]);
             const __m256d v0 = _mm256_loadu_pd(v[i].c);
+            // (both grains' impulses, and their moments, from their
+            // records {imp, mom})
+            const __m256d A0 = _mm256_load_pd(acc[i].imp.c);
+            const __m256d A1 = _mm256_load_pd(acc[i + 1].imp.c);
             __m256d v1 = _mm256_add_pd
             (
                 _mm256_add_pd(v0, dtg4),
-                _mm256_mul_pd(_mm256_loadu_pd(imp[i].c), im)
+                _mm256_mul_pd(_mm256_permute2f128_pd(A0, A1, 0x20), im)
             );
             __m256d x1 = _mm256_add_pd
             (
@@ -178,10 +179,10 @@ namespace
                     ),
                     hg4
                 ),
-                _mm256_mul_pd(_mm256_loadu_pd(mom[i].c), im)
+                _mm256_mul_pd(_mm256_permute2f128_pd(A0, A1, 0x31), im)
             );
-            _mm256_storeu_pd(imp[i].c, zero4);
-            _mm256_storeu_pd(mom[i].c, zero4);
+            _mm256_store_pd(acc[i].imp.c, zero4);
+            _mm256_store_pd(acc[i + 1].imp.c, zero4);
             if (Drag)
             {
                 const __m256d ur =
@@ -213,6 +214,9 @@ namespace
             }
             const __m128d S = _mm_set_pd(si[sp1], si[sp0]);
             const __m128d w0 = _mm_loadu_pd(w + i);
+            // (both grains' {timp, tdamp})
+            const __m128d T0 = _mm_load_pd(&sacc[i].timp);
+            const __m128d T1 = _mm_load_pd(&sacc[i + 1].timp);
             const __m128d w1 = _mm_add_pd
             (
                 w0,
@@ -220,15 +224,19 @@ namespace
                 (
                     _mm_div_pd
                     (
-                        S, _mm_add_pd(one2, _mm_mul_pd(S, _mm_loadu_pd(tdamp + i)))
+                        S,
+                        _mm_add_pd
+                        (
+                            one2, _mm_mul_pd(S, _mm_unpackhi_pd(T0, T1))
+                        )
                     ),
-                    _mm_loadu_pd(timp + i)
+                    _mm_unpacklo_pd(T0, T1)
                 )
             );
             _mm_storeu_pd(w + i, w1);
             _mm_storeu_pd(wdot + i, _mm_mul_pd(invDt2, _mm_sub_pd(w1, w0)));
-            _mm_storeu_pd(timp + i, zero);
-            _mm_storeu_pd(tdamp + i, zero);
+            _mm_store_pd(&sacc[i].timp, zero);
+            _mm_store_pd(&sacc[i + 1].timp, zero);
             _mm256_storeu_pd
             (
                 aPrev[i].c, _mm256_mul_pd(_mm256_sub_pd(v1, v0), invDt4)
@@ -334,10 +342,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     Spin* __restrict w = w_.data();
     Vec<D>* __restrict aPrev = aPrev_.data();
     Spin* __restrict wdot = wdotPrev_.data();
-    Vec<D>* __restrict imp = imp_.data();
-    Vec<D>* __restrict mom = mom_.data();
-    Spin* __restrict timp = timp_.data();
-    double* __restrict tdamp = tdamp_.data();
+    Accum<D>* __restrict acc = acc_.data();
+    SpinAccum<Spin>* __restrict sacc = sacc_.data();
     const Vec<D>* __restrict x0 = x0_.data();
     const double* __restrict skin0 = skin0_.data();
     const double* __restrict r = r_.data();
@@ -420,8 +426,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             reinterpret_cast<Vec<2>*>(x), reinterpret_cast<Vec<2>*>(v),
             reinterpret_cast<double*>(w), reinterpret_cast<double*>(wdot),
             reinterpret_cast<Vec<2>*>(aPrev),
-            reinterpret_cast<Vec<2>*>(imp), reinterpret_cast<Vec<2>*>(mom),
-            reinterpret_cast<double*>(timp), tdamp,
+            reinterpret_cast<Accum<2>*>(acc),
+            reinterpret_cast<SpinAccum<double>*>(sacc),
             reinterpret_cast<const Vec<2>*>(x0), skin0,
             reinterpret_cast<const Vec<2>*>(uf),
             reinterpret_cast<const double*>(coef),
@@ -443,10 +449,9 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         }
         const int sp = spc[i];
         const Vec<D> v0 = v[i];
-        Vec<D> v1 = v0 + dt*g + im*imp[i];
-        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*mom[i];
-        imp[i] = Vec<D>::zero();
-        mom[i] = Vec<D>::zero();
+        Vec<D> v1 = v0 + dt*g + im*acc[i].imp;
+        Vec<D> x1 = x[i] + dt*v0 + (0.5*dt*dt)*g + im*acc[i].mom;
+        acc[i] = Accum<D>::zero();
 
         if (Drag)
         {
@@ -463,10 +468,9 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         // (implicit in the grain's own spin for its sticking dashpots; the
         // exact tangential contact leaves tdamp zero)
         const Spin w0 = w[i];
-        w[i] += (si[sp]/(1 + si[sp]*tdamp[i]))*timp[i];
+        w[i] += (si[sp]/(1 + si[sp]*sacc[i].tdamp))*sacc[i].timp;
         wdot[i] = invDt*(w[i] - w0);
-        timp[i] = Rot<D>::zero();
-        tdamp[i] = 0;
+        sacc[i] = SpinAccum<Spin>{Rot<D>::zero(), 0};
         aPrev[i] = invDt*(v1 - v0);
         v[i] = v1;
         x[i] = x1;
@@ -583,19 +587,16 @@ void Engine<D>::step(bool sample)
 
     // One extra slot: the sink of forces on other processors' ghosts
     // (integrate() leaves the locals' slots zero)
-    if (!accumulatorsZero_ || int(imp_.size()) != nLocal_ + 1)
+    const SpinAccum<Spin> spinZero{Rot<D>::zero(), 0};
+    if (!accumulatorsZero_ || int(acc_.size()) != nLocal_ + 1)
     {
-        imp_.assign(nLocal_ + 1, Vec<D>::zero());
-        mom_.assign(nLocal_ + 1, Vec<D>::zero());
-        timp_.assign(nLocal_ + 1, Rot<D>::zero());
-        tdamp_.assign(nLocal_ + 1, 0.0);
+        acc_.assign(nLocal_ + 1, Accum<D>::zero());
+        sacc_.assign(nLocal_ + 1, spinZero);
     }
     else
     {
-        imp_[nLocal_] = Vec<D>::zero();
-        mom_[nLocal_] = Vec<D>::zero();
-        timp_[nLocal_] = Rot<D>::zero();
-        tdamp_[nLocal_] = 0;
+        acc_[nLocal_] = Accum<D>::zero();
+        sacc_[nLocal_] = spinZero;
     }
     accumulatorsZero_ = false;
 
