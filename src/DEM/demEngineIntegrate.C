@@ -271,17 +271,209 @@ namespace
                 _mm_sub_pd(s2, _mm_mul_pd(_mm_mul_pd(quarter2, S0), S0))
             );
         };
-        int i = 0;
-        for (; i + 1 < n; i += 2)
+        // (two grains, or one by one where one of them is fixed)
+        auto twoOrOne = [&](const int i) __attribute__((always_inline))
         {
             if (hasFixed && (invM[i] == 0 || invM[i + 1] == 0))
             {
                 one(i);
                 one(i + 1);
-                continue;
+                return;
             }
             two(i);
+        };
+        int i = 0;
+#ifdef AEOLIAN_DEM_AVX512
+        // Four grains at a time, x and y of the four in one AVX-512
+        // register: each grain's operations those of one() in its order
+        const __m512d zero8 = _mm512_setzero_pd();
+        const __m512d dt8 = _mm512_set1_pd(dt);
+        const __m512d invDt8 = _mm512_set1_pd(invDt);
+        const __m512d dtg8 = _mm512_broadcast_f64x2(dtg);
+        const __m512d hg8 = _mm512_broadcast_f64x2(hg);
+        const __m256d one4 = _mm256_set1_pd(1.0);
+        const __m256d invDtQ = _mm256_set1_pd(invDt);
+        const __m256d quarter4 = _mm256_set1_pd(0.25);
+        // (the four grains' values, each to its x and y)
+        const __m512i dup = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
+        // (of the records {imp, mom} of the four grains, in two registers)
+        const __m512i impOf = _mm512_set_epi64(13, 12, 9, 8, 5, 4, 1, 0);
+        const __m512i momOf = _mm512_set_epi64(15, 14, 11, 10, 7, 6, 3, 2);
+        // (of the drag's coefficients {f, dt g1, dt^2 g2} of the four)
+        const __m512i fOf = _mm512_set_epi64(9, 9, 6, 6, 3, 3, 0, 0);
+        const __m512i g1Of = _mm512_set_epi64(10, 10, 7, 7, 4, 4, 1, 1);
+        const __m512i g2Of = _mm512_set_epi64(11, 11, 8, 8, 5, 5, 2, 2);
+        // (the even and the odd entries, in the low four)
+        const __m512i evenOf = _mm512_set_epi64(7, 5, 3, 1, 6, 4, 2, 0);
+        const __m512i oddOf = _mm512_set_epi64(6, 4, 2, 0, 7, 5, 3, 1);
+        __m512d nf8 = zero8;
+        __m256d nfwQ = _mm256_setzero_pd(), mvQ = _mm256_set1_pd(mv);
+        auto quadOf = [&](const __m256d a)
+        {
+            return _mm512_permutexvar_pd(dup, _mm512_castpd256_pd512(a));
+        };
+        auto low4 = [](const __m512i idx, const __m512d a)
+        {
+            return _mm512_castpd512_pd256(_mm512_permutexvar_pd(idx, a));
+        };
+        auto four = [&](const int i) __attribute__((always_inline))
+        {
+            const int sp0 = spc[i], sp1 = spc[i + 1];
+            const int sp2 = spc[i + 2], sp3 = spc[i + 3];
+            const __m512d im = quadOf(_mm256_loadu_pd(invM + i));
+            const __m512d v0 = _mm512_loadu_pd(v[i].c);
+            const __m512d R0 = _mm512_loadu_pd(acc[i].imp.c);
+            const __m512d R1 = _mm512_loadu_pd(acc[i + 2].imp.c);
+            __m512d v1 = _mm512_add_pd
+            (
+                _mm512_add_pd(v0, dtg8),
+                _mm512_mul_pd(_mm512_permutex2var_pd(R0, impOf, R1), im)
+            );
+            __m512d x1 = _mm512_add_pd
+            (
+                _mm512_add_pd
+                (
+                    _mm512_add_pd
+                    (
+                        _mm512_loadu_pd(x[i].c), _mm512_mul_pd(v0, dt8)
+                    ),
+                    hg8
+                ),
+                _mm512_mul_pd(_mm512_permutex2var_pd(R0, momOf, R1), im)
+            );
+            _mm512_storeu_pd(acc[i].imp.c, zero8);
+            _mm512_storeu_pd(acc[i + 2].imp.c, zero8);
+            if (Drag)
+            {
+                const __m512d ur =
+                    _mm512_sub_pd(_mm512_loadu_pd(uf[i].c), v0);
+                const __m512d A =
+                    _mm512_mul_pd(_mm512_sub_pd(v1, v0), invDt8);
+                const __m512d C0 = _mm512_loadu_pd(coef + 3*i);
+                const __m512d C1 = _mm512_maskz_loadu_pd(0x0F, coef + 3*i + 8);
+                const __m512d f = _mm512_permutex2var_pd(C0, fOf, C1);
+                const __m512d g1 = _mm512_permutex2var_pd(C0, g1Of, C1);
+                const __m512d g2 = _mm512_permutex2var_pd(C0, g2Of, C1);
+                const __m512d dvd = _mm512_sub_pd
+                (
+                    _mm512_mul_pd(ur, f), _mm512_mul_pd(A, g1)
+                );
+                v1 = _mm512_add_pd(v1, dvd);
+                x1 = _mm512_add_pd
+                (
+                    x1,
+                    _mm512_add_pd(_mm512_mul_pd(ur, g1), _mm512_mul_pd(A, g2))
+                );
+                const __m512d SM =
+                    quadOf(_mm256_set_pd(sm[sp3], sm[sp2], sm[sp1], sm[sp0]));
+                _mm512_storeu_pd
+                (
+                    dragImpulse[i].c,
+                    _mm512_add_pd
+                    (
+                        _mm512_loadu_pd(dragImpulse[i].c),
+                        _mm512_mul_pd(dvd, SM)
+                    )
+                );
+            }
+            const __m256d S = _mm256_set_pd(si[sp3], si[sp2], si[sp1], si[sp0]);
+            const __m256d w0 = _mm256_loadu_pd(w + i);
+            // (the four grains' records {timp, tdamp})
+            const __m512d TT = _mm512_loadu_pd(&sacc[i].timp);
+            const __m256d w1 = _mm256_add_pd
+            (
+                w0,
+                _mm256_mul_pd
+                (
+                    _mm256_div_pd
+                    (
+                        S,
+                        _mm256_add_pd
+                        (
+                            one4, _mm256_mul_pd(S, low4(oddOf, TT))
+                        )
+                    ),
+                    low4(evenOf, TT)
+                )
+            );
+            _mm256_storeu_pd(w + i, w1);
+            _mm256_storeu_pd(wdot + i, _mm256_mul_pd(invDtQ, _mm256_sub_pd(w1, w0)));
+            _mm512_storeu_pd(&sacc[i].timp, zero8);
+            _mm512_storeu_pd
+            (
+                aPrev[i].c, _mm512_mul_pd(_mm512_sub_pd(v1, v0), invDt8)
+            );
+            _mm512_storeu_pd(v[i].c, v1);
+            _mm512_storeu_pd(x[i].c, x1);
+
+            nf8 = _mm512_add_pd
+            (
+                nf8,
+                _mm512_add_pd(_mm512_sub_pd(x1, x1), _mm512_sub_pd(v1, v1))
+            );
+            nfwQ = _mm256_add_pd
+            (
+                nfwQ,
+                _mm256_andnot_pd(_mm256_set1_pd(-0.0), _mm256_sub_pd(w1, w1))
+            );
+            const __m512d d = _mm512_sub_pd(x1, _mm512_loadu_pd(x0[i].c));
+            const __m512d d2 = _mm512_mul_pd(d, d);
+            // (each grain's (0 + d_x^2) + d_y^2, as one())
+            const __m256d s2 = _mm256_add_pd
+            (
+                _mm256_add_pd(_mm256_setzero_pd(), low4(evenOf, d2)),
+                low4(oddOf, d2)
+            );
+            const __m256d S0 = _mm256_loadu_pd(skin0 + i);
+            mvQ = _mm256_max_pd
+            (
+                mvQ,
+                _mm256_sub_pd(s2, _mm256_mul_pd(_mm256_mul_pd(quarter4, S0), S0))
+            );
+        };
+        for (; i + 3 < n; i += 4)
+        {
+            if
+            (
+                hasFixed
+             && (
+                    invM[i] == 0 || invM[i + 1] == 0
+                 || invM[i + 2] == 0 || invM[i + 3] == 0
+                )
+            )
+            {
+                twoOrOne(i);
+                twoOrOne(i + 2);
+                continue;
+            }
+            four(i);
         }
+        {
+            // (the four's sums and maxima into the two's)
+            const __m256d nfh = _mm256_add_pd
+            (
+                _mm512_castpd512_pd256(nf8), _mm512_extractf64x4_pd(nf8, 1)
+            );
+            nf4 = _mm256_add_pd(nf4, nfh);
+            nfw2 = _mm_add_pd
+            (
+                nfw2,
+                _mm_add_pd
+                (
+                    _mm256_castpd256_pd128(nfwQ), _mm256_extractf128_pd(nfwQ, 1)
+                )
+            );
+            mv2 = _mm_max_pd
+            (
+                mv2,
+                _mm_max_pd
+                (
+                    _mm256_castpd256_pd128(mvQ), _mm256_extractf128_pd(mvQ, 1)
+                )
+            );
+        }
+#endif
+        for (; i + 1 < n; i += 2) twoOrOne(i);
         for (; i < n; ++i) one(i);
         {
             const __m128d nfl = _mm_add_pd
