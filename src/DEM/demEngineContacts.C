@@ -1260,23 +1260,18 @@ namespace
 #endif
     }
 
-    //- A grain's record {imp, mom} (3D) plus (minus) the lane's record
+    //- A grain's record {imp, mom} (3D) plus (Add) or minus the lane's
+    //  record
+    template<bool Add>
     inline void addRecord(double* __restrict t, const double (&a)[6])
     {
 #ifdef AEOLIAN_DEM_AVX2
-        _mm256_storeu_pd(t, _mm256_add_pd(_mm256_loadu_pd(t), _mm256_loadu_pd(a)));
-        _mm_storeu_pd(t + 4, _mm_add_pd(_mm_loadu_pd(t + 4), _mm_loadu_pd(a + 4)));
+        const __m256d t0 = _mm256_loadu_pd(t), a0 = _mm256_loadu_pd(a);
+        const __m128d t1 = _mm_loadu_pd(t + 4), a1 = _mm_loadu_pd(a + 4);
+        _mm256_storeu_pd(t, Add ? _mm256_add_pd(t0, a0) : _mm256_sub_pd(t0, a0));
+        _mm_storeu_pd(t + 4, Add ? _mm_add_pd(t1, a1) : _mm_sub_pd(t1, a1));
 #else
-        for (int j = 0; j < 6; ++j) t[j] += a[j];
-#endif
-    }
-    inline void subtractRecord(double* __restrict t, const double (&a)[6])
-    {
-#ifdef AEOLIAN_DEM_AVX2
-        _mm256_storeu_pd(t, _mm256_sub_pd(_mm256_loadu_pd(t), _mm256_loadu_pd(a)));
-        _mm_storeu_pd(t + 4, _mm_sub_pd(_mm_loadu_pd(t + 4), _mm_loadu_pd(a + 4)));
-#else
-        for (int j = 0; j < 6; ++j) t[j] -= a[j];
+        for (int j = 0; j < 6; ++j) t[j] = Add ? t[j] + a[j] : t[j] - a[j];
 #endif
     }
 
@@ -1618,8 +1613,8 @@ namespace
                         sacc[tb].timp -= JRL[k];
                     }
                 }
-                addRecord(acc[ta].imp.c, IM[k]);
-                subtractRecord(acc[tb].imp.c, IM[k]);
+                addRecord<true>(acc[ta].imp.c, IM[k]);
+                addRecord<false>(acc[tb].imp.c, IM[k]);
                 if (Sample)
                 {
                     sample(ck, fnL[k], NL[k].c, FL[k].c);
