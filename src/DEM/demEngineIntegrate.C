@@ -493,6 +493,207 @@ namespace
 }
 #endif
 
+#ifdef AEOLIAN_DEM_AVX512
+namespace
+{
+    //- The 3D update, two grains at a time in an AVX-512 register (x, y
+    //  and z of both in its lower six lanes, each grain's values broadcast
+    //  to its three): each grain's operations those of the one-grain
+    //  update one() in its order; a pair with a fixed grain, and the last
+    //  grain of an odd count, through one()
+    template<bool Drag, class One>
+    inline void update3D
+    (
+        const int n, const double dt, const double invDt,
+        const double* __restrict g, const double* __restrict invM,
+        const int* __restrict spc, double* __restrict x,
+        double* __restrict v, double* __restrict w, double* __restrict wdot,
+        double* __restrict aPrev, double* __restrict acc,
+        double* __restrict sacc, const double* __restrict x0,
+        const double* __restrict skin0, const double* __restrict uf,
+        const double* __restrict coef, double* __restrict dragImpulse,
+        const double* sm, const double* si, double& notFinite,
+        double& moved, const bool hasFixed, One& one
+    )
+    {
+        const __mmask8 m6 = 0x3F;
+        const __m512d zero = _mm512_setzero_pd();
+        const __m512d dtv = _mm512_set1_pd(dt);
+        const __m512d invDtv = _mm512_set1_pd(invDt);
+        const __m512d gv = _mm512_set_pd(0, 0, g[2], g[1], g[0], g[2], g[1], g[0]);
+        const __m512d dtg = _mm512_mul_pd(dtv, gv);
+        const __m512d hg = _mm512_mul_pd(_mm512_set1_pd(0.5*dt*dt), gv);
+        const __m512d onev = _mm512_set1_pd(1.0);
+        const __m128d quarter = _mm_set1_pd(0.25);
+        // (each grain's value to its three lanes)
+        const __m512i dup3 = _mm512_set_epi64(1, 1, 1, 1, 1, 0, 0, 0);
+        // (of the records {imp, mom} of the two grains, 12 doubles)
+        const __m512i impOf = _mm512_set_epi64(0, 0, 8, 7, 6, 2, 1, 0);
+        const __m512i momOf = _mm512_set_epi64(0, 0, 11, 10, 9, 5, 4, 3);
+        // (of the records {timp, tdamp}, 8 doubles)
+        const __m512i tOf = _mm512_set_epi64(0, 0, 6, 5, 4, 2, 1, 0);
+        const __m512i tdOf = _mm512_set_epi64(7, 7, 7, 7, 7, 3, 3, 3);
+        // (of the drag's coefficients {f, dt g1, dt^2 g2} of the two)
+        const __m512i fOf = _mm512_set_epi64(3, 3, 3, 3, 3, 0, 0, 0);
+        const __m512i g1Of = _mm512_set_epi64(4, 4, 4, 4, 4, 1, 1, 1);
+        const __m512i g2Of = _mm512_set_epi64(5, 5, 5, 5, 5, 2, 2, 2);
+        // (the x, the y and the z of the two grains, in the low two)
+        const __m512i xOf = _mm512_set_epi64(0, 0, 0, 0, 0, 0, 3, 0);
+        const __m512i yOf = _mm512_set_epi64(0, 0, 0, 0, 0, 0, 4, 1);
+        const __m512i zOf = _mm512_set_epi64(0, 0, 0, 0, 0, 0, 5, 2);
+        auto each = [&](const double a, const double b)
+        {
+            return _mm512_permutexvar_pd
+            (
+                dup3, _mm512_castpd128_pd512(_mm_set_pd(b, a))
+            );
+        };
+        auto low2 = [](const __m512i idx, const __m512d a)
+        {
+            return _mm512_castpd512_pd128(_mm512_permutexvar_pd(idx, a));
+        };
+        __m512d nf = zero;
+        __m128d mv = _mm_set1_pd(moved);
+        int i = 0;
+        for (; i + 1 < n; i += 2)
+        {
+            if (hasFixed && (invM[i] == 0 || invM[i + 1] == 0))
+            {
+                one(i);
+                one(i + 1);
+                continue;
+            }
+            const int sp0 = spc[i], sp1 = spc[i + 1];
+            const int j = 3*i;
+            const __m512d im = each(invM[i], invM[i + 1]);
+            const __m512d v0 = _mm512_maskz_loadu_pd(m6, v + j);
+            const __m512d R0 = _mm512_loadu_pd(acc + 6*i);
+            const __m512d R1 = _mm512_maskz_loadu_pd(0x0F, acc + 6*i + 8);
+            // v1 = v0 + dt g + im imp, x1 = x + dt v0 + dt^2/2 g + im mom
+            __m512d v1 = _mm512_add_pd
+            (
+                _mm512_add_pd(v0, dtg),
+                _mm512_mul_pd(im, _mm512_permutex2var_pd(R0, impOf, R1))
+            );
+            __m512d x1 = _mm512_add_pd
+            (
+                _mm512_add_pd
+                (
+                    _mm512_add_pd
+                    (
+                        _mm512_maskz_loadu_pd(m6, x + j),
+                        _mm512_mul_pd(dtv, v0)
+                    ),
+                    hg
+                ),
+                _mm512_mul_pd(im, _mm512_permutex2var_pd(R0, momOf, R1))
+            );
+            _mm512_storeu_pd(acc + 6*i, zero);
+            _mm512_mask_storeu_pd(acc + 6*i + 8, 0x0F, zero);
+            if (Drag)
+            {
+                const __m512d ur =
+                    _mm512_sub_pd(_mm512_maskz_loadu_pd(m6, uf + j), v0);
+                const __m512d A = _mm512_mul_pd(invDtv, _mm512_sub_pd(v1, v0));
+                const __m512d C = _mm512_maskz_loadu_pd(m6, coef + j);
+                const __m512d f = _mm512_permutexvar_pd(fOf, C);
+                const __m512d g1 = _mm512_permutexvar_pd(g1Of, C);
+                const __m512d g2 = _mm512_permutexvar_pd(g2Of, C);
+                const __m512d dvd = _mm512_sub_pd
+                (
+                    _mm512_mul_pd(f, ur), _mm512_mul_pd(g1, A)
+                );
+                v1 = _mm512_add_pd(v1, dvd);
+                x1 = _mm512_add_pd
+                (
+                    x1,
+                    _mm512_add_pd(_mm512_mul_pd(g1, ur), _mm512_mul_pd(g2, A))
+                );
+                _mm512_mask_storeu_pd
+                (
+                    dragImpulse + j, m6,
+                    _mm512_add_pd
+                    (
+                        _mm512_maskz_loadu_pd(m6, dragImpulse + j),
+                        _mm512_mul_pd(each(sm[sp0], sm[sp1]), dvd)
+                    )
+                );
+            }
+            // (implicit in the grain's own spin for its sticking dashpots)
+            const __m512d S = each(si[sp0], si[sp1]);
+            const __m512d TT = _mm512_loadu_pd(sacc + 4*i);
+            const __m512d w0 = _mm512_maskz_loadu_pd(m6, w + j);
+            const __m512d w1 = _mm512_add_pd
+            (
+                w0,
+                _mm512_mul_pd
+                (
+                    _mm512_div_pd
+                    (
+                        S,
+                        _mm512_add_pd
+                        (
+                            onev,
+                            _mm512_mul_pd(S, _mm512_permutexvar_pd(tdOf, TT))
+                        )
+                    ),
+                    _mm512_permutexvar_pd(tOf, TT)
+                )
+            );
+            _mm512_mask_storeu_pd(w + j, m6, w1);
+            _mm512_mask_storeu_pd
+            (
+                wdot + j, m6, _mm512_mul_pd(invDtv, _mm512_sub_pd(w1, w0))
+            );
+            _mm512_storeu_pd(sacc + 4*i, zero);
+            _mm512_mask_storeu_pd
+            (
+                aPrev + j, m6, _mm512_mul_pd(invDtv, _mm512_sub_pd(v1, v0))
+            );
+            _mm512_mask_storeu_pd(v + j, m6, v1);
+            _mm512_mask_storeu_pd(x + j, m6, x1);
+
+            // (u - u: 0 for a finite u, NaN otherwise; the six lanes)
+            nf = _mm512_mask_add_pd
+            (
+                nf, m6, nf,
+                _mm512_add_pd
+                (
+                    _mm512_add_pd(_mm512_sub_pd(x1, x1), _mm512_sub_pd(v1, v1)),
+                    _mm512_sub_pd(w1, w1)
+                )
+            );
+            const __m512d d =
+                _mm512_sub_pd(x1, _mm512_maskz_loadu_pd(m6, x0 + j));
+            const __m512d d2 = _mm512_mul_pd(d, d);
+            // (each grain's ((0 + d_x^2) + d_y^2) + d_z^2, as magSqr)
+            const __m128d s2 = _mm_add_pd
+            (
+                _mm_add_pd
+                (
+                    _mm_add_pd(_mm_setzero_pd(), low2(xOf, d2)),
+                    low2(yOf, d2)
+                ),
+                low2(zOf, d2)
+            );
+            const __m128d S0 = _mm_loadu_pd(skin0 + i);
+            mv = _mm_max_pd
+            (
+                mv, _mm_sub_pd(s2, _mm_mul_pd(_mm_mul_pd(quarter, S0), S0))
+            );
+        }
+        for (; i < n; ++i) one(i);
+        notFinite += _mm512_reduce_add_pd(nf);
+        moved = std::max
+        (
+            moved,
+            std::max(_mm_cvtsd_f64(mv), _mm_cvtsd_f64(_mm_unpackhi_pd(mv, mv)))
+        );
+    }
+}
+#endif
+
+
 namespace
 {
     //- Whether the drag cache of a grain, last evaluated at slip speed u0
@@ -631,13 +832,14 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         return notFinite == 0;
     }
 #endif
-    for (int i = 0; i < n; ++i)
+    // One grain
+    auto one = [&](const int i) __attribute__((always_inline))
     {
         const double im = invM[i];
         if (hasFixed_ && im == 0)
         {
             fixedGrain(i);
-            continue;
+            return;
         }
         const int sp = spc[i];
         const Vec<D> v0 = v[i];
@@ -675,7 +877,28 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         for (int k = 0; k < D; ++k) notFinite += xv[k];
         const double s0 = skin0[i];
         moved = std::max(moved, magSqr(x1 - x0[i]) - 0.25*s0*s0);
+    };
+#ifdef AEOLIAN_DEM_AVX512
+    if (D == 3 && set_.vectorisePairs)
+    {
+        // (the casts are the identity in 3D, the only case that gets here)
+        update3D<Drag>
+        (
+            n, dt, invDt, g.c, invM, spc,
+            reinterpret_cast<double*>(x), reinterpret_cast<double*>(v),
+            reinterpret_cast<double*>(w), reinterpret_cast<double*>(wdot),
+            reinterpret_cast<double*>(aPrev),
+            reinterpret_cast<double*>(acc), reinterpret_cast<double*>(sacc),
+            reinterpret_cast<const double*>(x0), skin0,
+            reinterpret_cast<const double*>(uf),
+            reinterpret_cast<const double*>(coef),
+            reinterpret_cast<double*>(dragImpulse), sm, si, notFinite, moved,
+            hasFixed_, one
+        );
     }
+    else
+#endif
+    for (int i = 0; i < n; ++i) one(i);
     moved_ = moved > 0;
     accumulatorsZero_ = true;
     return notFinite == 0;

@@ -515,6 +515,16 @@ int main(int argc, char* argv[])
         // (and with the exact tangential contact: its pairs one by one
         // after the lanes' quick rejection)
         bool exact = false;
+        // (and with a drag law: the grains' update with its exact drag
+        // step, two grains at a time, against the plain loop)
+        struct Stokes : DragLaw
+        {
+            double beta(double d, double, double) const override
+            {
+                return 3*3.14159265358979323846*1.8e-5*d;
+            }
+        } stokes;
+        bool withDrag = false;
         long nRejected[2] = {0, 0};
         auto settle = [&](bool vec, std::vector<double>& state,
             std::vector<double>& samples, long& nVec)
@@ -524,6 +534,14 @@ int main(int argc, char* argv[])
             s.exactTangential = exact;
             Engine<3> e(s, mat, mat);
             heap480(e, 3u, true, fixedLayer);
+            if (withDrag)
+            {
+                e.setDrag(&stokes);
+                for (int i = 0; i < e.nLocal(); ++i)
+                {
+                    e.setFluid(i, v3(2.0 + 1e-3*i, 0.1, -0.3 + 1e-3*i), 0.9);
+                }
+            }
             Recorder rec;
             e.setSampler(&rec);
             for (int n = 0; n < 8000; ++n) e.step(n % 10 == 0);
@@ -536,6 +554,7 @@ int main(int argc, char* argv[])
                 {
                     state.push_back(e.x(i)[k]); state.push_back(e.v(i)[k]);
                     state.push_back(e.w(i)[k]); state.push_back(e.aPrev(i)[k]);
+                    state.push_back(e.dragImpulse(i)[k]);
                 }
             }
             nVec = e.stats().nPairsVectorised;
@@ -580,6 +599,20 @@ int main(int argc, char* argv[])
                 s1.size(), q1.size());
         };
         compare("linear spring-dashpot");
+        {
+            withDrag = true;
+            compare("linear spring-dashpot, with drag");
+            std::vector<double> s1, q1;
+            long n1 = 0;
+            settle(true, s1, q1, n1);
+            double dragSum = 0;
+            for (std::size_t i = 4; i < s1.size(); i += 5) dragSum += std::abs(s1[i]);
+            CHECK(dragSum > 0, "with drag: no drag impulse (%g)", dragSum);
+            fixedLayer = true;
+            compare("linear spring-dashpot, with drag, on a glued layer");
+            fixedLayer = false;
+            withDrag = false;
+        }
         {
             // (the samples record 15 values each, the last whether a
             // partner is fixed: the glued layer's contacts are there)
