@@ -757,7 +757,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
     {
         dragCoef_.resize(n);
         DragCoef* __restrict coef = dragCoef_.data();
-        for (int i = 0; i < n; ++i)
+        // One grain
+        auto coefOne = [&](const int i) __attribute__((always_inline))
         {
             // Exact step of dv/dt = A + lambda (uf - v), with A the mean
             // acceleration of all other forces over the step and lambda =
@@ -800,7 +801,115 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                 g2 = g1/lx - 0.5;
             }
             coef[i] = DragCoef{f, dt*g1, dt*dt*g2};
+        };
+        int i = 0;
+#ifdef AEOLIAN_DEM_AVX2
+        if (D == 2 && set_.vectorisePairs)
+        {
+            // Four grains at a time in 2D, each lane's operations those of
+            // coefOne() in its order; a group with a grain whose drag law
+            // is re-evaluated, or whose step takes the exponential, through
+            // coefOne()
+            const double third = 1.0/3.0, sixth = 1.0/6.0;
+            const __m256d zero4 = _mm256_setzero_pd();
+            const __m256d one4 = _mm256_set1_pd(1.0);
+            const __m256d lo4 = _mm256_set1_pd(1 - dragTol);
+            const __m256d hi4 = _mm256_set1_pd(1 + dragTol);
+            const __m256d floor4 = _mm256_set1_pd(slipFloor);
+            const __m256d floor24 = _mm256_set1_pd(slipFloor*slipFloor);
+            const __m256d series4 = _mm256_set1_pd(1e-3);
+            const __m256d dt4 = _mm256_set1_pd(dt);
+            const __m256d dtdt4 = _mm256_set1_pd(dt*dt);
+            const __m256d half4 = _mm256_set1_pd(0.5);
+            const __m256d quarter4 = _mm256_set1_pd(0.25);
+            const __m256d third4 = _mm256_set1_pd(third);
+            const __m256d negSixth4 = _mm256_set1_pd(-sixth);
+            const double* __restrict ufd = reinterpret_cast<const double*>(uf);
+            const double* __restrict vd = reinterpret_cast<const double*>(v);
+            for (; i + 3 < n; i += 4)
+            {
+                // (the slips' x and y of the four, in order)
+                const __m256d A = _mm256_sub_pd
+                (
+                    _mm256_loadu_pd(ufd + 2*i), _mm256_loadu_pd(vd + 2*i)
+                );
+                const __m256d B = _mm256_sub_pd
+                (
+                    _mm256_loadu_pd(ufd + 2*i + 4), _mm256_loadu_pd(vd + 2*i + 4)
+                );
+                const __m256d ux =
+                    _mm256_permute4x64_pd(_mm256_unpacklo_pd(A, B), 0xD8);
+                const __m256d uy =
+                    _mm256_permute4x64_pd(_mm256_unpackhi_pd(A, B), 0xD8);
+                // (magSqr: (0 + u_x^2) + u_y^2)
+                const __m256d ur2 = _mm256_add_pd
+                (
+                    _mm256_add_pd(zero4, _mm256_mul_pd(ux, ux)),
+                    _mm256_mul_pd(uy, uy)
+                );
+                const __m256d mur = _mm256_sqrt_pd(ur2);
+                // (dragCacheHolds, lane by lane)
+                const __m256d u0 = _mm256_loadu_pd(dragUr + i);
+                const __m256d lo =
+                    _mm256_max_pd(_mm256_mul_pd(u0, lo4), zero4);
+                const __m256d hi = _mm256_mul_pd(u0, hi4);
+                const __m256d inBand = _mm256_and_pd
+                (
+                    _mm256_cmp_pd(ur2, _mm256_mul_pd(lo, lo), _CMP_GE_OQ),
+                    _mm256_cmp_pd(ur2, _mm256_mul_pd(hi, hi), _CMP_LE_OQ)
+                );
+                const __m256d belowFloor = _mm256_and_pd
+                (
+                    _mm256_cmp_pd(ur2, floor24, _CMP_LE_OQ),
+                    _mm256_cmp_pd(u0, floor4, _CMP_LE_OQ)
+                );
+                const __m256d holds = _mm256_and_pd
+                (
+                    _mm256_cmp_pd(u0, zero4, _CMP_GE_OQ),
+                    _mm256_or_pd(inBand, belowFloor)
+                );
+                const __m256d beta = _mm256_add_pd
+                (
+                    _mm256_loadu_pd(dragBeta + i),
+                    _mm256_mul_pd
+                    (
+                        _mm256_loadu_pd(dragSlope + i), _mm256_sub_pd(mur, u0)
+                    )
+                );
+                const __m256d lx = _mm256_mul_pd
+                (
+                    _mm256_mul_pd(beta, _mm256_loadu_pd(invM + i)), dt4
+                );
+                const __m256d series = _mm256_cmp_pd(lx, series4, _CMP_LT_OQ);
+                if (_mm256_movemask_pd(_mm256_and_pd(holds, series)) != 0xF)
+                {
+                    for (int k = 0; k < 4; ++k) coefOne(i + k);
+                    continue;
+                }
+                // (the series: multiplications, no division)
+                const __m256d g1 = _mm256_mul_pd
+                (
+                    _mm256_mul_pd(half4, lx),
+                    _mm256_sub_pd(one4, _mm256_mul_pd(lx, third4))
+                );
+                const __m256d f = _mm256_mul_pd(lx, _mm256_sub_pd(one4, g1));
+                const __m256d g2 = _mm256_mul_pd
+                (
+                    _mm256_mul_pd(negSixth4, lx),
+                    _mm256_sub_pd(one4, _mm256_mul_pd(quarter4, lx))
+                );
+                double F[4], G1[4], G2[4];
+                _mm256_storeu_pd(F, f);
+                _mm256_storeu_pd(G1, _mm256_mul_pd(dt4, g1));
+                _mm256_storeu_pd(G2, _mm256_mul_pd(dtdt4, g2));
+                for (int k = 0; k < 4; ++k)
+                {
+                    coef[i + k] = DragCoef{F[k], G1[k], G2[k]};
+                }
+            }
         }
+#endif
+        for (; i < n; ++i) coefOne(i);
     }
     const DragCoef* __restrict coef = dragCoef_.data();
 
