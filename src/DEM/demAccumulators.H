@@ -76,6 +76,9 @@ struct SpinAccum
 {
     Spin timp;
     double tdamp;
+
+    //- (Spin(): a value-initialised scalar or vector, zero)
+    static SpinAccum zero() { return SpinAccum{Spin(), 0}; }
 };
 
 } // End namespace dem

@@ -505,7 +505,7 @@ public:
             aPrev_[i] = Vec<D>::zero();
             wdotPrev_[i] = Rot<D>::zero();
             w_[i] = Rot<D>::zero();
-            sacc_[i] = SpinAccum<Spin>{Rot<D>::zero(), 0};
+            sacc_[i] = SpinAccum<Spin>::zero();
         }
 
         //- Whether particle i is of a fixed class

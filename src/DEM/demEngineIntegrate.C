@@ -973,7 +973,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         const Spin w0 = w[i];
         w[i] += (si[sp]/(1 + si[sp]*sacc[i].tdamp))*sacc[i].timp;
         wdot[i] = invDt*(w[i] - w0);
-        sacc[i] = SpinAccum<Spin>{Rot<D>::zero(), 0};
+        sacc[i] = SpinAccum<Spin>::zero();
         aPrev[i] = invDt*(v1 - v0);
         v[i] = v1;
         x[i] = x1;
@@ -1111,16 +1111,15 @@ void Engine<D>::step(bool sample)
 
     // One extra slot: the sink of forces on other processors' ghosts
     // (integrate() leaves the locals' slots zero)
-    const SpinAccum<Spin> spinZero{Rot<D>::zero(), 0};
     if (!accumulatorsZero_ || int(acc_.size()) != nLocal_ + 1)
     {
         acc_.assign(nLocal_ + 1, Accum<D>::zero());
-        sacc_.assign(nLocal_ + 1, spinZero);
+        sacc_.assign(nLocal_ + 1, SpinAccum<Spin>::zero());
     }
     else
     {
         acc_[nLocal_] = Accum<D>::zero();
-        sacc_[nLocal_] = spinZero;
+        sacc_[nLocal_] = SpinAccum<Spin>::zero();
     }
     accumulatorsZero_ = false;
 
