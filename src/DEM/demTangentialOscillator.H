@@ -372,6 +372,13 @@ inline void TangentialOscillator::step
     if (t > 0) s = tangentZero<T>();
     double dn = nr.da, vn = nr.va;
     int forced = 0;             // +1 slide, -1 stick: after a transition
+    // On the Coulomb limit: a sticking phase that followed a sliding one
+    // and slides again (the sticking force tangent to the cap, their
+    // rates equal there, which the root searches would otherwise resolve
+    // as a string of ever shorter phases) rides the cap: the force
+    // mu |f_n| along the cone, what the sliding phase integrates, to the
+    // end of the step (or f_n's change of sign)
+    bool onLimit = false;
     const int maxPhases = 32;
     for (int phase = 0; phase < maxPhases && t < tb; ++phase)
     {
@@ -397,6 +404,7 @@ inline void TangentialOscillator::step
                 s = invKt_*(cap*e - etat_*u);
             }
         }
+        const bool afterSlide = forced == -1;
         forced = 0;
 
         // The phase ends at the first change of sign of f_n (the cap
@@ -449,6 +457,7 @@ inline void TangentialOscillator::step
             {
                 tEnd = firstRoot(excess, lo, flo, hi, fhi);
                 forced = 1;
+                onLimit = afterSlide;
             }
             T s1, u1;
             stickAt(s0, uS, Fe, tEnd - t0, s1, u1);
@@ -491,7 +500,11 @@ inline void TangentialOscillator::step
         };
         {
             double lo, flo, hi, fhi;
-            if (!last && firstViolation(sticks, t0, 0.0, tEnd, lo, flo, hi, fhi))
+            if
+            (
+                !last && !onLimit
+             && firstViolation(sticks, t0, 0.0, tEnd, lo, flo, hi, fhi)
+            )
             {
                 tEnd = firstRoot(sticks, lo, flo, hi, fhi);
                 forced = -1;
