@@ -165,72 +165,22 @@ class TangentialOscillator
         double f, df;
     };
 
-    //- A root's bracket: f(lo) <= 0 < f(hi), with the rates where known
-    //  (NaN where not: the start of a phase)
-    struct Bracket
-    {
-        double lo, flo, dflo, hi, fhi, dfhi;
-    };
-
-    //- The start of the root search in a bracket: the root of the cubic
-    //  Hermite interpolant of f from its values and rates at both ends
-    //  (of the quadratic with the upper end's rate alone where the lower
-    //  one is not known), by a few Newton steps on it from the secant's
-    //  point; the secant's point (the middle where f(lo) = 0) if that
-    //  leaves the bracket. Within some 1e-3 of the step of the root, so
-    //  that the exact iteration takes two or three steps instead of five
-    static double startPoint(const Bracket& b)
-    {
-        const double h = b.hi - b.lo;
-        double s = (b.flo < 0) ? b.flo/(b.flo - b.fhi) : 0.5;
-        if (!(s > 0 && s < 1)) s = 0.5;
-        const double f0 = b.flo, f1 = b.fhi, g1 = b.dfhi*h;
-        if (!std::isfinite(g1)) return b.lo + s*h;
-        const bool cubic = std::isfinite(b.dflo);
-        const double g0 = cubic ? b.dflo*h : 0;
-        // (the quadratic: f1 + g1 (s - 1) + c (s - 1)^2 with f0 at s = 0)
-        const double c = f0 - f1 + g1;
-        for (int k = 0; k < 4; ++k)
-        {
-            double p, dp;
-            if (cubic)
-            {
-                const double s2 = s*s, s3 = s2*s;
-                p = f0*(2*s3 - 3*s2 + 1) + g0*(s3 - 2*s2 + s)
-                  + f1*(3*s2 - 2*s3) + g1*(s3 - s2);
-                dp = (f0 - f1)*(6*s2 - 6*s) + g0*(3*s2 - 4*s + 1)
-                  + g1*(3*s2 - 2*s);
-            }
-            else
-            {
-                const double q = s - 1;
-                p = f1 + g1*q + c*q*q;
-                dp = g1 + 2*c*q;
-            }
-            const double sn = dp != 0 ? s - p/dp : s;
-            if (!(sn > 0 && sn < 1)) break;
-            s = sn;
-        }
-        return b.lo + s*h;
-    }
-
     //- First time in (lo, hi] at which f turns positive, given f(lo) <= 0
     //  < f(hi) (f(lo) = 0: on the boundary, moving inwards), to 1e-13 of
-    //  the step: Newton steps on the function's exact rate, from
-    //  startPoint, safeguarded by bisection (a step that leaves the
+    //  the step: Newton steps on the function's exact rate, from the
+    //  secant's point, safeguarded by bisection (a step that leaves the
     //  bracket or does not halve the one before); the doubled step where
     //  Newton converges only linearly (a double root); a converged Newton
     //  step that ends below the root takes the first point past it
     template<class F>
-    double firstRoot(const F& f, const Bracket& b, const bool quick = true) const
+    double firstRoot(const F& f, double lo, double flo, double hi, double fhi)
+    const
     {
         const double tol = 1e-13*dt_;
-        double lo = b.lo, hi = b.hi;
-        double t = startPoint(b);
+        double t = (flo < 0) ? (lo*fhi - hi*flo)/(fhi - flo) : 0.5*(lo + hi);
         if (!(t > lo && t < hi)) t = 0.5*(lo + hi);
         double stepOld = hi - lo, stepLast = stepOld;
         double above = 0;
-        double newtonLast = 0;      // |the last step| if a Newton step
         for (int it = 0; it < 120 && hi - lo > tol; ++it)
         {
             const RootValue r = f(t);
@@ -242,17 +192,6 @@ class TangentialOscillator
                 // (on the root: the end, or the first point past it)
                 if (r.f > 0) return t;
                 step = -tol;
-            }
-            else if
-            (
-                quick && newtonLast > 0 && std::abs(step) < 1e-7*dt_
-             && std::abs(step)*step*step < 0.1*tol*newtonLast*newtonLast
-            )
-            {
-                // (two Newton steps in a row converging quadratically: the
-                // next step, of order step^2 (step/newtonLast^2), below the
-                // tolerance: the point just past the root)
-                return std::min(t - step + tol, hi);
             }
             // Newton converging only linearly from above, to a double
             // root (a tangency: most often the lower end itself, a contact
@@ -276,7 +215,6 @@ class TangentialOscillator
             {
                 tn = 0.5*(lo + hi);
             }
-            newtonLast = (tn == t - step && !doubled) ? std::abs(step) : 0;
             stepOld = stepLast;
             stepLast = tn - t;
             t = tn;
@@ -285,25 +223,25 @@ class TangentialOscillator
     }
 
     //- The first of nk equal points of (t, tEnd] at which f > 0 (its
-    //  bracket, from the point before), false if none
+    //  bracket [lo, hi] and values), false if none
     template<class F>
     static bool firstViolation
     (
-        const F& f, double t, double ft, double tEnd, Bracket& b,
-        const int nk = 2
+        const F& f, double t, double ft, double tEnd, double& lo,
+        double& flo, double& hi, double& fhi, const int nk = 2
     )
     {
-        double tPrev = t, fPrev = ft, dPrev = NAN;
+        double tPrev = t, fPrev = ft;
         for (int k = 1; k <= nk; ++k)
         {
             const double tk = (k == nk) ? tEnd : t + (tEnd - t)*k/nk;
-            const RootValue rk = f(tk);
-            if (rk.f > 0)
+            const double fk = f(tk).f;
+            if (fk > 0)
             {
-                b = Bracket{tPrev, fPrev, dPrev, tk, rk.f, rk.df};
+                lo = tPrev; flo = fPrev; hi = tk; fhi = fk;
                 return true;
             }
-            tPrev = tk; fPrev = rk.f; dPrev = rk.df;
+            tPrev = tk; fPrev = fk;
         }
         return false;
     }
@@ -434,13 +372,15 @@ inline void TangentialOscillator::step
     if (t > 0) s = tangentZero<T>();
     double dn = nr.da, vn = nr.va;
     int forced = 0;             // +1 slide, -1 stick: after a transition
-    // On the Coulomb limit: a sticking phase that followed a sliding one
-    // and slides again (the sticking force tangent to the cap, their
-    // rates equal there, which the root searches would otherwise resolve
-    // as a string of ever shorter phases) rides the cap: the force
-    // mu |f_n| along the cone, what the sliding phase integrates, to the
-    // end of the step (or f_n's change of sign)
+    // On the Coulomb limit: a contact whose sticking phases after a
+    // sliding one have slid again three times within the step (the
+    // sticking force tangent to the cap, their rates equal there, which
+    // the root searches would otherwise resolve as a string of ever
+    // shorter phases) rides the cap: the force mu |f_n| along the cone,
+    // what the sliding phase integrates, to the end of the step (or f_n's
+    // change of sign)
     bool onLimit = false;
+    int nFlips = 0;
     const int maxPhases = 32;
     for (int phase = 0; phase < maxPhases && t < tb; ++phase)
     {
@@ -479,10 +419,14 @@ inline void TangentialOscillator::step
                 N.at(tau, d, v);
                 return RootValue{-sg*N.f(d, v), -sg*N.df(d, v)};
             };
-            Bracket b;
-            if (!last && firstViolation(fnSign, t, -std::abs(fn), tb, b, 1))
+            double lo, flo, hi, fhi;
+            if
+            (
+                !last
+             && firstViolation(fnSign, t, -std::abs(fn), tb, lo, flo, hi, fhi, 1)
+            )
             {
-                tPhase = firstRoot(fnSign, b, false);
+                tPhase = firstRoot(fnSign, lo, flo, hi, fhi);
             }
         }
 
@@ -509,13 +453,14 @@ inline void TangentialOscillator::step
             };
             const T gx0 = kt_*s0 + etat_*uS;
             const double f0 = std::min(tangentDot(gx0, gx0) - cap*cap, 0.0);
-            Bracket b;
+            double lo, flo, hi, fhi;
             double tEnd = tPhase;
-            if (!last && firstViolation(excess, t0, f0, tPhase, b))
+            if (!last && firstViolation(excess, t0, f0, tPhase, lo, flo, hi, fhi))
             {
-                tEnd = firstRoot(excess, b);
+                tEnd = firstRoot(excess, lo, flo, hi, fhi);
                 forced = 1;
-                onLimit = afterSlide;
+                nFlips += afterSlide;
+                onLimit = nFlips >= 3;
             }
             T s1, u1;
             stickAt(s0, uS, Fe, tEnd - t0, s1, u1);
@@ -557,10 +502,14 @@ inline void TangentialOscillator::step
             };
         };
         {
-            Bracket b;
-            if (!last && !onLimit && firstViolation(sticks, t0, 0.0, tEnd, b))
+            double lo, flo, hi, fhi;
+            if
+            (
+                !last && !onLimit
+             && firstViolation(sticks, t0, 0.0, tEnd, lo, flo, hi, fhi)
+            )
             {
-                tEnd = firstRoot(sticks, b);
+                tEnd = firstRoot(sticks, lo, flo, hi, fhi);
                 forced = -1;
             }
         }

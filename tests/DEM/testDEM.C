@@ -950,12 +950,7 @@ int main(int argc, char* argv[])
         const long nA = sameExport(a), nB = sameExport(b);
         CHECK(nA > 80 && nB == nA, "exportHistories: %ld (live), %ld (pending) entries",
             nA, nB);
-        // (the exact contact over 100 steps: its stick-slide decisions at
-        // the Coulomb limit turn the round-off of the force sums in the
-        // other order into a jump of some 1e-12 m when one flips, which
-        // in this settling column happens after a few hundred steps)
-        const int nCont = exact ? 100 : 3000;
-        for (int n = 0; n < nCont; ++n) { a.step(); b.step(); }
+        for (int n = 0; n < 3000; ++n) { a.step(); b.step(); }
         double dmax = 0;
         for (int i = 0; i < a.nLocal(); ++i)
         {
