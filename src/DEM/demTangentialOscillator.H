@@ -379,8 +379,7 @@ inline void TangentialOscillator::step
     // shorter phases) rides the cap: the force mu |f_n| along the cone,
     // what the sliding phase integrates, to the end of the step (or f_n's
     // change of sign)
-    bool onLimit = false;
-    int nFlips = 0;
+    int nFlips = 0;             // sticking phases after a sliding one that slid
     const int maxPhases = 32;
     for (int phase = 0; phase < maxPhases && t < tb; ++phase)
     {
@@ -460,7 +459,6 @@ inline void TangentialOscillator::step
                 tEnd = firstRoot(excess, lo, flo, hi, fhi);
                 forced = 1;
                 nFlips += afterSlide;
-                onLimit = nFlips >= 3;
             }
             T s1, u1;
             stickAt(s0, uS, Fe, tEnd - t0, s1, u1);
@@ -505,7 +503,7 @@ inline void TangentialOscillator::step
             double lo, flo, hi, fhi;
             if
             (
-                !last && !onLimit
+                !last && nFlips < 3
              && firstViolation(sticks, t0, 0.0, tEnd, lo, flo, hi, fhi)
             )
             {
