@@ -150,6 +150,14 @@ def _lagrangianList(text):
     m = re.search(r'\n(\d+)\s*\n\(\n?', text)
     if u and (not m or u.start() < m.start()):
         return u.start(1), u.end(), [u.group(2).strip()]*int(u.group(1))
+    i = re.search(r'\n(\d+)\((.*)\)[ \t]*\n', text)
+    if i and (not m or i.start() < m.start()):
+        # (a short list on one line: 'N(a b)' or 'N((x y z) (x y z))')
+        body = i.group(2)
+        vals = re.findall(r'\([^()]*\)', body) if '(' in body else body.split()
+        if len(vals) != int(i.group(1)):
+            raise ValueError('a one-line list of the wrong length')
+        return i.start(1), i.end() - 1, vals
     if not m:
         raise ValueError('no list in the field file')
     n = int(m.group(1))
@@ -186,3 +194,22 @@ def setLagrangianField(path, values):
         raise ValueError('%s holds %d values, not %d' % (path, len(old), len(values)))
     open(path, 'w').write(
         text[:a] + '%d\n(\n%s\n)' % (len(values), '\n'.join(values)) + text[b:])
+
+
+def keepLagrangian(cloudDir, keep):
+    """Keep only the grains whose indices are in 'keep' (in their order) in
+    every ascii field file of a cloud's time folder"""
+    keep = list(keep)
+    for name in sorted(os.listdir(cloudDir)):
+        path = os.path.join(cloudDir, name)
+        if not os.path.isfile(path):
+            continue
+        text = open(path).read()
+        try:
+            a, b, vals = _lagrangianList(text)
+        except ValueError:
+            continue
+        new = [vals[i] for i in keep]
+        open(path, 'w').write(
+            text[:a] + '%d\n(\n%s\n)' % (len(new), '\n'.join(new)) + text[b:])
+

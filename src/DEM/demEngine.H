@@ -495,6 +495,8 @@ public:
         //  the exact tangential contact only; 0 otherwise)
         int coordination(int i) const { return coord_[i]; }
         double radius(int i) const { return r_[i]; }
+        //- The largest radius of the species
+        double rMax() const { return rMax_; }
         double mass(int i) const { return species_[spc_[i]].mass(); }
 
         //- A fixed grain's step: at rest, its accumulators cleared

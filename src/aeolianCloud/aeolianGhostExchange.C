@@ -81,7 +81,6 @@ Foam::aeolianGhostExchange<D>::aeolianGhostExchange
         if (shifts.size())
         {
             l.shifts = shifts;
-            l.sendIdx.setSize(shifts.size());
             links.append(l);
         }
     }
@@ -259,40 +258,232 @@ double Foam::aeolianGhostExchange<D>::reduceMax(double x)
 
 
 template<int D>
+void Foam::aeolianGhostExchange<D>::packGhost
+(
+    Link& l, label si, const engineType& e, label i,
+    DynamicList<label>& L, DynamicList<scalar>& S, bool withShift
+)
+{
+    const VecD& s = l.shifts[si];
+    l.sendIdx.append(i);
+    l.sendShift.append(si);
+    L.append(label(e.id(i)));
+    L.append(e.speciesOf(i));
+    packState(S, e, i, s);
+    S.append(e.skinOf(i));
+    if (withShift) for (int k = 0; k < D; ++k) S.append(s[k]);
+}
+
+
+template<int D>
 void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
 {
     nMsgBuild_ = nBytesBuild_ = 0;
     const label n = e.nLocal();
+    const scalar rMax = e.rMax();
+    const scalar skin = e.settings().skin;
+    // (range: two of the largest radii and the widest skin of all
+    // processors)
+    const scalar sMax = max(range - 2*rMax, skin);
+    const scalar base = 2*rMax + skin;
 
+    // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
+    // the neighbour, 2 sent in the first round
+    List<List<List<char>>> mark(links_.size());
+    forAll(links_, k)
+    {
+        links_[k].sendIdx.clear();
+        links_[k].sendShift.clear();
+        links_[k].recvGhost.clear();
+        mark[k].setSize(links_[k].shifts.size());
+    }
+    auto marks = [&](label k, label si) -> List<char>&
+    {
+        List<char>& m = mark[k][si];
+        if (m.size() != n) { m.setSize(n); m = 0; }
+        return m;
+    };
+
+    // First round: the fast grains, within their widest cutoff
     List<DynamicList<label>> sendL(links_.size());
     List<DynamicList<scalar>> sendS(links_.size());
     forAll(links_, k)
     {
         Link& l = links_[k];
         const boundBox& b = boxes_[l.proc];
-        sendL[k].append(l.shifts.size());
         forAll(l.shifts, si)
         {
-            DynamicList<label>& idx = l.sendIdx[si];
-            idx.clear();
-            const VecD& s = l.shifts[si];
             for (label i = 0; i < n; ++i)
             {
-                if (near(b, e.x(i) - s, range)) idx.append(i);
+                const scalar si_ = e.skinOf(i);
+                if (!(si_ > skin)) continue;
+                const scalar reach = e.radius(i) + rMax + 0.5*(si_ + sMax);
+                if (near(b, e.x(i) - l.shifts[si], reach))
+                {
+                    packGhost(l, si, e, i, sendL[k], sendS[k], true);
+                    marks(k, si)[i] = 2;
+                }
             }
-            sendL[k].append(idx.size());
-            for (const label i : idx)
+        }
+    }
+    List<List<label>> recvL;
+    List<List<scalar>> recvS;
+    exchange(sendL, recvL, false, nMsgBuild_, nBytesBuild_);
+    exchange(sendS, recvS, false, nMsgBuild_, nBytesBuild_);
+
+    // The neighbours' fast grains: ghosts here, and the locals within
+    // their pair cutoff wanted back through the opposite shift. (The
+    // locals binned at the base range for the search)
+    const bool anyFast = [&]()
+    {
+        forAll(recvL, k) if (recvL[k].size()) return true;
+        return false;
+    }();
+    VecD lo, hi;
+    int nb[D];
+    double inv[D];
+    labelList start, order;
+    scalar sLocalMax = skin;
+    if (anyFast && n)
+    {
+        for (int k = 0; k < D; ++k) { lo[k] = GREAT; hi[k] = -GREAT; }
+        for (label i = 0; i < n; ++i)
+        {
+            sLocalMax = max(sLocalMax, e.skinOf(i));
+            for (int k = 0; k < D; ++k)
             {
-                sendL[k].append(label(e.id(i)));
-                sendL[k].append(e.speciesOf(i));
-                packState(sendS[k], e, i, s);
-                sendS[k].append(e.skinOf(i));
+                lo[k] = min(lo[k], e.x(i)[k]);
+                hi[k] = max(hi[k], e.x(i)[k]);
+            }
+        }
+        label nBins = 1;
+        for (int k = 0; k < D; ++k)
+        {
+            nb[k] = max(1, int((hi[k] - lo[k])/base));
+            while (nBins*nb[k] > 4*n + 1024 && nb[k] > 1) nb[k] /= 2;
+            nBins *= nb[k];
+            inv[k] = hi[k] > lo[k] ? nb[k]/(hi[k] - lo[k]) : 0;
+        }
+        labelList binOf(n);
+        start.setSize(nBins + 1);
+        start = 0;
+        for (label i = 0; i < n; ++i)
+        {
+            label c = 0;
+            for (int k = D - 1; k >= 0; --k)
+            {
+                const int ck = min(max(int((e.x(i)[k] - lo[k])*inv[k]), 0), nb[k] - 1);
+                c = c*nb[k] + ck;
+            }
+            binOf[i] = c;
+            ++start[c + 1];
+        }
+        for (label c = 0; c < nBins; ++c) start[c + 1] += start[c];
+        order.setSize(n);
+        labelList fill(SubList<label>(start, nBins));
+        for (label i = 0; i < n; ++i) order[fill[binOf[i]]++] = i;
+    }
+
+    forAll(links_, k)
+    {
+        Link& l = links_[k];
+        const List<label>& L = recvL[k];
+        const List<scalar>& S = recvS[k];
+        label ps = 0;
+        for (label pl = 0; pl < L.size(); pl += 2)
+        {
+            const label id = L[pl], sp = L[pl + 1];
+            const State g = unpackState(S, ps);
+            const scalar sg = S[ps++];
+            VecD sh;
+            for (int d = 0; d < D; ++d) sh[d] = S[ps++];
+            const label gi =
+                e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), sg);
+            l.recvGhost.append(gi);
+            if (!n) continue;
+
+            // Our shift opposite to the sender's (the links are symmetric)
+            label tgt = -1;
+            forAll(l.shifts, si)
+            {
+                bool same = true;
+                for (int d = 0; d < D; ++d)
+                {
+                    same = same
+                        && mag(l.shifts[si][d] + sh[d]) <= 1e-9*(mag(sh[d]) + SMALL);
+                }
+                if (same) { tgt = si; break; }
+            }
+            if (tgt < 0)
+            {
+                FatalErrorInFunction
+                    << "A ghost from processor " << l.proc << " came through"
+                    << " a periodic shift (" << sh[0] << ' ' << sh[1]
+                    << (D == 3 ? ' ' + std::to_string(sh[D - 1]) : "")
+                    << ") that has no opposite"
+                    << " among this processor's links to it"
+                    << abort(FatalError);
+            }
+            List<char>& m = marks(k, tgt);
+
+            // The locals within its pair cutoff
+            const scalar rg = e.radius(gi);
+            const scalar reach = rg + rMax + 0.5*(sg + sLocalMax);
+            int c0[D], c1[D];
+            bool none = false;
+            for (int d = 0; d < D; ++d)
+            {
+                c0[d] = int(std::floor((g.x[d] - reach - lo[d])*inv[d]));
+                c1[d] = int(std::floor((g.x[d] + reach - lo[d])*inv[d]));
+                c0[d] = max(c0[d], 0);
+                c1[d] = min(c1[d], nb[d] - 1);
+                if (c0[d] > c1[d]) none = true;
+            }
+            if (none) continue;
+            int c[D];
+            for (int d = 0; d < D; ++d) c[d] = c0[d];
+            while (true)
+            {
+                label cell = 0;
+                for (int d = D - 1; d >= 0; --d) cell = cell*nb[d] + c[d];
+                for (label q = start[cell]; q < start[cell + 1]; ++q)
+                {
+                    const label i = order[q];
+                    if (m[i]) continue;
+                    const scalar rc =
+                        e.radius(i) + rg + 0.5*(e.skinOf(i) + sg);
+                    if (aeolian::dem::magSqr(e.x(i) - g.x) < rc*rc) m[i] = 1;
+                }
+                int d = 0;
+                while (d < D && ++c[d] > c1[d]) { c[d] = c0[d]; ++d; }
+                if (d == D) break;
             }
         }
     }
 
-    List<List<label>> recvL;
-    List<List<scalar>> recvS;
+    // Second round: every other grain within the base range, and those a
+    // neighbour's fast grain wants
+    forAll(links_, k)
+    {
+        Link& l = links_[k];
+        const boundBox& b = boxes_[l.proc];
+        sendL[k].clear();
+        sendS[k].clear();
+        forAll(l.shifts, si)
+        {
+            const List<char>& m = mark[k][si];
+            const bool hasMarks = m.size() == n;
+            for (label i = 0; i < n; ++i)
+            {
+                const char mi = hasMarks ? m[i] : 0;
+                if (mi == 2) continue;
+                if (mi == 1 || near(b, e.x(i) - l.shifts[si], base))
+                {
+                    packGhost(l, si, e, i, sendL[k], sendS[k], false);
+                }
+            }
+        }
+    }
     exchange(sendL, recvL, false, nMsgBuild_, nBytesBuild_);
     exchange(sendS, recvS, false, nMsgBuild_, nBytesBuild_);
     ++nBuilds_;
@@ -302,24 +493,18 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     forAll(links_, k)
     {
         Link& l = links_[k];
-        l.recvGhost.clear();
         const List<label>& L = recvL[k];
         const List<scalar>& S = recvS[k];
-        label pl = 0, ps = 0;
-        const label nShifts = L.size() ? L[pl++] : 0;
-        for (label si = 0; si < nShifts; ++si)
+        label ps = 0;
+        for (label pl = 0; pl < L.size(); pl += 2)
         {
-            const label cnt = L[pl++];
-            for (label c = 0; c < cnt; ++c)
-            {
-                const label id = L[pl++], sp = L[pl++];
-                const State g = unpackState(S, ps);
-                const scalar skin = S[ps++];
-                l.recvGhost.append
-                (
-                    e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), skin)
-                );
-            }
+            const label id = L[pl], sp = L[pl + 1];
+            const State g = unpackState(S, ps);
+            const scalar sg = S[ps++];
+            l.recvGhost.append
+            (
+                e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), sg)
+            );
         }
     }
     if (debugBuild_)
@@ -327,13 +512,9 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         forAll(links_, k)
         {
             Pout<< "ghost exchange: link to " << links_[k].proc << " shifts "
-                << links_[k].shifts.size() << " sent";
-            forAll(links_[k].shifts, si)
-            {
-                Pout<< " (" << links_[k].shifts[si][0] << ": "
-                    << links_[k].sendIdx[si].size() << ")";
-            }
-            Pout<< " received " << links_[k].recvGhost.size() << endl;
+                << links_[k].shifts.size() << " sent "
+                << links_[k].sendIdx.size() << " received "
+                << links_[k].recvGhost.size() << endl;
         }
         debugBuild_ = false;
     }
@@ -370,13 +551,9 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
     {
         const Link& l = links_[k];
         if (flag) sendS[k].append(*flag ? 1 : 0);
-        forAll(l.shifts, si)
+        forAll(l.sendIdx, m)
         {
-            const VecD& s = l.shifts[si];
-            for (const label i : l.sendIdx[si])
-            {
-                packState(sendS[k], e, i, s);
-            }
+            packState(sendS[k], e, l.sendIdx[m], l.shifts[l.sendShift[m]]);
         }
     }
     List<List<scalar>> recvS(links_.size());

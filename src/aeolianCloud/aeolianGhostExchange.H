@@ -16,11 +16,21 @@ Description
     be its own neighbour across a periodic boundary. The neighbour set is
     fixed at set-up (one gather of the boxes); afterwards messages go only
     to neighbours:
-      - at each neighbour-list build, every local particle within range of a
-        neighbour's shifted box is sent to it (to each such neighbour: near
-        the corner of four processors in 3D, to all three) as plain data (id, species,
-        position in the receiver's frame, velocity, spin, last acceleration)
-        and becomes a ghost there;
+      - at each neighbour-list build, the local particles that a
+        neighbour's particles may pair with before the next build are sent
+        to it (to each such neighbour: near the corner of four processors
+        in 3D, to all three) as plain data (id, species, position in the
+        receiver's frame, velocity, spin, last acceleration, skin) and
+        become ghosts there. A pair is listed within r_a + r_b + (s_a +
+        s_b)/2 (radii, skins), and only the fast grains have the wide
+        skins, so this goes in two rounds: first each fast grain within
+        its own widest cutoff of the neighbour's shifted box (its radius
+        and half its skin, the largest radius and half the widest skin);
+        then every other grain within the base range (two of the largest
+        radii and the base skin) of that box, or within the pair cutoff of
+        a fast grain the neighbour sent in the first round. The ghost bands
+        are then the base range deep, not the widest skin's, except around
+        the few fast grains near a face;
       - at every other DEM step the same ghosts are refreshed, in the same
         order, with their position, velocity, spin and acceleration;
       - once per gas step, particles that left the processor's cells move to
@@ -75,8 +85,10 @@ public:
     {
         label proc;
         List<VecD> shifts;
-        //- Local indices sent at the last build, per shift
-        List<DynamicList<label>> sendIdx;
+        //- Local indices sent at the last build, in sent order, and the
+        //  shift of each
+        DynamicList<label> sendIdx;
+        DynamicList<label> sendShift;
         //- Ghost indices received at the last build, in received order
         DynamicList<label> recvGhost;
     };
@@ -124,6 +136,15 @@ private:
 
         //- Whether point x lies within r of box b
         static bool near(const boundBox& b, const VecD& x, scalar r);
+
+        //- Append local particle i, seen through shift si of link l, to
+        //  the build's messages (and with the shift itself: the first
+        //  round's fast grains)
+        static void packGhost
+        (
+            Link& l, label si, const engineType& e, label i,
+            DynamicList<label>& L, DynamicList<scalar>& S, bool withShift
+        );
 
         //- Append the record of local particle i, seen through shift s
         static void packState
