@@ -9,6 +9,7 @@
 #include "UOPstream.H"
 #include "UIPstream.H"
 #include "PstreamReduceOps.H"
+#include "demPointBins.H"
 
 using namespace aeolian;
 
@@ -339,49 +340,12 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         forAll(recvL, k) if (recvL[k].size()) return true;
         return false;
     }();
-    VecD lo, hi;
-    int nb[D];
-    double inv[D];
-    labelList start, order;
+    aeolian::dem::PointBins<D> bins;
     scalar sLocalMax = skin;
     if (anyFast && n)
     {
-        for (int k = 0; k < D; ++k) { lo[k] = GREAT; hi[k] = -GREAT; }
-        for (label i = 0; i < n; ++i)
-        {
-            sLocalMax = max(sLocalMax, e.skinOf(i));
-            for (int k = 0; k < D; ++k)
-            {
-                lo[k] = min(lo[k], e.x(i)[k]);
-                hi[k] = max(hi[k], e.x(i)[k]);
-            }
-        }
-        label nBins = 1;
-        for (int k = 0; k < D; ++k)
-        {
-            nb[k] = max(1, int((hi[k] - lo[k])/base));
-            while (nBins*nb[k] > 4*n + 1024 && nb[k] > 1) nb[k] /= 2;
-            nBins *= nb[k];
-            inv[k] = hi[k] > lo[k] ? nb[k]/(hi[k] - lo[k]) : 0;
-        }
-        labelList binOf(n);
-        start.setSize(nBins + 1);
-        start = 0;
-        for (label i = 0; i < n; ++i)
-        {
-            label c = 0;
-            for (int k = D - 1; k >= 0; --k)
-            {
-                const int ck = min(max(int((e.x(i)[k] - lo[k])*inv[k]), 0), nb[k] - 1);
-                c = c*nb[k] + ck;
-            }
-            binOf[i] = c;
-            ++start[c + 1];
-        }
-        for (label c = 0; c < nBins; ++c) start[c + 1] += start[c];
-        order.setSize(n);
-        labelList fill(SubList<label>(start, nBins));
-        for (label i = 0; i < n; ++i) order[fill[binOf[i]]++] = i;
+        for (label i = 0; i < n; ++i) sLocalMax = max(sLocalMax, e.skinOf(i));
+        bins.build(n, [&](int i) -> const VecD& { return e.x(i); }, base);
     }
 
     forAll(links_, k)
@@ -429,35 +393,14 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             // The locals within its pair cutoff
             const scalar rg = e.radius(gi);
             const scalar reach = rg + rMax + 0.5*(sg + sLocalMax);
-            int c0[D], c1[D];
-            bool none = false;
-            for (int d = 0; d < D; ++d)
+            VecD lo = g.x, hi = g.x;
+            for (int d = 0; d < D; ++d) { lo[d] -= reach; hi[d] += reach; }
+            bins.visit(lo, hi, [&](int i)
             {
-                c0[d] = int(std::floor((g.x[d] - reach - lo[d])*inv[d]));
-                c1[d] = int(std::floor((g.x[d] + reach - lo[d])*inv[d]));
-                c0[d] = max(c0[d], 0);
-                c1[d] = min(c1[d], nb[d] - 1);
-                if (c0[d] > c1[d]) none = true;
-            }
-            if (none) continue;
-            int c[D];
-            for (int d = 0; d < D; ++d) c[d] = c0[d];
-            while (true)
-            {
-                label cell = 0;
-                for (int d = D - 1; d >= 0; --d) cell = cell*nb[d] + c[d];
-                for (label q = start[cell]; q < start[cell + 1]; ++q)
-                {
-                    const label i = order[q];
-                    if (m[i]) continue;
-                    const scalar rc =
-                        e.radius(i) + rg + 0.5*(e.skinOf(i) + sg);
-                    if (aeolian::dem::magSqr(e.x(i) - g.x) < rc*rc) m[i] = 1;
-                }
-                int d = 0;
-                while (d < D && ++c[d] > c1[d]) { c[d] = c0[d]; ++d; }
-                if (d == D) break;
-            }
+                if (m[i]) return;
+                const scalar rc = e.radius(i) + rg + 0.5*(e.skinOf(i) + sg);
+                if (aeolian::dem::magSqr(e.x(i) - g.x) < rc*rc) m[i] = 1;
+            });
         }
     }
 
