@@ -12,6 +12,7 @@ Description
 \*---------------------------------------------------------------------------*/
 
 #include "demEngineImpl.H"
+#include "demPointBins.H"
 
 namespace aeolian
 {
@@ -39,10 +40,32 @@ namespace
 template<int D>
 void Engine<D>::makePeriodicGhosts(double range)
 {
+    // In 3D the images are chosen as the processors' ghosts are: a pair is
+    // listed within r_a + r_b + (s_a + s_b)/2, and only the fast grains
+    // have wide skins, so a grain is imaged across a face when it lies
+    // within the base range (two of the largest radii and the base skin)
+    // of it, when it is fast and within its own widest cutoff of it (its
+    // radius and half its skin, the largest radius and half the widest
+    // skin), or when its image would lie within the pair cutoff of a fast
+    // grain (taken through the periodic directions still to come, for the
+    // corners). In a 3D box a few grains across, the widest range would
+    // image most of the grains at every step. In 2D every grain within the
+    // widest range is imaged (the periodic length is long there, and the
+    // images few).
+    const bool select = D == 3;
+    const double base = 2*rMax_ + set_.skin;
+    const double sMax = std::max(range - 2*rMax_, set_.skin);
+    const auto skinAt = [&](int i)
+    {
+        return i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
+    };
+    std::vector<char> want;
+    std::vector<int> cand;
+    PointBins<D> bins;
     for (int k = 0; k < D; ++k)
     {
         if (!set_.periodic[k]) continue;
-        const double L = set_.hi[k] - set_.lo[k];
+        const double lo = set_.lo[k], hi = set_.hi[k], L = hi - lo;
         if (range > 0.5*L)
         {
             throw std::invalid_argument
@@ -52,13 +75,87 @@ void Engine<D>::makePeriodicGhosts(double range)
         }
         // Images of locals and of the ghosts made so far (corners)
         const int n = int(x_.size());
+
+        if (select)
+        {
+            // The grains a fast grain wants imaged next to it
+            want.assign(n, 0);
+            cand.clear();
+            for (int i = 0; i < n; ++i)
+            {
+                const double xi = x_[i][k];
+                if (xi < lo + range || xi >= hi - range) cand.push_back(i);
+            }
+            bool binned = false;
+            for (const int j : cand)
+            {
+                const double sj = skinAt(j);
+                if (!(sj > set_.skin)) continue;
+                const double xj = x_[j][k];
+                const double reach = r_[j] + rMax_ + 0.5*(sj + sMax);
+                // (its partners' images come from the other face)
+                double sh;
+                if (xj >= hi - reach) sh = -L;
+                else if (xj < lo + reach) sh = L;
+                else continue;
+                if (!binned)
+                {
+                    bins.build
+                    (
+                        int(cand.size()),
+                        [&](int c) -> const Vec<D>& { return x_[cand[c]]; },
+                        base
+                    );
+                    binned = true;
+                }
+                // The point in the partners' frame, and its copies through
+                // the periodic directions after k
+                int nq = 1;
+                Vec<D> q[9];
+                q[0] = x_[j];
+                q[0][k] += sh;
+                for (int m = k + 1; m < D; ++m)
+                {
+                    if (!set_.periodic[m]) continue;
+                    const double Lm = set_.hi[m] - set_.lo[m];
+                    const int n0 = nq;
+                    for (int c = 0; c < n0; ++c)
+                    {
+                        q[nq] = q[c]; q[nq++][m] += Lm;
+                        q[nq] = q[c]; q[nq++][m] -= Lm;
+                    }
+                }
+                for (int c = 0; c < nq; ++c)
+                {
+                    Vec<D> a = q[c], b = q[c];
+                    for (int m = 0; m < D; ++m) { a[m] -= reach; b[m] += reach; }
+                    bins.visit(a, b, [&](int ci)
+                    {
+                        const int i = cand[ci];
+                        if (want[i] || i == j) return;
+                        const double rc =
+                            r_[i] + r_[j] + 0.5*(skinAt(i) + sj);
+                        if (magSqr(x_[i] - q[c]) < rc*rc) want[i] = 1;
+                    });
+                }
+            }
+        }
+
         for (int i = 0; i < n; ++i)
         {
             const double xi = x_[i][k];
             double shift = 0;
-            if (xi < set_.lo[k] + range) shift = L;
-            else if (xi >= set_.hi[k] - range) shift = -L;
+            if (xi < lo + range) shift = L;
+            else if (xi >= hi - range) shift = -L;
             else continue;
+            if (select)
+            {
+                const double dist = shift > 0 ? xi - lo : hi - xi;
+                const double si = skinAt(i);
+                const bool keep = dist < base || want[i]
+                    || (si > set_.skin && dist < r_[i] + rMax_ + 0.5*(si + sMax));
+                if (!keep) continue;
+            }
 
             const int src = i < nLocal_ ? i : ghostSrc_[i - nLocal_];
             Vec<D> sh = i < nLocal_ ? Vec<D>::zero() : ghostShift_[i - nLocal_];
@@ -77,10 +174,7 @@ void Engine<D>::makePeriodicGhosts(double range)
             invM_.push_back(invM_[i]);
             ghostSrc_.push_back(src);
             ghostShift_.push_back(sh);
-            ghostSkin_.push_back
-            (
-                i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_]
-            );
+            ghostSkin_.push_back(skinAt(i));
         }
     }
 }

@@ -714,6 +714,31 @@ int main(int argc, char* argv[])
             e.nPairCandidates(), nAll);
     });
 
+    run("fastGrainWantsCornerImage3D", [&]()
+    {
+        // A fast grain near one corner of a box periodic in x and z and a
+        // resting grain near the opposite corner, beyond the base range
+        // (two radii and the base skin) of both faces but within the pair
+        // cutoff of the fast one through the corner: the pair is listed.
+        // The lower index is the fast grain's, so it is found only through
+        // the resting grain's image across both boundaries, which its own
+        // distances to the faces do not ask for
+        Settings<3> s; s.dt = 2e-6; s.skin = 0.6*d0; s.maxSkin = 12;
+        s.skinSteps = 30; s.g = V3::zero();
+        s.periodic[0] = true; s.periodic[2] = true;
+        s.lo = v3(0, -1, 0); s.hi = v3(6e-3, 1, 4.8e-3);
+        Engine<3> e(s, law(), law());
+        const int sp = e.addSpecies(d0, rho0);
+        e.add(1, sp, v3(5.9e-3, 0, 4.7e-3), v3(-14, 0, -14), V3::zero());
+        e.add(2, sp, v3(0.6e-3, 0, 0.6e-3), V3::zero(), V3::zero());
+        e.step();
+        // (the distance through the corner 0.99 mm; the cutoff d + (0.6 d
+        // + the fast skin, capped at 2.07 mm)/2 = 1.46 mm)
+        std::printf("  %ld pairs listed\n", e.nPairCandidates());
+        CHECK(e.nPairCandidates() == 1, "%ld pairs listed, not 1",
+            e.nPairCandidates());
+    });
+
     run("packingComesToRest3D", [&]()
     {
         // A 3D bed of 480 grains (friction 0.4, x and z periodic) settling
