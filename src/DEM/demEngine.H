@@ -226,6 +226,8 @@ private:
     std::vector<Vec<D>> x0_;
     std::vector<double> skin0_;
     bool needBuild_ = true;
+    // Steps within which the list will be rebuilt anyway (0: none known)
+    int horizon_ = 0;
     bool reflectorsClear_ = false;      // no local within reach of a reflector
     bool moved_ = false;                // a local used up half its skin
     bool accumulatorsZero_ = false;     // acc_, sacc_ zero (locals)
@@ -362,6 +364,12 @@ public:
         void addReflector(const Vec<D>& p, const Vec<D>& n, const std::string&);
         void setExchange(GhostExchange<D>* e) { exchange_ = e; needBuild_ = true; }
         void setSampler(ContactSampler<D>* s) { sampler_ = s; }
+
+        //- The list will be rebuilt within this many steps anyway (a
+        //  parallel cloud migrates grains, and so rebuilds, at every gas
+        //  step): the fast grains' skins need last no longer than this
+        //  (0: skinSteps alone)
+        void setListHorizon(int steps) { horizon_ = steps; }
         void setDrag(const DragLaw* d) { drag_ = d; resetDragCache(); }
         void setGuard(GuardHandler* h) { guard_ = h; }
 

@@ -282,13 +282,15 @@ void Engine<D>::build()
     wrapLocals();
 
     // Skins of the locals: the base skin, or for a grain that would use it
-    // up within skinSteps steps its travel over them, twice, up to
-    // maxSkin x skin
+    // up within skinSteps steps (or the list's horizon, if shorter) its
+    // travel over them, twice, up to maxSkin x skin
     skin0_.assign(nLocal_, set_.skin);
     double sMax = set_.skin;
     if (set_.maxSkin > 1)
     {
-        const double T = set_.skinSteps*set_.dt;
+        const int steps =
+            horizon_ > 0 ? std::min(set_.skinSteps, horizon_) : set_.skinSteps;
+        const double T = steps*set_.dt;
         // (and no wider than a periodic box allows: a grain must not reach
         // its own image)
         double cap = set_.maxSkin*set_.skin;
@@ -553,21 +555,22 @@ void Engine<D>::build()
     }
     for (std::size_t k = 0; k < nc; ++k) addPair(cand[k][0], cand[k][1]);
 
-    // Fast grains: every candidate within the grain's widest cutoff (its
-    // radius and half its skin, and the largest radius and half the widest
-    // skin of a partner), over as many bins as that spans (a pair of two
-    // fast grains from the first of them). The bins of a row along x are
+    // Fast grains: every candidate within the grain's cutoff with a
+    // partner whose skin is no wider (its radius and skin, and the largest
+    // radius), over as many bins as that spans; a pair of two fast grains
+    // is found from the one with the wider skin (equal skins: the first of
+    // them), so that a grain searches by its own skin, not the widest one
+    // of all. The bins of a row along x are
     // consecutive in the sorted order: one run of candidates per row, first
     // listed without a branch, then added in the order they were found
     if (!fastSorted.empty())
     {
         double w[D];
         for (int k = 0; k < D; ++k) w[k] = inv[k] > 0 ? 1/inv[k] : 1;
-        const double partner = rMax_ + 0.5*sMax;
         nc = 0;
         for (const int sp : fastSorted)
         {
-            const double reach = br[sp] + 0.5*bs[sp] + partner;
+            const double reach = br[sp] + rMax_ + bs[sp];
             int c[D];
             {
                 long bb = binOf[order[sp]];
@@ -635,10 +638,21 @@ void Engine<D>::build()
                         );
                         while (m)
                         {
-                            // (not itself, nor a fast grain before it)
+                            // (not itself, nor a fast grain with a wider
+                            // skin, or as wide and before it)
                             const int q = sq + __builtin_ctz(m);
                             m &= m - 1;
-                            if (q == sp || (fast[q] && q < sp)) continue;
+                            if
+                            (
+                                q == sp
+                             || (
+                                    fast[q]
+                                 && (bs[q] > bs[sp] || (bs[q] == bs[sp] && q < sp))
+                                )
+                            )
+                            {
+                                continue;
+                            }
                             cand[nc++] = {{sp, q}};
                         }
                     }
@@ -647,7 +661,9 @@ void Engine<D>::build()
                 for (; sq < q1; ++sq)
                 {
                     cand[nc] = {{sp, sq}};
-                    nc += (sq != sp) & !(fast[sq] & (sq < sp)) & within(sp, sq);
+                    const bool later =
+                        (bs[sq] > bs[sp]) | ((bs[sq] == bs[sp]) & (sq < sp));
+                    nc += (sq != sp) & !(fast[sq] & later) & within(sp, sq);
                 }
                 int k = 1;
                 while (k < D && ++o[k] > hi[k]) { o[k] = lo[k]; ++k; }

@@ -1707,6 +1707,12 @@ void Foam::aeolianCloud::evolveD()
     seeGasD<D>();
     cpuCoupling_ += clock.timeIncrement();
 
+    // In parallel the grains that left a processor's cells migrate, and
+    // the lists are rebuilt, at each gas step: a fast grain's skin need
+    // last no longer than the gas step's DEM steps (a wider one would only
+    // list more pairs and send more ghosts)
+    if (exch<D>()) e.setListHorizon(int(nSub));
+
     // Samplers active at this time
     DynamicList<aeolianSampler*> active;
     for (aeolianSampler* smp : samplers_)
