@@ -433,6 +433,13 @@ public:
         //- Contact histories involving local particle i
         std::vector<HistoryEntry<D>> exportHistory(int i) const;
 
+        //- exportHistory(i) of each local particle listed (by global id,
+        //  as exportHistory), in one pass over the lists
+        std::vector<std::vector<HistoryEntry<D>>> exportHistory
+        (
+            const std::vector<int>& which
+        ) const;
+
         //- exportHistory(i) of every local particle, in one pass over the
         //  lists (exportHistory costs a pass each)
         std::vector<std::vector<HistoryEntry<D>>> exportHistories() const;

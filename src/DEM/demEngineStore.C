@@ -344,6 +344,55 @@ std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
 
 
 template<int D>
+std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistory
+(
+    const std::vector<int>& which
+) const
+{
+    std::vector<std::vector<HistoryEntry<D>>> out(which.size());
+    if (which.empty()) return out;
+    std::unordered_map<GlobalId, int> slot;
+    for (std::size_t k = 0; k < which.size(); ++k) slot[gid_[which[k]]] = int(k);
+    const auto find = [&](GlobalId id)
+    {
+        const auto it = slot.find(id);
+        return it == slot.end() ? -1 : it->second;
+    };
+    for (std::size_t c = 0; c < pa_.size(); ++c)
+    {
+        if (pFn_[c] == 0 && Kinematics<D>::magT(pDt_[c]) == 0) continue;
+        const GlobalId a = gid_[pa_[c]], b = gid_[pb_[c]];
+        const int ka = find(a), kb = find(b);
+        if (ka < 0 && kb < 0) continue;
+        const HistoryEntry<D> h{a, b, pDt_[c], pFn_[c], pGt_[c], pNp_[c]};
+        if (ka >= 0) out[ka].push_back(h);
+        if (kb >= 0 && kb != ka) out[kb].push_back(h);
+    }
+    for (std::size_t c = 0; c < wp_.size(); ++c)
+    {
+        if (wFn_[c] == 0 && Kinematics<D>::magT(wDt_[c]) == 0) continue;
+        const int k = find(gid_[wp_[c]]);
+        if (k < 0) continue;
+        out[k].push_back
+        (
+            HistoryEntry<D>
+                {
+                    gid_[wp_[c]], -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c],
+                    wGt_[c], Vec<D>::zero()
+                }
+        );
+    }
+    for (const auto& kv : pending_)
+    {
+        const int ka = find(kv.second.a), kb = find(kv.second.b);
+        if (ka >= 0) out[ka].push_back(kv.second);
+        if (kb >= 0 && kb != ka) out[kb].push_back(kv.second);
+    }
+    return out;
+}
+
+
+template<int D>
 std::vector<std::vector<HistoryEntry<D>>> Engine<D>::exportHistories() const
 {
     // One pass over the lists: entry lists of every local particle, each

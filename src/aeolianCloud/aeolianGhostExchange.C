@@ -546,9 +546,13 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
     List<DynamicList<label>> sendL(links_.size());
     List<DynamicList<scalar>> sendS(links_.size());
 
-    for (const label i : leaving)
+    // (the leavers' histories in one pass over the lists)
+    std::vector<int> which(leaving.begin(), leaving.end());
+    const auto hists = e.exportHistory(which);
+    forAll(leaving, li)
     {
-        const auto hist = e.exportHistory(int(i));
+        const label i = leaving[li];
+        const auto& hist = hists[li];
         forAll(links_, k)
         {
             const Link& l = links_[k];
