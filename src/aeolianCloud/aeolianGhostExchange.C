@@ -277,6 +277,27 @@ void Foam::aeolianGhostExchange<D>::packGhost
 
 
 template<int D>
+Foam::label Foam::aeolianGhostExchange<D>::unpackGhost
+(
+    engineType& e,
+    const List<label>& L,
+    const List<scalar>& S,
+    const label pl,
+    label& ps,
+    State& g,
+    scalar& skin
+)
+{
+    g = unpackState(S, ps);
+    skin = S[ps++];
+    return e.addGhost
+    (
+        L[pl], L[pl + 1], g.x, g.v, g.w, g.a, g.wd, int(g.nc), skin
+    );
+}
+
+
+template<int D>
 void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
 {
     nMsgBuild_ = nBytesBuild_ = 0;
@@ -356,14 +377,12 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         label ps = 0;
         for (label pl = 0; pl < L.size(); pl += 2)
         {
-            const label id = L[pl], sp = L[pl + 1];
-            const State g = unpackState(S, ps);
-            const scalar sg = S[ps++];
+            State g;
+            scalar sg;
+            const label gi = unpackGhost(e, L, S, pl, ps, g, sg);
+            l.recvGhost.append(gi);
             VecD sh;
             for (int d = 0; d < D; ++d) sh[d] = S[ps++];
-            const label gi =
-                e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), sg);
-            l.recvGhost.append(gi);
             if (!n) continue;
 
             // Our shift opposite to the sender's (the links are symmetric)
@@ -441,13 +460,9 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         label ps = 0;
         for (label pl = 0; pl < L.size(); pl += 2)
         {
-            const label id = L[pl], sp = L[pl + 1];
-            const State g = unpackState(S, ps);
-            const scalar sg = S[ps++];
-            l.recvGhost.append
-            (
-                e.addGhost(id, sp, g.x, g.v, g.w, g.a, g.wd, int(g.nc), sg)
-            );
+            State g;
+            scalar sg;
+            l.recvGhost.append(unpackGhost(e, L, S, pl, ps, g, sg));
         }
     }
     if (debugBuild_)

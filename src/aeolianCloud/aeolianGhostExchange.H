@@ -162,6 +162,14 @@ private:
         //- Read the record at S[ps] and advance ps past it
         static State unpackState(const List<scalar>& S, label& ps);
 
+        //- Add the ghost of a build's record (id and species at L[pl], its
+        //  state and skin at S[ps], ps advanced past them); its index
+        static label unpackGhost
+        (
+            engineType& e, const List<label>& L, const List<scalar>& S,
+            label pl, label& ps, State& g, scalar& skin
+        );
+
 
 public:
 
