@@ -409,6 +409,19 @@ public:
         //  the ghost: the pair cutoff is r_a + r_b + (s_a + s_b)/2)
         double skinOf(int i) const { return skin0_[i]; }
 
+        //- Update ghost g's motion alone (index >= nLocal): its last spin
+        //  rate and contacts are read by the exact tangential contact
+        //  only (exactTangential)
+        void setGhostMotion(int g, const Vec<D>& x, const Vec<D>& v,
+            const Spin& w, const Vec<D>& aPrev)
+        {
+            x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
+        }
+
+        //- Whether the exact tangential contact is on (known from the
+        //  first step)
+        bool exactTangential() const { return exactTangential_; }
+
         //- Update ghost g (index >= nLocal)
         void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,
             const Vec<D>& aPrev, const Spin& wdotPrev, int coordination)

@@ -113,7 +113,8 @@ bool Foam::aeolianGhostExchange<D>::near
 template<int D>
 void Foam::aeolianGhostExchange<D>::packState
 (
-    DynamicList<scalar>& S, const engineType& e, label i, const VecD& s
+    DynamicList<scalar>& S, const engineType& e, label i, const VecD& s,
+    const bool full
 )
 {
     const VecD x = e.x(i) - s;
@@ -121,6 +122,7 @@ void Foam::aeolianGhostExchange<D>::packState
     for (int k = 0; k < D; ++k) S.append(e.v(i)[k]);
     aeolianDim::append(S, e.w(i));
     for (int k = 0; k < D; ++k) S.append(e.aPrev(i)[k]);
+    if (!full) return;
     aeolianDim::append(S, e.wdotPrev(i));
     S.append(e.coordination(i));
 }
@@ -128,7 +130,10 @@ void Foam::aeolianGhostExchange<D>::packState
 
 template<int D>
 typename Foam::aeolianGhostExchange<D>::State
-Foam::aeolianGhostExchange<D>::unpackState(const List<scalar>& S, label& ps)
+Foam::aeolianGhostExchange<D>::unpackState
+(
+    const List<scalar>& S, label& ps, const bool full
+)
 {
     State st;
     const scalar* p = S.cdata() + ps;
@@ -137,9 +142,17 @@ Foam::aeolianGhostExchange<D>::unpackState(const List<scalar>& S, label& ps)
     st.w = aeolianDim::readTangent<D>(p + 2*D);
     const int a = 2*D + aeolianDim::Sizes<D>::spin;
     for (int k = 0; k < D; ++k) st.a[k] = p[a + k];
-    st.wd = aeolianDim::readTangent<D>(p + a + D);
-    st.nc = label(p[a + D + aeolianDim::Sizes<D>::spin]);
-    ps += nGhostScalars;
+    if (full)
+    {
+        st.wd = aeolianDim::readTangent<D>(p + a + D);
+        st.nc = label(p[a + D + aeolianDim::Sizes<D>::spin]);
+    }
+    else
+    {
+        st.wd = aeolian::dem::Rot<D>::zero();
+        st.nc = 0;
+    }
+    ps += full ? nGhostScalars : nMotionScalars;
     return st;
 }
 
@@ -270,7 +283,7 @@ void Foam::aeolianGhostExchange<D>::packGhost
     l.sendShift.append(si);
     L.append(label(e.id(i)));
     L.append(e.speciesOf(i));
-    packState(S, e, i, s);
+    packState(S, e, i, s, true);
     S.append(e.skinOf(i));
     if (withShift) for (int k = 0; k < D; ++k) S.append(s[k]);
 }
@@ -288,7 +301,7 @@ Foam::label Foam::aeolianGhostExchange<D>::unpackGhost
     scalar& skin
 )
 {
-    g = unpackState(S, ps);
+    g = unpackState(S, ps, true);
     skin = S[ps++];
     return e.addGhost
     (
@@ -503,6 +516,10 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
     // With a flag, each message leads with the sender's flag (0 or 1) and
     // the ghosts are set only when no processor asked for a build
     const label lead = flag ? 1 : 0;
+    // (the last step's spin rates and contacts only for the exact
+    // tangential contact, the one reader of a ghost's)
+    const bool full = e.exactTangential();
+    const label nRec = full ? nGhostScalars : nMotionScalars;
     nMsgForward_ = nBytesForward_ = 0;
     List<DynamicList<scalar>> sendS(links_.size());
     forAll(links_, k)
@@ -511,13 +528,16 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
         if (flag) sendS[k].append(*flag ? 1 : 0);
         forAll(l.sendIdx, m)
         {
-            packState(sendS[k], e, l.sendIdx[m], l.shifts[l.sendShift[m]]);
+            packState
+            (
+                sendS[k], e, l.sendIdx[m], l.shifts[l.sendShift[m]], full
+            );
         }
     }
     List<List<scalar>> recvS(links_.size());
     forAll(links_, k)
     {
-        recvS[k].setSize(lead + nGhostScalars*links_[k].recvGhost.size());
+        recvS[k].setSize(lead + nRec*links_[k].recvGhost.size());
     }
     exchange(sendS, recvS, true, nMsgForward_, nBytesForward_);
     ++nForwards_;
@@ -541,8 +561,15 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
         label ps = lead;
         for (const label g : links_[k].recvGhost)
         {
-            const State st = unpackState(S, ps);
-            e.setGhost(g, st.x, st.v, st.w, st.a, st.wd, int(st.nc));
+            const State st = unpackState(S, ps, full);
+            if (full)
+            {
+                e.setGhost(g, st.x, st.v, st.w, st.a, st.wd, int(st.nc));
+            }
+            else
+            {
+                e.setGhostMotion(g, st.x, st.v, st.w, st.a);
+            }
         }
     }
     return false;
@@ -578,7 +605,7 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
                 sendL[k].append(label(hist.size()));
-                packState(sendS[k], e, i, l.shifts[si]);
+                packState(sendS[k], e, i, l.shifts[si], true);
                 for (const auto& h : hist)
                 {
                     sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
@@ -614,7 +641,7 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
         while (pl < L.size())
         {
             const label id = L[pl++], sp = L[pl++], nh = L[pl++];
-            const State st = unpackState(S, ps);
+            const State st = unpackState(S, ps, true);
             const bool mine = accept(st.x);
             if (mine)
             {

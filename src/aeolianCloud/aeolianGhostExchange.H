@@ -78,6 +78,10 @@ public:
     //  its contacts of the last step
     static const int nGhostScalars = 3*D + 2*aeolianDim::Sizes<D>::spin + 1;
 
+    //- Scalars of a ghost's motion alone: x - shift, v, w, aPrev (the
+    //  refresh without the exact tangential contact)
+    static const int nMotionScalars = 3*D + aeolianDim::Sizes<D>::spin;
+
     //- A neighbouring processor (possibly this one, across a periodic
     //  boundary) and the shifts that bring its region next to ours: a
     //  particle of ours at x appears to it at x - shift
@@ -147,9 +151,11 @@ private:
         );
 
         //- Append the record of local particle i, seen through shift s
+        //  (full: with its last spin rate and contacts)
         static void packState
         (
-            DynamicList<scalar>& S, const engineType& e, label i, const VecD& s
+            DynamicList<scalar>& S, const engineType& e, label i, const VecD& s,
+            bool full
         );
 
         struct State
@@ -160,7 +166,10 @@ private:
         };
 
         //- Read the record at S[ps] and advance ps past it
-        static State unpackState(const List<scalar>& S, label& ps);
+        static State unpackState
+        (
+            const List<scalar>& S, label& ps, bool full
+        );
 
         //- Add the ghost of a build's record (id and species at L[pl], its
         //  state and skin at S[ps], ps advanced past them); its index
