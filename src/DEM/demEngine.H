@@ -525,6 +525,31 @@ public:
         double radius(int i) const { return r_[i]; }
         //- The largest radius of the species
         double rMax() const { return rMax_; }
+
+        //- The pair cutoff of grains of radii ra, rb and skins sa, sb: a
+        //  pair is listed within it
+        static double pairCutoff(double ra, double rb, double sa, double sb)
+        {
+            return ra + rb + 0.5*(sa + sb);
+        }
+
+        //- The ghosts' and images' rule, for a face: every grain within
+        //  the base range (two of the largest radii and the base skin)
+        double baseRange() const { return 2*rMax_ + set_.skin; }
+
+        //- ... and a fast grain (radius r, skin s) within its widest
+        //  cutoff, with a partner of the largest radius and the widest
+        //  skin sMax (and any grain within the pair cutoff of a fast one)
+        double fastReach(double r, double s, double sMax) const
+        {
+            return pairCutoff(r, rMax_, s, sMax);
+        }
+
+        //- The skin of particle i, a local or a ghost, since the last build
+        double skinAt(int i) const
+        {
+            return i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
+        }
         double mass(int i) const { return species_[spc_[i]].mass(); }
 
         //- A fixed grain's step: at rest, its accumulators cleared

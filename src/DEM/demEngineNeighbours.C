@@ -53,12 +53,8 @@ void Engine<D>::makePeriodicGhosts(double range)
     // widest range is imaged (the periodic length is long there, and the
     // images few).
     const bool select = D == 3;
-    const double base = 2*rMax_ + set_.skin;
+    const double base = baseRange();
     const double sMax = std::max(range - 2*rMax_, set_.skin);
-    const auto skinAt = [&](int i)
-    {
-        return i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
-    };
     std::vector<char> want;
     std::vector<int> cand;
     PointBins<D> bins;
@@ -92,7 +88,7 @@ void Engine<D>::makePeriodicGhosts(double range)
                 const double sj = skinAt(j);
                 if (!(sj > set_.skin)) continue;
                 const double xj = x_[j][k];
-                const double reach = r_[j] + rMax_ + 0.5*(sj + sMax);
+                const double reach = fastReach(r_[j], sj, sMax);
                 // (its partners' images come from the other face)
                 double sh;
                 if (xj >= hi - reach) sh = -L;
@@ -134,7 +130,7 @@ void Engine<D>::makePeriodicGhosts(double range)
                         const int i = cand[ci];
                         if (want[i] || i == j) return;
                         const double rc =
-                            r_[i] + r_[j] + 0.5*(skinAt(i) + sj);
+                            pairCutoff(r_[i], r_[j], skinAt(i), sj);
                         if (magSqr(x_[i] - q[c]) < rc*rc) want[i] = 1;
                     });
                 }
@@ -153,7 +149,7 @@ void Engine<D>::makePeriodicGhosts(double range)
                 const double dist = shift > 0 ? xi - lo : hi - xi;
                 const double si = skinAt(i);
                 const bool keep = dist < base || want[i]
-                    || (si > set_.skin && dist < r_[i] + rMax_ + 0.5*(si + sMax));
+                    || (si > set_.skin && dist < fastReach(r_[i], si, sMax));
                 if (!keep) continue;
             }
 
@@ -415,7 +411,7 @@ void Engine<D>::build()
         const int i = order[s];
         bx[s] = x_[i];
         br[s] = r_[i];
-        bs[s] = i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
+        bs[s] = skinAt(i);
         if (bs[s] > set_.skin) fastSorted.push_back(s);
     }
     nFast_ = int(fastSorted.size());
@@ -483,7 +479,7 @@ void Engine<D>::build()
     // Within the pair cutoff (radii and half the two skins)
     auto within = [&](int sp, int sq)
     {
-        const double rc = br[sp] + br[sq] + 0.5*(bs[sp] + bs[sq]);
+        const double rc = pairCutoff(br[sp], br[sq], bs[sp], bs[sq]);
         return magSqr(bx[sq] - bx[sp]) < rc*rc;
     };
 

@@ -309,37 +309,7 @@ void Engine<D>::clear()
 template<int D>
 std::vector<HistoryEntry<D>> Engine<D>::exportHistory(int i) const
 {
-    std::vector<HistoryEntry<D>> out;
-    const GlobalId id = gid_[i];
-    for (std::size_t c = 0; c < pa_.size(); ++c)
-    {
-        const GlobalId a = gid_[pa_[c]], b = gid_[pb_[c]];
-        if ((a == id || b == id)
-         && (pFn_[c] != 0 || Kinematics<D>::magT(pDt_[c]) != 0))
-        {
-            out.push_back(HistoryEntry<D>{a, b, pDt_[c], pFn_[c], pGt_[c], pNp_[c]});
-        }
-    }
-    for (std::size_t c = 0; c < wp_.size(); ++c)
-    {
-        if
-        (
-            gid_[wp_[c]] == id
-         && (wFn_[c] != 0 || Kinematics<D>::magT(wDt_[c]) != 0)
-        )
-        {
-            out.push_back
-            (
-                HistoryEntry<D>
-                    {id, -GlobalId(ww_[c]) - 1, wDt_[c], wFn_[c], wGt_[c], Vec<D>::zero()}
-            );
-        }
-    }
-    for (const auto& kv : pending_)
-    {
-        if (kv.second.a == id || kv.second.b == id) out.push_back(kv.second);
-    }
-    return out;
+    return exportHistory(std::vector<int>{i})[0];
 }
 
 

@@ -290,23 +290,35 @@ void Foam::aeolianGhostExchange<D>::packGhost
 
 
 template<int D>
-Foam::label Foam::aeolianGhostExchange<D>::unpackGhost
+template<class F>
+void Foam::aeolianGhostExchange<D>::addGhosts
 (
     engineType& e,
-    const List<label>& L,
-    const List<scalar>& S,
-    const label pl,
-    label& ps,
-    State& g,
-    scalar& skin
+    const List<List<label>>& recvL,
+    const List<List<scalar>>& recvS,
+    const bool withShift,
+    const F& f
 )
 {
-    g = unpackState(S, ps, true);
-    skin = S[ps++];
-    return e.addGhost
-    (
-        L[pl], L[pl + 1], g.x, g.v, g.w, g.a, g.wd, int(g.nc), skin
-    );
+    forAll(links_, k)
+    {
+        const List<label>& L = recvL[k];
+        const List<scalar>& S = recvS[k];
+        label ps = 0;
+        for (label pl = 0; pl < L.size(); pl += 2)
+        {
+            const State g = unpackState(S, ps, true);
+            const scalar skin = S[ps++];
+            const label gi = e.addGhost
+            (
+                L[pl], L[pl + 1], g.x, g.v, g.w, g.a, g.wd, int(g.nc), skin
+            );
+            links_[k].recvGhost.append(gi);
+            VecD sh = VecD::zero();
+            if (withShift) for (int d = 0; d < D; ++d) sh[d] = S[ps++];
+            f(k, gi, g, skin, sh);
+        }
+    }
 }
 
 
@@ -320,7 +332,7 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     // (range: two of the largest radii and the widest skin of all
     // processors)
     const scalar sMax = max(range - 2*rMax, skin);
-    const scalar base = 2*rMax + skin;
+    const scalar base = e.baseRange();
 
     // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
     // the neighbour, 2 sent in the first round
@@ -352,7 +364,7 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             {
                 const scalar si_ = e.skinOf(i);
                 if (!(si_ > skin)) continue;
-                const scalar reach = e.radius(i) + rMax + 0.5*(si_ + sMax);
+                const scalar reach = e.fastReach(e.radius(i), si_, sMax);
                 if (near(b, e.x(i) - l.shifts[si], reach))
                 {
                     packGhost(l, si, e, i, sendL[k], sendS[k], true);
@@ -382,21 +394,13 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         bins.build(n, [&](int i) -> const VecD& { return e.x(i); }, base);
     }
 
-    forAll(links_, k)
-    {
-        Link& l = links_[k];
-        const List<label>& L = recvL[k];
-        const List<scalar>& S = recvS[k];
-        label ps = 0;
-        for (label pl = 0; pl < L.size(); pl += 2)
+    addGhosts
+    (
+        e, recvL, recvS, true,
+        [&](label k, label gi, const State& g, scalar sg, const VecD& sh)
         {
-            State g;
-            scalar sg;
-            const label gi = unpackGhost(e, L, S, pl, ps, g, sg);
-            l.recvGhost.append(gi);
-            VecD sh;
-            for (int d = 0; d < D; ++d) sh[d] = S[ps++];
-            if (!n) continue;
+            const Link& l = links_[k];
+            if (!n) return;
 
             // Our shift opposite to the sender's (the links are symmetric)
             label tgt = -1;
@@ -424,17 +428,18 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
 
             // The locals within its pair cutoff
             const scalar rg = e.radius(gi);
-            const scalar reach = rg + rMax + 0.5*(sg + sLocalMax);
+            const scalar reach = e.fastReach(rg, sg, sLocalMax);
             VecD lo = g.x, hi = g.x;
             for (int d = 0; d < D; ++d) { lo[d] -= reach; hi[d] += reach; }
             bins.visit(lo, hi, [&](int i)
             {
                 if (m[i]) return;
-                const scalar rc = e.radius(i) + rg + 0.5*(e.skinOf(i) + sg);
+                const scalar rc =
+                    engineType::pairCutoff(e.radius(i), rg, e.skinOf(i), sg);
                 if (aeolian::dem::magSqr(e.x(i) - g.x) < rc*rc) m[i] = 1;
             });
         }
-    }
+    );
 
     // Second round: every other grain within the base range, and those a
     // neighbour's fast grain wants
@@ -465,19 +470,11 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     totMsg_ += nMsgBuild_;
     totBytes_ += nBytesBuild_;
 
-    forAll(links_, k)
-    {
-        Link& l = links_[k];
-        const List<label>& L = recvL[k];
-        const List<scalar>& S = recvS[k];
-        label ps = 0;
-        for (label pl = 0; pl < L.size(); pl += 2)
-        {
-            State g;
-            scalar sg;
-            l.recvGhost.append(unpackGhost(e, L, S, pl, ps, g, sg));
-        }
-    }
+    addGhosts
+    (
+        e, recvL, recvS, false,
+        [](label, label, const State&, scalar, const VecD&) {}
+    );
     if (debugBuild_)
     {
         forAll(links_, k)

@@ -171,12 +171,16 @@ private:
             const List<scalar>& S, label& ps, bool full
         );
 
-        //- Add the ghost of a build's record (id and species at L[pl], its
-        //  state and skin at S[ps], ps advanced past them); its index
-        static label unpackGhost
+        //- Add the ghosts of a build's records received from each link
+        //  (id and species in recvL, state, skin and, withShift, the
+        //  sender's shift in recvS), in order, to the engine and the
+        //  link's recvGhost; f(link, ghost index, state, skin, shift)
+        //  after each
+        template<class F>
+        void addGhosts
         (
-            engineType& e, const List<label>& L, const List<scalar>& S,
-            label pl, label& ps, State& g, scalar& skin
+            engineType& e, const List<List<label>>& recvL,
+            const List<List<scalar>>& recvS, bool withShift, const F& f
         );
 
 
