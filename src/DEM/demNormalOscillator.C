@@ -28,6 +28,27 @@ NormalOscillator::NormalOscillator
     else if (disc < -tol) { regime_ = -1; wd_ = std::sqrt(-disc); }
     else                  { regime_ = 0;  wd_ = 0; }
 
+    // The propagator's Taylor coefficients: the n-th derivative of u is
+    // a_n u0 + b_n v0, a_{n+2} = -2 gamma a_{n+1} - w0^2 a_n (and b)
+    {
+        double a[9] = {1, 0}, b[9] = {0, 1};
+        for (int n = 0; n + 2 < 9; ++n)
+        {
+            a[n + 2] = -2*gamma_*a[n + 1] - w0sqr_*a[n];
+            b[n + 2] = -2*gamma_*b[n + 1] - w0sqr_*b[n];
+        }
+        double f = 1;   // 1/n!
+        for (int n = 0; n < 8; ++n)
+        {
+            pA_[n] = a[n]*f;
+            pB_[n] = b[n]*f;
+            pC_[n] = a[n + 1]*f;
+            pD_[n] = b[n + 1]*f;
+            f /= n + 1;
+        }
+        hShort_ = 1e-2/(std::sqrt(w0sqr_) + 2*std::abs(gamma_));
+    }
+
     evolve(1, 0, dt_, M00_, M10_);
     evolve(0, 1, dt_, M01_, M11_);
     evolve(1, 0, 0.5*dt_, H00_, H10_);
@@ -70,6 +91,34 @@ void NormalOscillator::evolve
     modes(t, c, s, e);
     u = e*(u0*c + (v0 + gamma_*u0)*s);
     v = e*(v0*c - (w0sqr_*u0 + gamma_*v0)*s);
+}
+
+
+namespace
+{
+    //- c[0] + c[1] h + ... + c[7] h^7 (Estrin's scheme)
+    inline double poly7
+    (
+        const double* c, const double h, const double h2, const double h4
+    )
+    {
+        return
+            ((c[0] + c[1]*h) + h2*(c[2] + c[3]*h))
+          + h4*((c[4] + c[5]*h) + h2*(c[6] + c[7]*h));
+    }
+}
+
+
+void NormalOscillator::shortPropagator
+(
+    double h, double& A, double& B, double& C, double& D
+) const
+{
+    const double h2 = h*h, h4 = h2*h2;
+    A = poly7(pA_, h, h2, h4);
+    B = poly7(pB_, h, h2, h4);
+    C = poly7(pC_, h, h2, h4);
+    D = poly7(pD_, h, h2, h4);
 }
 
 

@@ -63,6 +63,14 @@ class NormalOscillator
     double M00_, M01_, M10_, M11_;
     double H00_, H01_, H10_, H11_;
 
+    // The propagator's Taylor coefficients (Near): over a time h, A(h),
+    // B(h), C(h) and D(h) are polynomials of degree 7 in h, exact to
+    // round-off for |h| <= hShort_ = 1e-2/(w0 + 2 gamma) (the n-th
+    // derivative of the motion is at most C (w0 + 2 gamma)^n: the first
+    // term left out is below 1e-20 of the state's scale)
+    double pA_[8], pB_[8], pC_[8], pD_[8];
+    double hShort_;
+
     //- The oscillation's modes over time t: cosine c, sine/frequency s,
     //  decay e (or their hyperbolic and critical counterparts)
     void modes(double t, double& c, double& s, double& e) const;
@@ -104,7 +112,8 @@ public:
         k_(0), eta_(0), meff_(1), dt_(0), invK_(0), clamp_(false),
         gamma_(0), w0sqr_(0), regime_(1), wd_(0),
         M00_(1), M01_(0), M10_(0), M11_(1),
-        H00_(1), H01_(0), H10_(0), H11_(1)
+        H00_(1), H01_(0), H10_(0), H11_(1),
+        pA_{1}, pB_{0, 1}, pC_{0}, pD_{1}, hShort_(0)
     {}
 
     NormalOscillator(double k, double eta, double meff, double dt, bool clamp);
@@ -125,6 +134,51 @@ public:
         double t, double& A, double& B, double& C, double& D
     ) const;
 
+    //- The propagator over a short time h, |h| <= hShort(): the Taylor
+    //  polynomials, no exponential or trigonometric function
+    void shortPropagator
+    (
+        double h, double& A, double& B, double& C, double& D
+    ) const;
+
+    double hShort() const { return hShort_; }
+
+    //- The propagator at times near one evaluated before: exact
+    //  (propagator()) at an anchor, and within hShort() of it the
+    //  anchor's composed with shortPropagator(). A root search's Newton
+    //  steps, near the root after the first ones, then take no
+    //  exponential or trigonometric function
+    class Near
+    {
+        const NormalOscillator& o_;
+        double tA_, A0_, B0_, C0_, D0_;
+
+    public:
+
+        explicit Near(const NormalOscillator& o)
+        :
+            o_(o), tA_(-1), A0_(1), B0_(0), C0_(0), D0_(1)
+        {}
+
+        void propagator(double t, double& A, double& B, double& C, double& D)
+        {
+            const double h = t - tA_;
+            if (tA_ >= 0 && std::abs(h) <= o_.hShort_)
+            {
+                double a, b, c, d;
+                o_.shortPropagator(h, a, b, c, d);
+                A = a*A0_ + b*C0_;
+                B = a*B0_ + b*D0_;
+                C = c*A0_ + d*C0_;
+                D = c*B0_ + d*D0_;
+                return;
+            }
+            o_.propagator(t, A, B, C, D);
+            tA_ = t;
+            A0_ = A; B0_ = B; C0_ = C; D0_ = D;
+        }
+    };
+
     //- The half-step propagator (precomputed)
     void halfStep(double& A, double& B, double& C, double& D) const
     {
@@ -142,6 +196,21 @@ public:
         double u;
         evolve(r.da - uInf, r.va, t - r.ta, u, v);
         d = u + uInf;
+    }
+
+    //- The same through a Near of this oscillator
+    void stateAt
+    (
+        Near& near, const Result& r, double Fe, double t, double& d,
+        double& v
+    ) const
+    {
+        const double uInf = Fe*invK_;
+        const double u0 = r.da - uInf;
+        double A, B, C, D;
+        near.propagator(t - r.ta, A, B, C, D);
+        d = (A*u0 + B*r.va) + uInf;
+        v = C*u0 + D*r.va;
     }
 
     //- The constants of the whole-step path of step() in a lane type

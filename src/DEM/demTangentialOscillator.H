@@ -81,6 +81,7 @@ class TangentialOscillator
         const NormalOscillator& no;
         const NormalOscillator::Result& r;
         double Fe, kn, etan, invMeff;
+        NormalOscillator::Near& near;
 
         double f(double d, double v) const { return kn*d + etan*v; }
         double df(double d, double v) const
@@ -98,7 +99,7 @@ class TangentialOscillator
             // (the ends of the path are known)
             if (t == r.ta + r.tIn) { d = r.d1; v = r.v1; return; }
             if (t == r.ta) { d = r.da; v = r.va; return; }
-            no.stateAt(r, Fe, t, d, v);
+            no.stateAt(near, r, Fe, t, d, v);
         }
         //- int f dt and int (dt - t) f dt over [t0, t1]
         void integrals
@@ -118,14 +119,15 @@ class TangentialOscillator
     template<class T>
     void stickAt
     (
-        const T& s0, const T& u0, const T& Fe, double tau, T& s, T& u
+        NormalOscillator::Near& near, const T& s0, const T& u0, const T& Fe,
+        double tau, T& s, T& u
     ) const
     {
         double A, B, C, D;
         // (the whole and the half step are precomputed)
         if (tau == dt_) { A = M00_; B = M01_; C = M10_; D = M11_; }
         else if (tau == 0.5*dt_) { A = H00_; B = H01_; C = H10_; D = H11_; }
-        else stick_.propagator(tau, A, B, C, D);
+        else near.propagator(tau, A, B, C, D);
         const T sInf = invKt_*Fe;
         const T w = s0 - sInf;
         s = A*w + B*u0 + sInf;
@@ -292,7 +294,9 @@ inline void TangentialOscillator::step
     T& J, T& P
 ) const
 {
-    const NormalView N{no, nr, Fen, no.k(), no.eta(), 1.0/no.meff()};
+    // (the root searches' states near their last exact ones: Near)
+    NormalOscillator::Near nearN(no);
+    const NormalView N{no, nr, Fen, no.k(), no.eta(), 1.0/no.meff(), nearN};
     const double dt = dt_;
     const double tol = 1 - 1e-12;
     J = tangentZero<T>();
@@ -434,10 +438,11 @@ inline void TangentialOscillator::step
             // Sticking until |g| reaches the cap
             const T s0 = s, uS = u;
             const double t0 = t;
+            NormalOscillator::Near nearT(stick_);
             auto excess = [&](double tau)
             {
                 T sx, ux;
-                stickAt(s0, uS, Fe, tau - t0, sx, ux);
+                stickAt(nearT, s0, uS, Fe, tau - t0, sx, ux);
                 double d, v;
                 N.at(tau, d, v);
                 const T gx = kt_*sx + etat_*ux;
@@ -461,7 +466,7 @@ inline void TangentialOscillator::step
                 nFlips += afterSlide;
             }
             T s1, u1;
-            stickAt(s0, uS, Fe, tEnd - t0, s1, u1);
+            stickAt(nearT, s0, uS, Fe, tEnd - t0, s1, u1);
             stickIntegrals(t0, s0, uS, tEnd, s1, u1, Fe, J, P);
             s = s1; u = u1; t = tEnd;
             N.at(t, dn, vn);

@@ -439,6 +439,10 @@ int main(int argc, char* argv[])
                     ((i/5) % 5)*0.34e-3 + 1e-5*(i % 2)), v3(0.01*(i % 4), 0, -0.01*(i % 3)), V3::zero());
             }
             for (int k = 0; k < 15000; ++k) a.step();
+            // (a's next step builds its neighbour list afresh, as b's
+            // does: in the same order the pairs then sum in the same
+            // order, and the continuation is bitwise)
+            a.invalidate();
             Engine<3> b(s, law(), law());
             setUp(b);
             std::vector<HistoryEntry<3>> hist;
