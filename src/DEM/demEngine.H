@@ -426,7 +426,7 @@ public:
         void setGhost(int g, const Vec<D>& x, const Vec<D>& v, const Spin& w,
             const Vec<D>& aPrev, const Spin& wdotPrev, int coordination)
         {
-            x_[g] = x; v_[g] = v; w_[g] = w; aPrev_[g] = aPrev;
+            setGhostMotion(g, x, v, w, aPrev);
             wdotPrev_[g] = wdotPrev; coord_[g] = coordination;
         }
 

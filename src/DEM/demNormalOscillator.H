@@ -134,17 +134,15 @@ public:
         double t, double& A, double& B, double& C, double& D
     ) const;
 
-    //- The propagator over a short time h, |h| <= hShort(): the Taylor
+    //- The propagator over a short time h, |h| <= hShort_: the Taylor
     //  polynomials, no exponential or trigonometric function
     void shortPropagator
     (
         double h, double& A, double& B, double& C, double& D
     ) const;
 
-    double hShort() const { return hShort_; }
-
     //- The propagator at times near one evaluated before: exact
-    //  (propagator()) at an anchor, and within hShort() of it the
+    //  (propagator()) at an anchor, and within hShort_ of it the
     //  anchor's composed with shortPropagator(). A root search's Newton
     //  steps, near the root after the first ones, then take no
     //  exponential or trigonometric function
@@ -186,19 +184,8 @@ public:
     }
 
     //- The overlap d and rate v at time t of the step on the contact's
-    //  path r (ta <= t <= ta + tIn) under the other forces Fe
-    void stateAt
-    (
-        const Result& r, double Fe, double t, double& d, double& v
-    ) const
-    {
-        const double uInf = Fe*invK_;
-        double u;
-        evolve(r.da - uInf, r.va, t - r.ta, u, v);
-        d = u + uInf;
-    }
-
-    //- The same through a Near of this oscillator
+    //  path r (ta <= t <= ta + tIn) under the other forces Fe, through
+    //  a Near of this oscillator
     void stateAt
     (
         Near& near, const Result& r, double Fe, double t, double& d,
