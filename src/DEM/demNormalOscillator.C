@@ -49,10 +49,26 @@ NormalOscillator::NormalOscillator
         hShort_ = 1e-2/(std::sqrt(w0sqr_) + 2*std::abs(gamma_));
     }
 
-    evolve(1, 0, dt_, M00_, M10_);
-    evolve(0, 1, dt_, M01_, M11_);
-    evolve(1, 0, 0.5*dt_, H00_, H10_);
-    evolve(0, 1, 0.5*dt_, H01_, H11_);
+    evolveDirect(1, 0, dt_, M00_, M10_);
+    evolveDirect(0, 1, dt_, M01_, M11_);
+    evolveDirect(1, 0, 0.5*dt_, H00_, H10_);
+    evolveDirect(0, 1, 0.5*dt_, H01_, H11_);
+
+    // The nodes: spaced 1.9 hShort_, so that every time of [0, dt] is
+    // within 0.95 hShort_ of one
+    tabStep_ = 1.9*hShort_;
+    tabN_ = 0;
+    if (dt_ > 0 && tabStep_ > 0 && dt_ < 4096*tabStep_)
+    {
+        invTabStep_ = 1/tabStep_;
+        tabN_ = int(dt_*invTabStep_ + 0.5) + 1;
+        tab_.resize(4*tabN_);
+        for (int j = 0; j < tabN_; ++j)
+        {
+            double* n = &tab_[4*j];
+            propagatorDirect(j*tabStep_, n[0], n[1], n[2], n[3]);
+        }
+    }
 }
 
 
@@ -80,7 +96,7 @@ void NormalOscillator::modes
 }
 
 
-void NormalOscillator::evolve
+void NormalOscillator::evolveDirect
 (
     double u0, double v0, double t, double& u, double& v
 ) const
@@ -94,35 +110,7 @@ void NormalOscillator::evolve
 }
 
 
-namespace
-{
-    //- c[0] + c[1] h + ... + c[7] h^7 (Estrin's scheme)
-    inline double poly7
-    (
-        const double* c, const double h, const double h2, const double h4
-    )
-    {
-        return
-            ((c[0] + c[1]*h) + h2*(c[2] + c[3]*h))
-          + h4*((c[4] + c[5]*h) + h2*(c[6] + c[7]*h));
-    }
-}
-
-
-void NormalOscillator::shortPropagator
-(
-    double h, double& A, double& B, double& C, double& D
-) const
-{
-    const double h2 = h*h, h4 = h2*h2;
-    A = poly7(pA_, h, h2, h4);
-    B = poly7(pB_, h, h2, h4);
-    C = poly7(pC_, h, h2, h4);
-    D = poly7(pD_, h, h2, h4);
-}
-
-
-void NormalOscillator::propagator
+void NormalOscillator::propagatorDirect
 (
     double t, double& A, double& B, double& C, double& D
 ) const
@@ -140,10 +128,11 @@ void NormalOscillator::propagator
 
 double NormalOscillator::releaseTime
 (
-    double d0, double v0, double Fe, double tEnd, double d1, double v1
+    double d0, double v0, double Fe, double tEnd, double d1, double v1,
+    double& ur, double& vr
 ) const
 {
-    // Bracketed root of the release function: Newton steps safeguarded by
+    // Bracketed root of the release function: Halley steps safeguarded by
     // bisection; the bracket [lo, hi] has f(lo) > 0 >= f(hi).
     const double uInf = Fe/k_;
     double lo = 0, hi = tEnd;
@@ -151,7 +140,7 @@ double NormalOscillator::releaseTime
     // Start: the root of the cubic Hermite interpolant of the release
     // function from its values and slopes at both ends (a few Newton steps
     // on the cubic, in s = t/tEnd), within ~1e-3 of the root, so that the
-    // exact iteration below takes some 3 steps instead of 5 from tEnd/2
+    // exact iteration below takes two steps
     // (the rate of the release function, from u = d - uInf and v)
     auto slope = [&](double u, double v)
     {
@@ -175,34 +164,69 @@ double NormalOscillator::releaseTime
         s = sn;
     }
     double t = s*tEnd;
+
+    // Halley's iteration (cubic convergence: the release function's
+    // second derivative comes from the equation of motion). The last
+    // state evaluated, at tu: the state at the root is its Taylor
+    // expansion where the root is that near (below)
+    const double u0 = d0 - uInf;
+    const double omega = std::sqrt(w0sqr_) + 2*std::abs(gamma_);
+    double tu = -1, u = 0, v = 0;
     for (int iter = 0; iter < 60; ++iter)
     {
-        double u, v;
-        evolve(d0 - uInf, v0, t, u, v);
+        evolve(u0, v0, t, u, v);
+        tu = t;
         const double d = u + uInf;
         const double f = releaseFunction(d, v);
         // (an exact root: the bracket update below would take it as the
-        // upper end, reject the Newton step onto it and bisect away)
+        // upper end, reject the step onto it and bisect away)
         if (f == 0) break;
-        const double df = slope(u, v);
+        const double acc = -2*gamma_*v - w0sqr_*u;
+        const double df = clamp_ ? k_*v + eta_*acc : v;
+        const double jerk = -2*gamma_*acc - w0sqr_*v;
+        const double ddf = clamp_ ? k_*acc + eta_*jerk : acc;
 
         if (f > 0) lo = t; else hi = t;
         if (hi - lo < 1e-15*tEnd) break;
 
-        // Converged: a Newton step below the resolution (it may round onto
-        // t, which is now an end of the bracket: bisection would leave the
-        // root and take some 50 halvings to come back)
-        const double step = (df != 0) ? f/df : 0;
-        if (df != 0 && std::abs(step) < 1e-14*tEnd)
+        const double den = 2*df*df - f*ddf;
+        const double step =
+            (den != 0 && df != 0) ? 2*f*df/den : (df != 0 ? f/df : 0);
+        // Converged: the error left after this step (about (omega
+        // step)^3 of the state's time scale) below round-off. (Taken
+        // without another evaluation; the step may round onto t, which
+        // is now an end of the bracket: bisection would leave the root
+        // and take some 50 halvings to come back)
+        const double x = omega*std::abs(step);
+        if (step != 0 && x*x*x < 1e-17)
         {
             t = std::min(std::max(t - step, lo), hi);
             break;
         }
-        double tn = (df != 0) ? t - step : 0.5*(lo + hi);
+        double tn = (step != 0) ? t - step : 0.5*(lo + hi);
         if (!(tn > lo && tn < hi)) tn = 0.5*(lo + hi);
         t = tn;
     }
-    return std::min(std::max(t, 0.0), tEnd);
+    t = std::min(std::max(t, 0.0), tEnd);
+
+    // The state at the root
+    const double h = t - tu;
+    if (h == 0) {}
+    else if (tu >= 0 && omega*std::abs(h) < 1e-5)
+    {
+        const double acc = -2*gamma_*v - w0sqr_*u;
+        const double jerk = -2*gamma_*acc - w0sqr_*v;
+        const double un = u + h*(v + 0.5*h*acc);
+        v = v + h*(acc + 0.5*h*jerk);
+        u = un;
+    }
+    else
+    {
+        evolve(u0, v0, t, u, v);
+    }
+    ur = u;
+    vr = v;
+    return t;
 }
 
 

@@ -29,8 +29,12 @@ Description
     engine applies to the velocities and positions of both bodies.
 
     The propagator over a whole step is precomputed (a 2x2 matrix), so a
-    contact that lasts the whole step costs a few multiply-adds; only the
-    steps with an onset or a release evaluate exponentials.
+    contact that lasts the whole step costs a few multiply-adds. The steps
+    with an onset or a release need the propagator at other times of the
+    step: it is precomputed at nodes spaced a hundredth of the
+    oscillation's time scale, and at any time it is the nearest node's
+    composed with the Taylor polynomials of the short time from it, exact
+    to round-off with no exponential or trigonometric function.
 
 \*---------------------------------------------------------------------------*/
 
@@ -41,6 +45,7 @@ Description
 
 #include <cmath>
 #include <algorithm>
+#include <vector>
 
 namespace aeolian
 {
@@ -71,18 +76,50 @@ class NormalOscillator
     double pA_[8], pB_[8], pC_[8], pD_[8];
     double hShort_;
 
+    // The propagator at the nodes t_j = j tabStep_ of [0, dt], spaced
+    // under 2 hShort_: at any time t of the step the propagator is the
+    // nearest node's composed with shortPropagator() of the time from it
+    // (exact to round-off, no exponential or trigonometric function).
+    // Empty where the nodes would be too many (a step of very many
+    // damping times): propagator() then evaluates the functions
+    std::vector<double> tab_;   // A, B, C, D of each node
+    double tabStep_, invTabStep_;
+    int tabN_;
+
     //- The oscillation's modes over time t: cosine c, sine/frequency s,
     //  decay e (or their hyperbolic and critical counterparts)
     void modes(double t, double& c, double& s, double& e) const;
 
-    //- Evolve u from (u0, v0) over time t
-    void evolve(double u0, double v0, double t, double& u, double& v) const;
+    //- Evolve u from (u0, v0) over time t with the exponential and
+    //  trigonometric functions (the whole-step and half-step propagators)
+    void evolveDirect
+    (
+        double u0, double v0, double t, double& u, double& v
+    ) const;
+
+    //- Evolve u from (u0, v0) over time t (through propagator())
+    void evolve(double u0, double v0, double t, double& u, double& v) const
+    {
+        double A, B, C, D;
+        propagator(t, A, B, C, D);
+        u = A*u0 + B*v0;
+        v = C*u0 + D*v0;
+    }
+
+    //- The propagator over time t from the exponential and trigonometric
+    //  functions
+    void propagatorDirect
+    (
+        double t, double& A, double& B, double& C, double& D
+    ) const;
 
     //- First root in (0, tEnd] of the release function, given the state at
-    //  0 (overlap d0, its rate v0) and at tEnd (d1, v1)
+    //  0 (overlap d0, its rate v0) and at tEnd (d1, v1); the state there,
+    //  (ur, vr) of u = delta - Fe/k
     double releaseTime
     (
-        double d0, double v0, double Fe, double tEnd, double d1, double v1
+        double d0, double v0, double Fe, double tEnd, double d1, double v1,
+        double& ur, double& vr
     ) const;
 
     //- Release function: delta, or the normal force for the clamped variant
@@ -113,7 +150,8 @@ public:
         gamma_(0), w0sqr_(0), regime_(1), wd_(0),
         M00_(1), M01_(0), M10_(0), M11_(1),
         H00_(1), H01_(0), H10_(0), H11_(1),
-        pA_{1}, pB_{0, 1}, pC_{0}, pD_{1}, hShort_(0)
+        pA_{1}, pB_{0, 1}, pC_{0}, pD_{1}, hShort_(0),
+        tabStep_(0), invTabStep_(0), tabN_(0)
     {}
 
     NormalOscillator(double k, double eta, double meff, double dt, bool clamp);
@@ -128,18 +166,53 @@ public:
     double dt() const { return dt_; }
 
     //- The propagator of u = delta - Fe/k over time t: u(t) = A u0 + B v0,
-    //  v(t) = C u0 + D v0
-    void propagator
+    //  v(t) = C u0 + D v0. The whole step's is the precomputed one; within
+    //  the step, the nearest node's composed with the short propagator
+    inline void propagator
     (
         double t, double& A, double& B, double& C, double& D
-    ) const;
+    ) const
+    {
+        if (t == dt_) { A = M00_; B = M01_; C = M10_; D = M11_; return; }
+        if (tabN_ > 0 && t >= 0)
+        {
+            const int j = int(t*invTabStep_ + 0.5);
+            const double h = t - j*tabStep_;
+            if (j < tabN_ && std::abs(h) <= hShort_)
+            {
+                double a, b, c, d;
+                shortPropagator(h, a, b, c, d);
+                const double* n = &tab_[4*j];
+                A = a*n[0] + b*n[2];
+                B = a*n[1] + b*n[3];
+                C = c*n[0] + d*n[2];
+                D = c*n[1] + d*n[3];
+                return;
+            }
+        }
+        propagatorDirect(t, A, B, C, D);
+    }
 
     //- The propagator over a short time h, |h| <= hShort_: the Taylor
-    //  polynomials, no exponential or trigonometric function
-    void shortPropagator
+    //  polynomials (Estrin's scheme), no exponential or trigonometric
+    //  function
+    inline void shortPropagator
     (
         double h, double& A, double& B, double& C, double& D
-    ) const;
+    ) const
+    {
+        const double h2 = h*h, h4 = h2*h2;
+        auto poly7 = [&](const double* c)
+        {
+            return
+                ((c[0] + c[1]*h) + h2*(c[2] + c[3]*h))
+              + h4*((c[4] + c[5]*h) + h2*(c[6] + c[7]*h));
+        };
+        A = poly7(pA_);
+        B = poly7(pB_);
+        C = poly7(pC_);
+        D = poly7(pD_);
+    }
 
     //- The propagator at times near one evaluated before: exact
     //  (propagator()) at an anchor, and within hShort_ of it the
@@ -327,8 +400,7 @@ NormalOscillator::step(double d0, double v0, double Fe) const
     }
     else
     {
-        const double tr = releaseTime(da, va, Fe, tLeft, db, vb);
-        evolve(da - uInf, va, tr, ub, vb);
+        const double tr = releaseTime(da, va, Fe, tLeft, db, vb, ub, vb);
         tb = ta + tr;
         db = ub + uInf;
     }

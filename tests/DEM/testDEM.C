@@ -244,6 +244,59 @@ int main(int argc, char* argv[])
         CHECK(emax - emin < 1e-6, "phase dependence %.3g", emax - emin);
     });
 
+    run("propagatorAgainstClosedForm", [&]()
+    {
+        // NormalOscillator::propagator at any time of the step (the
+        // nearest node's composed with the short Taylor propagator)
+        // against the closed form in long double: under-damped (the
+        // paper's pair and wall), near-critical and over-damped, over
+        // 2001 times of [0, dt] and the step's end. Each element to 1e-13
+        // of its scale (A, D: 1; B: dt; C: w0^2 dt)
+        struct Case { double k, eta, meff, dt; };
+        const double mc = 0.5*m0;
+        const double etaCrit = 2*std::sqrt(k0*mc);
+        const Case cases[] =
+        {
+            {k0, eta0, 0.5*m0, 2e-6}, {k0, eta0, m0, 2e-6},
+            {k0, 0.999*etaCrit, mc, 2e-6}, {k0, 3*etaCrit, mc, 5e-6},
+            {k0, eta0, 0.5*m0, 1e-7}
+        };
+        double worst = 0;
+        for (const Case& c : cases)
+        {
+            const NormalOscillator o(c.k, c.eta, c.meff, c.dt, false);
+            const long double g = 0.5L*c.eta/c.meff, w02 = (long double)(c.k)/c.meff;
+            const long double disc = w02 - g*g;
+            for (int j = 0; j <= 2001; ++j)
+            {
+                const double t = j == 2001 ? c.dt : c.dt*j/2000.0*0.9999;
+                long double cs, sn;
+                if (disc > 0)
+                {
+                    const long double wd = std::sqrt(disc);
+                    cs = std::cos(wd*t); sn = std::sin(wd*t)/wd;
+                }
+                else
+                {
+                    const long double wd = std::sqrt(-disc);
+                    cs = std::cosh(wd*t); sn = std::sinh(wd*t)/wd;
+                }
+                const long double e = std::exp(-g*t);
+                const long double A = e*(cs + g*sn), B = e*sn;
+                const long double C = -e*w02*sn, D = e*(cs - g*sn);
+                double a, b, cc, d;
+                o.propagator(t, a, b, cc, d);
+                const double errs[4] =
+                {
+                    double(std::abs(a - A)), double(std::abs(b - B)/c.dt),
+                    double(std::abs(cc - C)/(w02*c.dt)), double(std::abs(d - D))
+                };
+                for (double er : errs) worst = std::max(worst, er);
+            }
+        }
+        CHECK(worst < 1e-14, "largest error %.3g of the scale", worst);
+    });
+
     run("clampedNormalVariant", [&]()
     {
         // SPEC: the variant without attraction gives 0.628 (pair), 0.713 (wall)
