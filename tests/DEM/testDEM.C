@@ -250,7 +250,7 @@ int main(int argc, char* argv[])
         // nearest node's composed with the short Taylor propagator)
         // against the closed form in long double: under-damped (the
         // paper's pair and wall), near-critical and over-damped, over
-        // 2001 times of [0, dt] and the step's end. Each element to 1e-13
+        // 2001 times of [0, dt] and the step's end. Each element to 1e-14
         // of its scale (A, D: 1; B: dt; C: w0^2 dt)
         struct Case { double k, eta, meff, dt; };
         const double mc = 0.5*m0;
