@@ -14,7 +14,7 @@ PASSES = [
     ("DEM pairs in contact, several at a time (the vector lanes)", r"pairsLanes"),
     ("DEM pairs one by one (the pairs with an onset or a release, the remainder), walls", r"computeContacts"),
     ("DEM onsets and releases: the release time's root", r"releaseTime|NormalOscillator::evolve"),
-    ("libm: exp, log, pow, sin, cos (the onsets' and releases' exponentials, Di Felice's exponent, the gas)", r"libm\.so"),
+    ("libm: exp, log, pow (Di Felice's exponent, the gas)", r"libm\.so"),
     ("DEM update (gravity, drag, spin)", r"integrateLocals|Engine<\d>::integrate\b|updateSSE2|update3D"),
     ("DEM neighbour lists", r"Engine<\d>::build|PeriodicGhosts|spatialOrder|permute"),
     ("DEM guards", r"checkOverlap|checkFinite"),

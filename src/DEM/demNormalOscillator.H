@@ -31,10 +31,10 @@ Description
     The propagator over a whole step is precomputed (a 2x2 matrix), so a
     contact that lasts the whole step costs a few multiply-adds. The steps
     with an onset or a release need the propagator at other times of the
-    step: it is precomputed at nodes spaced a hundredth of the
-    oscillation's time scale, and at any time it is the nearest node's
-    composed with the Taylor polynomials of the short time from it, exact
-    to round-off with no exponential or trigonometric function.
+    step: it is precomputed at nodes 1.9e-2/(w0 + 2 gamma) apart, and at
+    any time it is the nearest node's composed with the Taylor
+    polynomials of the short time from it, exact to round-off with no
+    exponential or trigonometric function.
 
 \*---------------------------------------------------------------------------*/
 
