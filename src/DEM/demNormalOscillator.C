@@ -193,12 +193,18 @@ double NormalOscillator::releaseTime
         const double step =
             (den != 0 && df != 0) ? 2*f*df/den : (df != 0 ? f/df : 0);
         // Converged: the error left after this step (about (omega
-        // step)^3 of the state's time scale) below round-off. (Taken
-        // without another evaluation; the step may round onto t, which
-        // is now an end of the bracket: bisection would leave the root
-        // and take some 50 halvings to come back)
+        // step)^3 of the state's time scale) below round-off, and the
+        // Newton step as short (Halley's step is short near an extremum of
+        // the release function too, far from a root: there Newton's is
+        // long). (Taken without another evaluation; the step may round
+        // onto t, which is now an end of the bracket: bisection would
+        // leave the root and take some 50 halvings to come back)
         const double x = omega*std::abs(step);
-        if (step != 0 && x*x*x < 1e-17)
+        if
+        (
+            step != 0 && x*x*x < 1e-17
+         && df != 0 && omega*std::abs(f/df) < 1e-5
+        )
         {
             t = std::min(std::max(t - step, lo), hi);
             break;

@@ -174,7 +174,7 @@ public:
     ) const
     {
         if (t == dt_) { A = M00_; B = M01_; C = M10_; D = M11_; return; }
-        if (tabN_ > 0 && t >= 0)
+        if (tabN_ > 0 && t >= 0 && t <= dt_)
         {
             const int j = int(t*invTabStep_ + 0.5);
             const double h = t - j*tabStep_;

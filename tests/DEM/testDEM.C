@@ -265,7 +265,7 @@ int main(int argc, char* argv[])
         for (const Case& c : cases)
         {
             const NormalOscillator o(c.k, c.eta, c.meff, c.dt, false);
-            const long double g = 0.5L*c.eta/c.meff, w02 = (long double)(c.k)/c.meff;
+            const long double g = 0.5L*c.eta/c.meff, w02 = static_cast<long double>(c.k)/c.meff;
             const long double disc = w02 - g*g;
             for (int j = 0; j <= 2001; ++j)
             {
@@ -295,6 +295,74 @@ int main(int argc, char* argv[])
             }
         }
         CHECK(worst < 1e-14, "largest error %.3g of the scale", worst);
+    });
+
+    run("releaseTimeAgainstClosedForm", [&]()
+    {
+        // NormalOscillator::step with a release inside the step, over
+        // random states (overlap, its rate, the other forces) and grazing
+        // ones (the overlap's minimum near zero): the overlap at the
+        // release it returns, evaluated by the closed form in long double,
+        // is zero to 1e-12 of the state's scale, and the closed form on a
+        // grid of 4000 times has no root before it
+        const double dt = 2e-6, meff = 0.5*m0;
+        const NormalOscillator o(k0, eta0, meff, dt, false);
+        const long double g = 0.5L*eta0/meff, w02 = static_cast<long double>(k0)/meff;
+        const long double wd = std::sqrt(w02 - g*g);
+        auto overlap = [&](double da, double va, double Fe, long double t)
+        {
+            const long double uInf = static_cast<long double>(Fe)/k0, u0 = da - uInf;
+            const long double cs = std::cos(wd*t), sn = std::sin(wd*t)/wd;
+            return uInf + std::exp(-g*t)*(u0*(cs + g*sn) + va*sn);
+        };
+        std::mt19937_64 rng(20261225);
+        std::uniform_real_distribution<double> U(-1, 1);
+        const double dScale = 4e-6, vScale = 1.0, fScale = k0*dScale;
+        int nReleases = 0, nGrazing = 0;
+        double worstResidual = 0, worstEarly = 0;
+        for (int c = 0; c < 40000; ++c)
+        {
+            double d0, v0, Fe;
+            if (c % 2 == 0)
+            {
+                d0 = dScale*(0.5*(U(rng) + 1));
+                v0 = vScale*U(rng);
+                Fe = fScale*U(rng);
+            }
+            else
+            {
+                // grazing: pressed (Fe > 0), the state a time delta in
+                // the step before a turning point of the overlap at
+                // dMin (v = 0), dMin within 1e-4 of the equilibrium's
+                // overlap of zero: a release near a double root, or none
+                Fe = fScale*0.5*(U(rng) + 1.01);
+                const long double uInf = static_cast<long double>(Fe)/k0;
+                const long double u1 = 1e-4L*U(rng)*uInf - uInf;
+                const long double t = -dt*0.5L*(U(rng) + 1);
+                const long double cs = std::cos(wd*t), sn = std::sin(wd*t)/wd;
+                const long double e = std::exp(-g*t);
+                d0 = double(uInf + e*(u1*(cs + g*sn)));
+                v0 = double(e*(-w02*u1*sn));
+            }
+            const NormalOscillator::Result r = o.step(d0, v0, Fe);
+            if (r.active || r.tIn <= 0) continue;
+            ++nReleases;
+            if (c % 2) ++nGrazing;
+            const double scale = std::abs(r.da) + std::abs(r.va)*dt + std::abs(Fe)/k0;
+            const double res = double(std::abs(overlap(r.da, r.va, Fe, r.tIn)));
+            worstResidual = std::max(worstResidual, res/scale);
+            // no root before the release (a grid of 4000 times)
+            for (int j = 1; j < 4000; ++j)
+            {
+                const long double t = static_cast<long double>(r.tIn)*j/4000;
+                const double dj = double(overlap(r.da, r.va, Fe, t));
+                if (dj < 0) worstEarly = std::max(worstEarly, -dj/scale);
+            }
+        }
+        CHECK(nReleases > 1000 && nGrazing > 100,
+            "releases %d (grazing %d)", nReleases, nGrazing);
+        CHECK(worstResidual < 1e-12, "overlap at the release %.3g of the scale", worstResidual);
+        CHECK(worstEarly < 1e-12, "overlap before the release %.3g of the scale", worstEarly);
     });
 
     run("clampedNormalVariant", [&]()
