@@ -141,11 +141,16 @@ double NormalOscillator::releaseTime
     // function from its values and slopes at both ends (a few Newton steps
     // on the cubic, in s = t/tEnd), within ~1e-3 of the root, so that the
     // exact iteration below takes two steps
-    // (the rate of the release function, from u = d - uInf and v)
+    // (the acceleration of u = d - uInf at (u, v), from the equation of
+    // motion; accel(v, a) is the rate of the acceleration a: the jerk)
+    auto accel = [&](double u, double v)
+    {
+        return -2*gamma_*v - w0sqr_*u;
+    };
+    // (the rate of the release function from u and v)
     auto slope = [&](double u, double v)
     {
-        const double acc = -2*gamma_*v - w0sqr_*u;
-        return clamp_ ? k_*v + eta_*acc : v;
+        return clamp_ ? k_*v + eta_*accel(u, v) : v;
     };
     const double f0 = releaseFunction(d0, v0), f1 = releaseFunction(d1, v1);
     const double g0 = slope(d0 - uInf, v0)*tEnd;
@@ -181,10 +186,9 @@ double NormalOscillator::releaseTime
         // (an exact root: the bracket update below would take it as the
         // upper end, reject the step onto it and bisect away)
         if (f == 0) break;
-        const double acc = -2*gamma_*v - w0sqr_*u;
-        const double df = clamp_ ? k_*v + eta_*acc : v;
-        const double jerk = -2*gamma_*acc - w0sqr_*v;
-        const double ddf = clamp_ ? k_*acc + eta_*jerk : acc;
+        const double df = slope(u, v);
+        const double acc = accel(u, v);
+        const double ddf = clamp_ ? k_*acc + eta_*accel(v, acc) : acc;
 
         if (f > 0) lo = t; else hi = t;
         if (hi - lo < 1e-15*tEnd) break;
@@ -220,8 +224,8 @@ double NormalOscillator::releaseTime
     if (h == 0) {}
     else if (tu >= 0 && omega*std::abs(h) < 1e-5)
     {
-        const double acc = -2*gamma_*v - w0sqr_*u;
-        const double jerk = -2*gamma_*acc - w0sqr_*v;
+        const double acc = accel(u, v);
+        const double jerk = accel(v, acc);
         const double un = u + h*(v + 0.5*h*acc);
         v = v + h*(acc + 0.5*h*jerk);
         u = un;
