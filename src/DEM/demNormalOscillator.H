@@ -214,11 +214,10 @@ public:
         D = poly7(pD_);
     }
 
-    //- The propagator at times near one evaluated before: exact
-    //  (propagator()) at an anchor, and within hShort_ of it the
-    //  anchor's composed with shortPropagator(). A root search's Newton
-    //  steps, near the root after the first ones, then take no
-    //  exponential or trigonometric function
+    //- The propagator at times near one evaluated before: propagator()
+    //  at an anchor, and within hShort_ of it the anchor's composed with
+    //  shortPropagator(). A root search's Newton steps, near the root
+    //  after the first ones, then skip the nodes' lookup
     class Near
     {
         const NormalOscillator& o_;
