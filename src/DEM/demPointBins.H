@@ -102,12 +102,16 @@ public:
             c1[k] = cellOf(b[k], k);
             c[k] = c0[k];
         }
+        // (the bins of a row along the first direction are consecutive:
+        // one run of points per row, in the order of the bins)
         while (true)
         {
-            long bin = 0;
-            for (int k = D - 1; k >= 0; --k) bin = bin*nb_[k] + c[k];
-            for (int q = start_[bin]; q < start_[bin + 1]; ++q) f(order_[q]);
-            int k = 0;
+            long row = 0;
+            for (int k = D - 1; k >= 1; --k) row = row*nb_[k] + c[k];
+            row *= nb_[0];
+            const int q1 = start_[row + c1[0] + 1];
+            for (int q = start_[row + c0[0]]; q < q1; ++q) f(order_[q]);
+            int k = 1;
             while (k < D && ++c[k] > c1[k]) { c[k] = c0[k]; ++k; }
             if (k == D) break;
         }
