@@ -225,6 +225,11 @@ private:
     // last build
     std::vector<Vec<D>> x0_;
     std::vector<double> skin0_;
+    // The lists' frame (Settings::movingFrame): its velocity, the locals'
+    // positions at the build, and the steps since (x0_ then moves with it)
+    Vec<D> frameV_ = Vec<D>::zero();
+    std::vector<Vec<D>> x0Build_;
+    long frameSteps_ = 0;
     bool needBuild_ = true;
     // Steps within which the list will be rebuilt anyway (0: none known)
     int horizon_ = 0;
@@ -298,6 +303,11 @@ private:
         void collectHistoryByOwner();
         void dropGhosts();
         void build();
+        //- The lists' frame velocity at a build (Settings::movingFrame):
+        //  the locals' median velocity in each direction (the midpoint of
+        //  the processors' medians), less its part along the normal of any
+        //  wall or reflecting plane; zero without the setting
+        Vec<D> frameVelocity() const;
         void makePeriodicGhosts(double range);
         void refreshPeriodicGhosts();
 
@@ -408,6 +418,9 @@ public:
         //- Skin of local particle i since the last build (send it with
         //  the ghost: the pair cutoff is r_a + r_b + (s_a + s_b)/2)
         double skinOf(int i) const { return skin0_[i]; }
+        //- The velocity of the frame the skins are measured in since the
+        //  last build (zero: the box's)
+        const Vec<D>& listFrameVelocity() const { return frameV_; }
 
         //- Update ghost g's motion alone (index >= nLocal): its last spin
         //  rate and contacts are read by the exact tangential contact

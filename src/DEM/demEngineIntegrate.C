@@ -1056,6 +1056,15 @@ bool Engine<D>::integrate()
         si[s] = 1.0/(0.1*m*d*d);
     }
 
+    // (the lists' moving frame: the displacement test of the step's end
+    // against the build's positions carried with it)
+    if (!x0Build_.empty())
+    {
+        ++frameSteps_;
+        const Vec<D> shift = (double(frameSteps_)*set_.dt)*frameV_;
+        for (int i = 0; i < nLocal_; ++i) x0_[i] = x0Build_[i] + shift;
+    }
+
     const bool finite =
         drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
 

@@ -265,6 +265,56 @@ bool Engine<D>::wrapLocals()
 
 
 template<int D>
+Vec<D> Engine<D>::frameVelocity() const
+{
+    Vec<D> V = Vec<D>::zero();
+    if (!set_.movingFrame) return V;
+    std::vector<double> c(nLocal_);
+    // (every direction: on a processor the directions decomposed are not
+    // the engine's periodic ones, though the domain's)
+    for (int k = 0; k < D; ++k)
+    {
+        // (a processor without grains takes no part in the midpoint)
+        double med = -std::numeric_limits<double>::infinity();
+        double negMed = med;
+        if (nLocal_ > 0)
+        {
+            for (int i = 0; i < nLocal_; ++i) c[i] = v_[i][k];
+            const int h = nLocal_/2;
+            std::nth_element(c.begin(), c.begin() + h, c.end());
+            med = c[h];
+            negMed = -med;
+        }
+        if (exchange_)
+        {
+            med = exchange_->reduceMax(med);
+            negMed = exchange_->reduceMax(negMed);
+        }
+        if (std::isfinite(med) && std::isfinite(negMed))
+        {
+            V[k] = 0.5*(med - negMed);
+        }
+    }
+    // (a wall or a reflecting plane does not move with the frame: none of
+    // its velocity across one; the walls' lists keep their skin)
+    auto across = [&](const Vec<D>& n) { V -= dot(V, n)*n; };
+    for (const auto& w : walls_) across(w.n);
+    for (const Reflector<D>& rf : reflectors_) across(rf.n);
+    double worst = 0;
+    for (const auto& w : walls_) worst = std::max(worst, std::abs(dot(V, w.n)));
+    for (const Reflector<D>& rf : reflectors_)
+    {
+        worst = std::max(worst, std::abs(dot(V, rf.n)));
+    }
+    if (!(worst <= 1e-12*mag(V)) || !std::isfinite(mag(V)))
+    {
+        return Vec<D>::zero();
+    }
+    return V;
+}
+
+
+template<int D>
 void Engine<D>::build()
 {
     // The live histories, by owner (cheap) while the local indices have
@@ -276,6 +326,10 @@ void Engine<D>::build()
 
     // Wrap locals into the periodic box
     wrapLocals();
+
+    // The frame the skins are measured in (the box's, or moving with the
+    // grains: Settings::movingFrame)
+    frameV_ = frameVelocity();
 
     // Skins of the locals: the base skin, or for a grain that would use it
     // up within skinSteps steps (or the list's horizon, if shorter) its
@@ -301,7 +355,8 @@ void Engine<D>::build()
         }
         for (int i = 0; i < nLocal_; ++i)
         {
-            const double travel = T*(mag(v_[i]) + 0.5*T*mag(aPrev_[i]));
+            const double travel =
+                T*(mag(v_[i] - frameV_) + 0.5*T*mag(aPrev_[i]));
             if (2*travel > set_.skin)
             {
                 skin0_[i] = std::min(cap, 2*travel);
@@ -806,6 +861,9 @@ void Engine<D>::build()
     }
 
     x0_.assign(x_.begin(), x_.begin() + nLocal_);
+    frameSteps_ = 0;
+    if (magSqr(frameV_) > 0) x0Build_ = x0_;
+    else x0Build_.clear();
 
     // Whether every local is more than its skin from every reflecting
     // plane: then, until a grain has moved by half its skin (moved_, which

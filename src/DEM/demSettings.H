@@ -29,6 +29,10 @@ struct Settings
     // steps at their speed, up to maxSkin x skin (1: off)
     double maxSkin = 8;
     int skinSteps = 20;
+    // The skins and the displacement test in the frame moving with the
+    // locals' median velocity along the walls (false: the box's frame): a
+    // bed sliding as a block keeps its base skin
+    bool movingFrame = false;
     double minStepsPerContact = 5;      // stability guard
     double dragTolerance = 0.02;        // relative slip change to re-evaluate drag
     double dragSlipFloor = 0;           // slip below which beta is constant [m/s]

@@ -686,6 +686,23 @@ void Foam::aeolianCloud::buildEngineD()
             << " in " << d.name() << " need maxSkin >= 1 and skinSteps >= 1."
             << exit(FatalIOError);
     }
+    // The frame the skins are measured in: the box's, or moving with the
+    // grains' median velocity along the periodic directions (a bed that
+    // slides as a block: its grains keep the base skin)
+    {
+        const word f = d.getOrDefault<word>("skinFrame", "fixed");
+        if (f != "fixed" && f != "moving")
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry 'skinFrame' in " << d.name() << " is '" << f
+                << "': the frames are 'fixed' (the skins and the lists'"
+                << " displacement test in the box's frame; the default) and"
+                << " 'moving' (in the frame of the grains' median velocity"
+                << " along the periodic directions, for a bed that slides)."
+                << exit(FatalIOError);
+        }
+        s.movingFrame = f == "moving";
+    }
     // Below Re = 1e-4 the drag coefficient is Stokes' to 3e-4 and Di
     // Felice's exponent is constant: the slip speed of that Re
     s.dragSlipFloor = 1e-4*muc_.value()/(rhoc_.value()*dRef);
@@ -2310,7 +2327,7 @@ void Foam::aeolianCloud::checkSettingsKeys() const
         wordList
         ({
             "nSubSteps", "sortInterval", "minStepsPerContact", "alphaMin", "skin",
-            "maxSkin", "skinSteps",
+            "maxSkin", "skinSteps", "skinFrame",
             "dragTolerance", "overlapWarn", "overlapAbort", "maxLost",
             "alphaFloorWarn", "particle", "contactModel", "walls",
             "reflectors", "drag", "bedInit", "startEmpty", "voidFraction",

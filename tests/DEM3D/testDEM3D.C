@@ -779,6 +779,127 @@ int main(int argc, char* argv[])
         }
     });
 
+    run("movingFrameListsGalilean3D", [&]()
+    {
+        // The lists' skins in the grains' moving frame (skinFrame moving):
+        // a cloud of colliding grains (no gravity, x and z periodic, random
+        // velocities of 0.05 m/s and spins) carried at U = (3, 0, -2) m/s
+        // is the cloud at rest seen from a moving frame (Galilean
+        // invariance): its velocities less U are those of the cloud at
+        // rest to round-off growth, its positions those shifted by U t.
+        // In the box's frame every grain is fast (wide skins, a build every
+        // few steps); in the moving one the lists are the resting cloud's.
+        // With the floor and gravity (a heap sliding at U along the wall,
+        // friction 0.4) the moving frame gives the box frame's run to
+        // round-off growth: no contact is missed with the wall either
+        const V3 U = v3(3, 0, -2);
+        Settings<3> s = heapSettings();
+        s.g = V3::zero();
+        const double Lx = s.hi[0] - s.lo[0], Lz = s.hi[2] - s.lo[2];
+        auto cloud = [&](Engine<3>& e, const V3& u0)
+        {
+            const int sp = e.addSpecies(d0, rho0);
+            std::mt19937 rng(11u);
+            std::uniform_real_distribution<double> u(-1, 1);
+            for (int i = 0; i < 480; ++i)
+            {
+                const int ix = i % 8, iz = (i/8) % 6, iy = i/48;
+                e.add(i + 1, sp, v3((ix + 0.5 + 0.05*u(rng))*0.4e-3,
+                    (iy + 0.7)*1.1*d0, (iz + 0.5 + 0.05*u(rng))*0.4e-3),
+                    u0 + 0.05*v3(u(rng), u(rng), u(rng)),
+                    100*v3(u(rng), u(rng), u(rng)));
+            }
+        };
+        const int nSteps = 3000;
+        Settings<3> sm = s; sm.movingFrame = true;
+        Engine<3> rest(s, law(), law()), box(s, law(), law()), moving(sm, law(), law());
+        cloud(rest, V3::zero());
+        cloud(box, U);
+        cloud(moving, U);
+        long contacts = 0;
+        for (int k = 0; k < nSteps; ++k)
+        {
+            rest.step(); box.step(); moving.step();
+            contacts += rest.stats().nContacts;
+        }
+        const double t = nSteps*s.dt;
+        auto wrapped = [](double a, double L)
+        {
+            return a - L*std::floor(a/L + 0.5);
+        };
+        double dvBox = 0, dvMoving = 0, dxMoving = 0, dwMoving = 0;
+        for (int i = 0; i < 480; ++i)
+        {
+            dvBox = std::max(dvBox, mag(box.v(i) - U - rest.v(i)));
+            dvMoving = std::max(dvMoving, mag(moving.v(i) - U - rest.v(i)));
+            dwMoving = std::max(dwMoving, mag(moving.w(i) - rest.w(i)));
+            const V3 dx = moving.x(i) - t*U - rest.x(i);
+            dxMoving = std::max
+            (
+                dxMoving,
+                std::abs(wrapped(dx[0], Lx)) + std::abs(dx[1])
+              + std::abs(wrapped(dx[2], Lz))
+            );
+        }
+        std::printf("  %ld contact-steps; builds at rest %ld, box frame %ld, moving frame %ld; "
+            "max |v - U - v_rest|: box %.2g, moving %.2g m/s; |x - Ut - x_rest| %.2g m; spin %.2g rad/s\n",
+            contacts, rest.stats().nRebuilds, box.stats().nRebuilds,
+            moving.stats().nRebuilds, dvBox, dvMoving, dxMoving, dwMoving);
+        CHECK(contacts > 1000, "the cloud collides: %ld contact-steps", contacts);
+        // (a missed contact would leave a grain off by its relative
+        // velocity, 0.05 m/s; the runs part at round-off, and it grows)
+        CHECK(dvMoving < 1e-6 && dvBox < 1e-6, "velocities less U against the cloud at rest: moving %g, box %g m/s",
+            dvMoving, dvBox);
+        CHECK(dxMoving < 1e-9 && dwMoving < 1e-2, "positions %g m, spins %g rad/s", dxMoving, dwMoving);
+        CHECK(moving.listFrameVelocity()[1] == 0 && mag(moving.listFrameVelocity() - U) < 0.02,
+            "frame velocity (%g %g %g)", moving.listFrameVelocity()[0],
+            moving.listFrameVelocity()[1], moving.listFrameVelocity()[2]);
+        CHECK(moving.stats().nRebuilds <= 2*rest.stats().nRebuilds + 2
+           && box.stats().nRebuilds >= 5*moving.stats().nRebuilds,
+            "builds: rest %ld, moving frame %ld, box frame %ld", rest.stats().nRebuilds,
+            moving.stats().nRebuilds, box.stats().nRebuilds);
+
+        // The heap sliding on the floor under gravity
+        Settings<3> h = heapSettings();
+        Settings<3> hm = h; hm.movingFrame = true;
+        Engine<3> hb(h, law(), law()), hmv(hm, law(), law());
+        heap480(hb, 7u, true);
+        heap480(hmv, 7u, true);
+        for (Engine<3>* e : {&hb, &hmv})
+        {
+            for (int i = 0; i < e->nLocal(); ++i)
+            {
+                e->setState(i, e->x(i), e->v(i) + U, e->w(i));
+            }
+        }
+        // (and falling onto it at 0.1 m/s: the bottom row lands within
+        // 0.9 ms; compared at 2.5 ms, before the round-off differences of
+        // the two lists' orders grow past 1e-8 m/s: from 5e-14 at 0.5 ms
+        // they grow about tenfold each 0.5 ms in this heap)
+        for (Engine<3>* e : {&hb, &hmv})
+        {
+            for (int i = 0; i < e->nLocal(); ++i)
+            {
+                e->setState(i, e->x(i), e->v(i) + v3(0, -0.1, 0), e->w(i));
+            }
+        }
+        long floorSteps = 0;
+        for (int k = 0; k < 1250; ++k)
+        {
+            hb.step(); hmv.step();
+            for (int i = 0; i < hb.nLocal(); ++i) floorSteps += hb.x(i)[1] < 0.5*d0;
+        }
+        double dv = 0;
+        for (int i = 0; i < hb.nLocal(); ++i) dv = std::max(dv, mag(hb.v(i) - hmv.v(i)));
+        std::printf("  heap sliding onto the floor, 2.5 ms: %ld grain-steps on the floor; builds box frame %ld,"
+            " moving frame %ld; max |dv| %.2g m/s\n", floorSteps, hb.stats().nRebuilds,
+            hmv.stats().nRebuilds, dv);
+        CHECK(floorSteps > 1000, "the heap lands: %ld grain-steps on the floor", floorSteps);
+        CHECK(dv < 1e-8, "moving frame against the box frame on the floor: %g m/s", dv);
+        CHECK(hb.stats().nRebuilds >= 3*hmv.stats().nRebuilds, "builds: box %ld, moving %ld",
+            hb.stats().nRebuilds, hmv.stats().nRebuilds);
+    });
+
     return aeolianTest::summary();
 }
 
