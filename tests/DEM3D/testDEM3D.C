@@ -851,7 +851,7 @@ int main(int argc, char* argv[])
         CHECK(dvMoving < 1e-6 && dvBox < 1e-6, "velocities less U against the cloud at rest: moving %g, box %g m/s",
             dvMoving, dvBox);
         CHECK(dxMoving < 1e-9 && dwMoving < 1e-2, "positions %g m, spins %g rad/s", dxMoving, dwMoving);
-        CHECK(moving.listFrameVelocity()[1] == 0 && mag(moving.listFrameVelocity() - U) < 0.02,
+        CHECK(mag(moving.listFrameVelocity() - U) < 0.02,
             "frame velocity (%g %g %g)", moving.listFrameVelocity()[0],
             moving.listFrameVelocity()[1], moving.listFrameVelocity()[2]);
         CHECK(moving.stats().nRebuilds <= 2*rest.stats().nRebuilds + 2
@@ -896,6 +896,11 @@ int main(int argc, char* argv[])
             hmv.stats().nRebuilds, dv);
         CHECK(floorSteps > 1000, "the heap lands: %ld grain-steps on the floor", floorSteps);
         CHECK(dv < 1e-8, "moving frame against the box frame on the floor: %g m/s", dv);
+        // (the floor does not move with the frame: none of its velocity
+        // across it)
+        CHECK(hmv.listFrameVelocity()[1] == 0 && mag(hmv.listFrameVelocity() - U) < 0.2,
+            "frame velocity on the floor (%g %g %g)", hmv.listFrameVelocity()[0],
+            hmv.listFrameVelocity()[1], hmv.listFrameVelocity()[2]);
         CHECK(hb.stats().nRebuilds >= 3*hmv.stats().nRebuilds, "builds: box %ld, moving %ld",
             hb.stats().nRebuilds, hmv.stats().nRebuilds);
     });
