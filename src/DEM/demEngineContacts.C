@@ -824,8 +824,20 @@ namespace
         const L invMsum(invMsum0);
         std::size_t c = 0;
         nw = 0;
+        const int all = (1 << W) - 1;
         for (; c + W <= np; c += W)
         {
+            // (a group whose pairs all had a normal force at the last step,
+            // the first of the lists after a build and in a packing most of
+            // them: kept without the test. A pair kept that the test would
+            // reject has no impulse in the law, as for any pair the test
+            // lets through: the results are the same)
+            const L pf = P::load(pFn + c);
+            if (!Exact && (absL(pf) > L(0.0)).bits() == all)
+            {
+                listKept<L>(0, c, work, nw);
+                continue;
+            }
             // apart by more than the pair can close within the step
             // (relativeTravel(), in its order; in 2D each grain's vectors
             // are one load: no cheaper first test pays, apart3D)
@@ -833,7 +845,6 @@ namespace
             P::difference(x, pb + c, pa + c, DX, DY);
             P::difference(v, pa + c, pb + c, DVX, DVY);
             P::difference(ap, pa + c, pb + c, DAX, DAY);
-            const L pf = P::load(pFn + c);
             const L dist2 = (L(0.0) + DX*DX) + DY*DY;
             const L vs = (L(0.0) + absL(DVX)) + absL(DVY);
             const L as = ((L(0.0) + absL(DAX)) + absL(DAY)) + absL(pf*invMsum);
@@ -1384,10 +1395,18 @@ namespace
         const L invMsum(invMsum0), rs(2*r0), rsFar(farGap*2*r0);
         Vec<3>* const z[3] = {pDt, pGt, pNp};
         const int nz = Exact ? 3 : Friction ? 1 : 0;
+        const int all = (1 << W) - 1;
         std::size_t c = 0;
         nw = 0;
         for (; c + W <= np; c += W)
         {
+            // (a group whose pairs all had a normal force at the last step
+            // kept without the test, as in 2D: the same results)
+            if (!Exact && (absL(P::load(pFn + c)) > L(0.0)).bits() == all)
+            {
+                listKept<L>(0, c, work, nw);
+                continue;
+            }
             // (Mixed: a pair with a grain of another species, a fixed one,
             // is never rejected here: pair() does it all)
             const int other =
