@@ -1290,14 +1290,23 @@ void Foam::aeolianCloud::locateD()
         }
         const scalar z = zMid_;
         const fvMesh& mesh = mesh_;
+        // (the cells of the arrivals kept, in the order the engine adds
+        // them: located once)
+        DynamicList<label> arrivalCells;
+        DynamicList<point> arrivalPoints;
         const label lost = exch<D>()->migrate
         (
             e, leaving,
-            [&mesh, z](const VecD& x)
+            [&mesh, z, &arrivalCells, &arrivalPoints](const VecD& x)
             {
-                return
-                    mesh.findCell(point(x[0], x[1], D == 3 ? x[D - 1] : z))
-                 >= 0;
+                const point p(x[0], x[1], D == 3 ? x[D - 1] : z);
+                const label c = mesh.findCell(p);
+                if (c >= 0)
+                {
+                    arrivalCells.append(c);
+                    arrivalPoints.append(p);
+                }
+                return c >= 0;
             }
         );
         // Mirror the engine's removals (the last takes the index) and
@@ -1314,7 +1323,11 @@ void Foam::aeolianCloud::locateD()
         cellOf_.setSize(e.nLocal(), -1);
         for (label i = n0; i < e.nLocal(); ++i)
         {
-            cellOf_[i] = mesh_.findCell(meshPoint<D>(i));
+            const label k = i - n0;
+            const point p(meshPoint<D>(i));
+            cellOf_[i] =
+                k < arrivalCells.size() && p == arrivalPoints[k]
+              ? arrivalCells[k] : mesh_.findCell(p);
         }
         if (lost)
         {
