@@ -332,7 +332,26 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     // (range: two of the largest radii and the widest skin of all
     // processors)
     const scalar sMax = max(range - 2*rMax, skin);
-    const scalar base = e.baseRange();
+    // (the regions are the processors' cells; a grain leaves its region
+    // within a gas step and migrates at the next: at a build between, a
+    // neighbour's grain may lie outside its region by as much as the
+    // farthest of all lies outside its own, and the ranges are widened by
+    // that. Zero at the builds right after a migration)
+    scalar outside = 0;
+    {
+        const boundBox& mine = boxes_[Pstream::myProcNo()];
+        for (label i = 0; i < n; ++i)
+        {
+            const VecD& x = e.x(i);
+            for (int k = 0; k < D; ++k)
+            {
+                outside = max(outside, mine.min()[k] - x[k]);
+                outside = max(outside, x[k] - mine.max()[k]);
+            }
+        }
+        reduce(outside, maxOp<scalar>());
+    }
+    const scalar base = e.baseRange() + outside;
 
     // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
     // the neighbour, 2 sent in the first round
@@ -364,7 +383,8 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             {
                 const scalar si_ = e.skinOf(i);
                 if (!(si_ > skin)) continue;
-                const scalar reach = e.fastReach(e.radius(i), si_, sMax);
+                const scalar reach =
+                    e.fastReach(e.radius(i), si_, sMax) + outside;
                 if (near(b, e.x(i) - l.shifts[si], reach))
                 {
                     packGhost(l, si, e, i, sendL[k], sendS[k], true);
