@@ -230,6 +230,10 @@ private:
     Vec<D> frameV_ = Vec<D>::zero();
     std::vector<Vec<D>> x0Build_;
     long frameSteps_ = 0;
+    // (a fixed grain stays in the box's frame: it moves against the
+    // frame by its shift, and the list lasts while that is within half the
+    // narrowest skin of the fixed locals)
+    double fixedSkinMin_ = 0;
     bool needBuild_ = true;
     // Steps within which the list will be rebuilt anyway (0: none known)
     int horizon_ = 0;

@@ -1068,6 +1068,14 @@ bool Engine<D>::integrate()
     const bool finite =
         drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
 
+    // (the fixed grains against the moving frame: their displacement in it
+    // is the frame's shift, the same for all)
+    if (!x0Build_.empty() && hasFixed_)
+    {
+        const double s = mag(double(frameSteps_)*set_.dt*frameV_);
+        if (s > 0.5*fixedSkinMin_) moved_ = true;
+    }
+
     // Specular reflection at the reflecting planes (no grain within reach
     // of one: no scan)
     if (reflectorsClear_ && !moved_) return finite;

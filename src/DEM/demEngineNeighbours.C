@@ -864,6 +864,14 @@ void Engine<D>::build()
     frameSteps_ = 0;
     if (magSqr(frameV_) > 0) x0Build_ = x0_;
     else x0Build_.clear();
+    fixedSkinMin_ = std::numeric_limits<double>::infinity();
+    if (hasFixed_)
+    {
+        for (int i = 0; i < nLocal_; ++i)
+        {
+            if (invM_[i] == 0) fixedSkinMin_ = std::min(fixedSkinMin_, skin0_[i]);
+        }
+    }
 
     // Whether every local is more than its skin from every reflecting
     // plane: then, until a grain has moved by half its skin (moved_, which

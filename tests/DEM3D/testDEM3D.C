@@ -903,6 +903,41 @@ int main(int argc, char* argv[])
             hmv.listFrameVelocity()[1], hmv.listFrameVelocity()[2]);
         CHECK(hb.stats().nRebuilds >= 3*hmv.stats().nRebuilds, "builds: box %ld, moving %ld",
             hb.stats().nRebuilds, hmv.stats().nRebuilds);
+
+        // The heap sliding over a glued layer: the glued grains stay in
+        // the box's frame, moving against the frame at -U; their contacts
+        // with the sliding ones are all found (the list rebuilt before
+        // the frame's shift uses up half their skin)
+        Engine<3> fb(h, law(), law()), fmv(hm, law(), law());
+        heap480(fb, 7u, true, true);
+        heap480(fmv, 7u, true, true);
+        for (Engine<3>* e : {&fb, &fmv})
+        {
+            for (int i = 0; i < e->nLocal(); ++i)
+            {
+                if (e->isFixed(i)) continue;
+                e->setState(i, e->x(i), e->v(i) + U + v3(0, -0.1, 0), e->w(i));
+            }
+        }
+        long layerSteps = 0;
+        for (int k = 0; k < 1250; ++k)
+        {
+            fb.step(); fmv.step();
+            for (int i = 0; i < fb.nLocal(); ++i)
+            {
+                layerSteps += !fb.isFixed(i) && fb.x(i)[1] < 1.5*d0;
+            }
+        }
+        double dvl = 0;
+        for (int i = 0; i < fb.nLocal(); ++i) dvl = std::max(dvl, mag(fb.v(i) - fmv.v(i)));
+        std::printf("  heap sliding onto a glued layer, 2.5 ms: %ld grain-steps on the layer; builds box frame %ld,"
+            " moving frame %ld; max |dv| %.2g m/s\n", layerSteps, fb.stats().nRebuilds,
+            fmv.stats().nRebuilds, dvl);
+        CHECK(layerSteps > 1000, "the heap lands on the layer: %ld grain-steps", layerSteps);
+        // (more contacts than on the floor: the round-off grows faster,
+        // 1.2e-7 m/s at 2.5 ms; a contact with a glued grain missed leaves
+        // the sliding grain off by up to 1.6 m/s)
+        CHECK(dvl < 1e-5, "moving frame against the box frame on a glued layer: %g m/s", dvl);
     });
 
     return aeolianTest::summary();
