@@ -232,7 +232,8 @@ private:
     long frameSteps_ = 0;
     // (a fixed grain stays in the box's frame: it moves against the
     // frame by its shift, and the list lasts while that is within half the
-    // narrowest skin of the fixed locals)
+    // narrowest skin of the fixed locals; infinite without fixed locals or
+    // a moving frame)
     double fixedSkinMin_ = 0;
     bool needBuild_ = true;
     // Steps within which the list will be rebuilt anyway (0: none known)

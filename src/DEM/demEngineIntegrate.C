@@ -1058,23 +1058,21 @@ bool Engine<D>::integrate()
 
     // (the lists' moving frame: the displacement test of the step's end
     // against the build's positions carried with it)
+    double frameShift = 0;
     if (!x0Build_.empty())
     {
         ++frameSteps_;
         const Vec<D> shift = (double(frameSteps_)*set_.dt)*frameV_;
         for (int i = 0; i < nLocal_; ++i) x0_[i] = x0Build_[i] + shift;
+        frameShift = mag(shift);
     }
 
     const bool finite =
         drag_ ? integrateLocals<true>(sm, si) : integrateLocals<false>(sm, si);
 
     // (the fixed grains against the moving frame: their displacement in it
-    // is the frame's shift, the same for all)
-    if (!x0Build_.empty() && hasFixed_)
-    {
-        const double s = mag(double(frameSteps_)*set_.dt*frameV_);
-        if (s > 0.5*fixedSkinMin_) moved_ = true;
-    }
+    // is the frame's shift, the same for all; infinite skin without them)
+    if (frameShift > 0.5*fixedSkinMin_) moved_ = true;
 
     // Specular reflection at the reflecting planes (no grain within reach
     // of one: no scan)

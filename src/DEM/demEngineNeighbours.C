@@ -296,16 +296,14 @@ Vec<D> Engine<D>::frameVelocity() const
         }
     }
     // (a wall or a reflecting plane does not move with the frame: none of
-    // its velocity across one; the walls' lists keep their skin)
-    auto across = [&](const Vec<D>& n) { V -= dot(V, n)*n; };
-    for (const auto& w : walls_) across(w.n);
-    for (const Reflector<D>& rf : reflectors_) across(rf.n);
+    // its velocity across one; the walls' lists keep their skin. Planes
+    // that are not at right angles leave some: then no frame)
+    std::vector<Vec<D>> normals;
+    for (const auto& w : walls_) normals.push_back(w.n);
+    for (const Reflector<D>& rf : reflectors_) normals.push_back(rf.n);
+    for (const Vec<D>& n : normals) V -= dot(V, n)*n;
     double worst = 0;
-    for (const auto& w : walls_) worst = std::max(worst, std::abs(dot(V, w.n)));
-    for (const Reflector<D>& rf : reflectors_)
-    {
-        worst = std::max(worst, std::abs(dot(V, rf.n)));
-    }
+    for (const Vec<D>& n : normals) worst = std::max(worst, std::abs(dot(V, n)));
     if (!(worst <= 1e-12*mag(V)) || !std::isfinite(mag(V)))
     {
         return Vec<D>::zero();
@@ -865,7 +863,7 @@ void Engine<D>::build()
     if (magSqr(frameV_) > 0) x0Build_ = x0_;
     else x0Build_.clear();
     fixedSkinMin_ = std::numeric_limits<double>::infinity();
-    if (hasFixed_)
+    if (hasFixed_ && !x0Build_.empty())
     {
         for (int i = 0; i < nLocal_; ++i)
         {

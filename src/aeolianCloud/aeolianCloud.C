@@ -687,8 +687,8 @@ void Foam::aeolianCloud::buildEngineD()
             << exit(FatalIOError);
     }
     // The frame the skins are measured in: the box's, or moving with the
-    // grains' median velocity along the periodic directions (a bed that
-    // slides as a block: its grains keep the base skin)
+    // grains' median velocity along the walls (a bed that slides as a
+    // block: its grains keep the base skin)
     {
         const word f = d.getOrDefault<word>("skinFrame", "fixed");
         if (f != "fixed" && f != "moving")
@@ -698,7 +698,7 @@ void Foam::aeolianCloud::buildEngineD()
                 << "': the frames are 'fixed' (the skins and the lists'"
                 << " displacement test in the box's frame; the default) and"
                 << " 'moving' (in the frame of the grains' median velocity"
-                << " along the periodic directions, for a bed that slides)."
+                << " along the walls, for a bed that slides)."
                 << exit(FatalIOError);
         }
         s.movingFrame = f == "moving";

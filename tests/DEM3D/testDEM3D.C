@@ -859,38 +859,44 @@ int main(int argc, char* argv[])
             "builds: rest %ld, moving frame %ld, box frame %ld", rest.stats().nRebuilds,
             moving.stats().nRebuilds, box.stats().nRebuilds);
 
-        // The heap sliding on the floor under gravity
+        // The heap sliding on the floor under gravity, and falling onto it
+        // at 0.1 m/s (the bottom row lands within 0.9 ms), in the box's
+        // frame (eb) and the moving one (em), compared at 2.5 ms, before
+        // the round-off differences of the two lists' orders grow past
+        // 1e-8 m/s: from 5e-14 at 0.5 ms they grow about tenfold each
+        // 0.5 ms in this heap. Returns the grain-steps of moving grains
+        // below yContact (on the floor or the layer) and the largest
+        // velocity difference
         Settings<3> h = heapSettings();
         Settings<3> hm = h; hm.movingFrame = true;
+        auto slide = [&](Engine<3>& eb, Engine<3>& em, double yContact, double& dv)
+        {
+            for (Engine<3>* e : {&eb, &em})
+            {
+                for (int i = 0; i < e->nLocal(); ++i)
+                {
+                    if (e->isFixed(i)) continue;
+                    e->setState(i, e->x(i), e->v(i) + U + v3(0, -0.1, 0), e->w(i));
+                }
+            }
+            long onIt = 0;
+            for (int k = 0; k < 1250; ++k)
+            {
+                eb.step(); em.step();
+                for (int i = 0; i < eb.nLocal(); ++i)
+                {
+                    onIt += !eb.isFixed(i) && eb.x(i)[1] < yContact;
+                }
+            }
+            dv = 0;
+            for (int i = 0; i < eb.nLocal(); ++i) dv = std::max(dv, mag(eb.v(i) - em.v(i)));
+            return onIt;
+        };
         Engine<3> hb(h, law(), law()), hmv(hm, law(), law());
         heap480(hb, 7u, true);
         heap480(hmv, 7u, true);
-        for (Engine<3>* e : {&hb, &hmv})
-        {
-            for (int i = 0; i < e->nLocal(); ++i)
-            {
-                e->setState(i, e->x(i), e->v(i) + U, e->w(i));
-            }
-        }
-        // (and falling onto it at 0.1 m/s: the bottom row lands within
-        // 0.9 ms; compared at 2.5 ms, before the round-off differences of
-        // the two lists' orders grow past 1e-8 m/s: from 5e-14 at 0.5 ms
-        // they grow about tenfold each 0.5 ms in this heap)
-        for (Engine<3>* e : {&hb, &hmv})
-        {
-            for (int i = 0; i < e->nLocal(); ++i)
-            {
-                e->setState(i, e->x(i), e->v(i) + v3(0, -0.1, 0), e->w(i));
-            }
-        }
-        long floorSteps = 0;
-        for (int k = 0; k < 1250; ++k)
-        {
-            hb.step(); hmv.step();
-            for (int i = 0; i < hb.nLocal(); ++i) floorSteps += hb.x(i)[1] < 0.5*d0;
-        }
         double dv = 0;
-        for (int i = 0; i < hb.nLocal(); ++i) dv = std::max(dv, mag(hb.v(i) - hmv.v(i)));
+        const long floorSteps = slide(hb, hmv, 0.5*d0, dv);
         std::printf("  heap sliding onto the floor, 2.5 ms: %ld grain-steps on the floor; builds box frame %ld,"
             " moving frame %ld; max |dv| %.2g m/s\n", floorSteps, hb.stats().nRebuilds,
             hmv.stats().nRebuilds, dv);
@@ -911,25 +917,8 @@ int main(int argc, char* argv[])
         Engine<3> fb(h, law(), law()), fmv(hm, law(), law());
         heap480(fb, 7u, true, true);
         heap480(fmv, 7u, true, true);
-        for (Engine<3>* e : {&fb, &fmv})
-        {
-            for (int i = 0; i < e->nLocal(); ++i)
-            {
-                if (e->isFixed(i)) continue;
-                e->setState(i, e->x(i), e->v(i) + U + v3(0, -0.1, 0), e->w(i));
-            }
-        }
-        long layerSteps = 0;
-        for (int k = 0; k < 1250; ++k)
-        {
-            fb.step(); fmv.step();
-            for (int i = 0; i < fb.nLocal(); ++i)
-            {
-                layerSteps += !fb.isFixed(i) && fb.x(i)[1] < 1.5*d0;
-            }
-        }
         double dvl = 0;
-        for (int i = 0; i < fb.nLocal(); ++i) dvl = std::max(dvl, mag(fb.v(i) - fmv.v(i)));
+        const long layerSteps = slide(fb, fmv, 1.5*d0, dvl);
         std::printf("  heap sliding onto a glued layer, 2.5 ms: %ld grain-steps on the layer; builds box frame %ld,"
             " moving frame %ld; max |dv| %.2g m/s\n", layerSteps, fb.stats().nRebuilds,
             fmv.stats().nRebuilds, dvl);
