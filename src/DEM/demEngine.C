@@ -96,6 +96,7 @@ int Engine<D>::addSpecies(double d, double rho, bool fixed)
         );
     }
     species_.push_back(Species{d, rho, fixed});
+    speciesMass_.push_back(species_.back().mass());
     if (fixed) hasFixed_ = true;
     lawsValid_ = false;
     rMax_ = std::max(rMax_, 0.5*d);

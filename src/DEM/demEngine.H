@@ -116,6 +116,8 @@ private:
     Settings<D> set_;
     Material pairMat_, wallMat_;
     std::vector<Species> species_;
+    //- Their masses (Species::mass(), once)
+    std::vector<double> speciesMass_;
     bool hasFixed_ = false;
 
     //- Inverse mass of a class (0: fixed)
@@ -568,7 +570,7 @@ public:
         {
             return i < nLocal_ ? skin0_[i] : ghostSkin_[i - nLocal_];
         }
-        double mass(int i) const { return species_[spc_[i]].mass(); }
+        double mass(int i) const { return speciesMass_[spc_[i]]; }
 
         //- A fixed grain's step: at rest, its accumulators cleared
         void fixedGrain(int i)

@@ -74,6 +74,9 @@ public:
     //- Number of grains of this processor
     int size() const { return e2_ ? e2_->nLocal() : e3_->nLocal(); }
 
+    //- The positions, D doubles per grain (nullptr without grains)
+    const double* positions() const { return x_; }
+
     //- Position [m]
     double x(int i) const { return x_[D_*i]; }
     double y(int i) const { return x_[D_*i + 1]; }

@@ -141,40 +141,9 @@ std::vector<double> StressProfileBins::gradedEdges
 }
 
 
-int StressProfileBins::bin(double y) const
-{
-    if (!(y >= edges_.front()) || !(y < edges_.back())) return -1;
-    std::size_t c = std::size_t((y - edges_.front())*lookupInvH_);
-    if (c >= lookup_.size()) c = lookup_.size() - 1;
-    int i = lookup_[c];
-    while (y < edges_[i]) --i;
-    while (y >= edges_[i+1]) ++i;
-    return i;
-}
-
-
 void StressProfileBins::setBatch(int k)
 {
     batch_ = std::min(std::max(k, 0), nBatches_ - 1);
-}
-
-
-void StressProfileBins::particle(double y, double m, double u, double v)
-{
-    const int i = bin(y);
-    if (i < 0)
-    {
-        if (y >= edges_.back()) E(batch_, eMtop, nEdges() - 1) += m;
-        return;
-    }
-    B(batch_, bN, i) += 1;
-    B(batch_, bM, i) += m;
-    B(batch_, bU, i) += u;
-    B(batch_, bV, i) += v;
-    B(batch_, bUU, i) += u*u;
-    B(batch_, bVV, i) += v*v;
-    B(batch_, bUV, i) += u*v;
-    B(batch_, bMU, i) += m*u;
 }
 
 

@@ -228,7 +228,16 @@ public:
         double centre(int i) const { return 0.5*(edges_[i] + edges_[i+1]); }
 
         //- Bin of height y, -1 outside [h_0, h_n)
-        int bin(double y) const;
+        int bin(double y) const
+        {
+            if (!(y >= edges_.front()) || !(y < edges_.back())) return -1;
+            std::size_t c = std::size_t((y - edges_.front())*lookupInvH_);
+            if (c >= lookup_.size()) c = lookup_.size() - 1;
+            int i = lookup_[c];
+            while (y < edges_[i]) --i;
+            while (y >= edges_[i+1]) ++i;
+            return i;
+        }
 
         //- Equal bins, or geometric bins from a first height (ratio > 1)
         static std::vector<double> uniformEdges(double y0, double y1, int n);
@@ -247,7 +256,31 @@ public:
         void countSample() { nS_[batch_] += 1; }
 
         //- A particle of the sample
-        void particle(double y, double m, double u, double v);
+        void particle(double y, double m, double u, double v)
+        {
+            particleOnSide(side(y), m, u, v);
+        }
+
+        //- A particle of the sample on side s (side(y) of its height)
+        void particleOnSide(int s, double m, double u, double v)
+        {
+            if (s == 0) return;
+            if (s == nEdges())
+            {
+                E(batch_, eMtop, nEdges() - 1) += m;
+                return;
+            }
+            double* b = &B(batch_, 0, s - 1);
+            const std::size_t n = nBins();
+            b[bN*n] += 1;
+            b[bM*n] += m;
+            b[bU*n] += u;
+            b[bV*n] += v;
+            b[bUU*n] += u*u;
+            b[bVV*n] += v*v;
+            b[bUV*n] += u*v;
+            b[bMU*n] += m*u;
+        }
 
         //- A particle-particle contact: centres' heights ya, yb, force on a
         //  (Fx, Fy); weight 1 (0.5 for a pair seen by two processors)

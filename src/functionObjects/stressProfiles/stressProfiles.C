@@ -13,6 +13,10 @@
 #include "IOdictionary.H"
 #include "aeolianWind.H"
 #include <algorithm>
+#include <limits>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <cctype>
 #include <cmath>
 
@@ -953,6 +957,8 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
 
 bool Foam::functionObjects::stressProfiles::execute()
 {
+    // (the gas step's DEM steps are over)
+    sideCurrent_ = false;
     const scalar t = time().value();
     if (t < timeStart_ || t > timeEnd_) return true;
     if (!findCloud())
@@ -1160,6 +1166,63 @@ bool Foam::functionObjects::stressProfiles::execute()
 }
 
 
+namespace
+{
+    //- Whether a grain of [i0, i1) (heights: every D-th double from 1) is
+    //  outside its [lo, hi) (or not a number)
+    template<int D>
+    inline bool leftBounds
+    (
+        const double* __restrict x, const double* __restrict lo,
+        const double* __restrict hi, const int i0, const int i1
+    )
+    {
+        int out = 0;
+        int i = i0;
+#ifdef __SSE2__
+        if (D == 2)
+        {
+            // (two grains at a time: their heights from their two records)
+            __m128d o = _mm_setzero_pd();
+            for (; i + 1 < i1; i += 2)
+            {
+                const __m128d y = _mm_unpackhi_pd
+                (
+                    _mm_loadu_pd(x + 2*i), _mm_loadu_pd(x + 2*i + 2)
+                );
+                o = _mm_or_pd
+                (
+                    o,
+                    _mm_or_pd
+                    (
+                        _mm_cmplt_pd(y, _mm_loadu_pd(lo + i)),
+                        _mm_cmpnlt_pd(y, _mm_loadu_pd(hi + i))
+                    )
+                );
+            }
+            out = _mm_movemask_pd(o);
+        }
+#endif
+        for (; i < i1; ++i)
+        {
+            const double y = x[D*i + 1];
+            out |= int(y < lo[i]) | int(!(y < hi[i]));
+        }
+        return out != 0;
+    }
+}
+
+
+void Foam::functionObjects::stressProfiles::setSide(const int i, const int k)
+{
+    const std::vector<double>& e = bins_->edges();
+    side_[i] = k;
+    sideLo_[i] = k == 0 ? -std::numeric_limits<double>::infinity() : e[k-1];
+    sideHi_[i] =
+        k == bins_->nEdges() ? std::numeric_limits<double>::infinity() : e[k];
+}
+
+
 void Foam::functionObjects::stressProfiles::beginSample
 (
     const aeolianGrains& grains
@@ -1167,11 +1230,15 @@ void Foam::functionObjects::stressProfiles::beginSample
 {
     setBatchOf(time().value());
     bins_->countSample();
+    // (during a gas step's DEM steps the grains' sides are those of
+    // afterStep, at the start of this step)
+    const bool sides = sideCurrent_ && int(side_.size()) == grains.size();
     for (int i = 0; i < grains.size(); ++i)
     {
         // (a glued grain is part of the bottom, as the wall is)
         if (grains.fixed(i)) continue;
-        bins_->particle(grains.y(i), grains.mass(i), grains.u(i), grains.v(i));
+        const int s = sides ? side_[i] : bins_->side(grains.y(i));
+        bins_->particleOnSide(s, grains.mass(i), grains.u(i), grains.v(i));
     }
 }
 
@@ -1184,10 +1251,13 @@ void Foam::functionObjects::stressProfiles::beginGasStep
     // (the batch of this gas step's crossings: its time, the end of the
     // step, as the gas sample's)
     setBatchOf(time().value());
+    sideCurrent_ = true;
     side_.resize(grains.size());
+    sideLo_.resize(grains.size());
+    sideHi_.resize(grains.size());
     for (int i = 0; i < grains.size(); ++i)
     {
-        side_[i] = bins_->side(grains.y(i));
+        setSide(i, bins_->side(grains.y(i)));
     }
     if (!havePrev_)
     {
@@ -1220,15 +1290,31 @@ void Foam::functionObjects::stressProfiles::afterStep
     }
     const std::vector<double>& e = bins_->edges();
     const int ne = bins_->nEdges();
-    for (int i = 0; i < grains.size(); ++i)
+    auto one = [&](const int i)
     {
         const double y = grains.y(i);
         const int k = side_[i];
         // (still between the same two edges: the usual case)
-        if ((k == 0 || y >= e[k-1]) && (k == ne || y < e[k])) continue;
+        if ((k == 0 || y >= e[k-1]) && (k == ne || y < e[k])) return;
         const int k1 = bins_->side(y);
         bins_->crossing(k, k1, grains.mass(i), grains.u(i), grains.v(i));
-        side_[i] = k1;
+        setSide(i, k1);
+    };
+    // (a block of grains that all stayed between their edges is passed
+    // over after one branch-free test; the others one by one, in order)
+    const int n = grains.size();
+    const double* X = grains.positions();
+    const double* lo = sideLo_.data();
+    const double* hi = sideHi_.data();
+    const int block = 16;
+    for (int i0 = 0; i0 < n; i0 += block)
+    {
+        const int i1 = std::min(n, i0 + block);
+        const bool left = grains.dim() == 2
+            ? leftBounds<2>(X, lo, hi, i0, i1)
+            : leftBounds<3>(X, lo, hi, i0, i1);
+        if (!left) continue;
+        for (int i = i0; i < i1; ++i) one(i);
     }
     for (int r = 0; r < grains.nReflectors(); ++r)
     {

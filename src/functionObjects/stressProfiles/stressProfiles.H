@@ -199,6 +199,15 @@ class stressProfiles
 
         //- Side of each grain (StressProfileBins::side) during a gas step
         std::vector<int> side_;
+        //- ... and the heights that bound it, [lo, hi) (-inf and +inf
+        //  outside the edges): a grain still between them did not cross
+        std::vector<double> sideLo_, sideHi_;
+        //- Whether side_ holds the grains' sides now (from beginGasStep
+        //  to the end of the gas step)
+        bool sideCurrent_ = false;
+
+        //- Grain i's side to k (and its bounds)
+        void setSide(const int i, const int k);
 
         //- Momentum given by each reflecting plane so far (y), at the
         //  last step; a plane that is not horizontal warned about once
