@@ -43,6 +43,24 @@ public:
           : 0;
         return b;
     }
+
+    //- Whether betaAndSlope4 evaluates four grains at once, each lane
+    //  bitwise the one-grain betaAndSlope (otherwise the engine calls that
+    //  grain by grain)
+    virtual bool hasBetaAndSlope4() const { return false; }
+
+    //- betaAndSlope of four grains (where hasBetaAndSlope4)
+    virtual void betaAndSlope4
+    (
+        const double* d, const double* alpha, const double* magUr,
+        double* beta, double* slope
+    ) const
+    {
+        for (int k = 0; k < 4; ++k)
+        {
+            beta[k] = betaAndSlope(d[k], alpha[k], magUr[k], slope[k]);
+        }
+    }
 };
 
 } // End namespace dem

@@ -171,6 +171,14 @@ private:
     std::vector<double> alpha_;
     std::vector<Vec<D>> dragImpulse_;
     std::vector<double> dragBeta_, dragUr_, dragSlope_;     // drag law cache
+    //- The drag pass's scratch: the groups of four whose law is evaluated
+    //  at the end of the pass, those grains and their slips
+    struct DragScratch
+    {
+        std::vector<int> groups, grains;
+        std::vector<double> slips;
+    };
+    DragScratch dragScratch_;
 
     // Coefficients of this step's exact drag step: f, dt g1, dt^2 g2
     struct DragCoef { double f, dtg1, dt2g2; };

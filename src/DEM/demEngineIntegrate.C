@@ -824,6 +824,13 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             const __m256d quarter4 = _mm256_set1_pd(0.25);
             const __m256d third4 = _mm256_set1_pd(third);
             const __m256d negSixth4 = _mm256_set1_pd(-sixth);
+            const bool lanesDrag = drag_->hasBetaAndSlope4();
+            std::vector<int>& deferred = dragScratch_.groups;
+            std::vector<int>& staleI = dragScratch_.grains;
+            std::vector<double>& staleU = dragScratch_.slips;
+            deferred.clear();
+            staleI.clear();
+            staleU.clear();
             const double* __restrict ufd = reinterpret_cast<const double*>(uf);
             const double* __restrict vd = reinterpret_cast<const double*>(v);
             for (; i + 3 < n; i += 4)
@@ -883,6 +890,23 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                 const __m256d series = _mm256_cmp_pd(lx, series4, _CMP_LT_OQ);
                 if (_mm256_movemask_pd(_mm256_and_pd(holds, series)) != 0xF)
                 {
+                    // (the drag law for the lanes whose cache does not
+                    // hold: their groups wait for the end of the pass,
+                    // where those lanes are evaluated four at a time)
+                    const int stale = 0xF & ~_mm256_movemask_pd(holds);
+                    if (stale && lanesDrag)
+                    {
+                        double uu[4];
+                        _mm256_storeu_pd(uu, mur);
+                        for (int k = 0; k < 4; ++k)
+                        {
+                            if (!((stale >> k) & 1)) continue;
+                            staleI.push_back(i + k);
+                            staleU.push_back(uu[k]);
+                        }
+                        deferred.push_back(i);
+                        continue;
+                    }
                     for (int k = 0; k < 4; ++k) coefOne(i + k);
                     continue;
                 }
@@ -906,6 +930,33 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                 {
                     coef[i + k] = DragCoef{F[k], G1[k], G2[k]};
                 }
+            }
+            // The deferred groups' stale lanes, four at a time (the last
+            // chunk padded with its last grain), then the groups' steps
+            const std::size_t ns = staleI.size();
+            for (std::size_t q = 0; q < ns; q += 4)
+            {
+                int id[4];
+                double dd[4], aa[4], uu[4], bb[4], ss[4];
+                for (int k = 0; k < 4; ++k)
+                {
+                    const std::size_t j = std::min(q + k, ns - 1);
+                    id[k] = staleI[j];
+                    uu[k] = staleU[j];
+                    dd[k] = 2*r[id[k]];
+                    aa[k] = alpha[id[k]];
+                }
+                drag_->betaAndSlope4(dd, aa, uu, bb, ss);
+                for (int k = 0; k < 4 && q + k < ns; ++k)
+                {
+                    dragBeta[id[k]] = bb[k];
+                    dragSlope[id[k]] = ss[k];
+                    dragUr[id[k]] = uu[k];
+                }
+            }
+            for (const int g : deferred)
+            {
+                for (int k = 0; k < 4; ++k) coefOne(g + k);
             }
         }
 #endif

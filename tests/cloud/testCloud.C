@@ -15,6 +15,8 @@ Description
 
 #include "aeolianDragModel.H"
 #include "demEngine.H"
+#include "demFastMath.H"
+#include "demDiFelice.H"
 #include "dictionary.H"
 #include "IStringStream.H"
 #include "error.H"
@@ -22,6 +24,9 @@ Description
 #include <cstdio>
 #include <cmath>
 #include <string>
+#include <cstring>
+#include <cstdint>
+#include <algorithm>
 
 using namespace Foam;
 using namespace aeolian::dem;
@@ -221,6 +226,90 @@ int main()
             vTan, vEvery, vRef, eTan, eFrozen, eRef);
         report("dragCacheFollowsTangent",
             eTan < 1e-5 && eFrozen > 1e-4 && eRef < 1e-5, buf);
+        std::printf("  %s\n", buf);
+    }
+    {
+        // The drag law's exp and log (demFastMath.H) against libm's, on
+        // the law's arguments' ranges and far beyond: within a few units
+        // in the last place (libm's are within one)
+        std::uint64_t st = 88172645463325252ull;
+        auto uniform = [&st](double lo, double hi)
+        {
+            st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+            return lo + (hi - lo)*double(st >> 11)/9007199254740992.0;
+        };
+        double eExp = 0, eLog = 0;
+        for (int k = 0; k < 200000; ++k)
+        {
+            const double x = k % 2 ? uniform(-700, 700) : uniform(-30, 30);
+            const double ref = std::exp(x);
+            eExp = std::max(eExp, std::abs(fastMath::exp(x) - ref)/ref);
+            const double y = k % 2
+                ? std::exp(uniform(-700, 700)) : uniform(1e-3, 10);
+            const double lref = std::log(y);
+            if (lref != 0)
+            {
+                eLog = std::max
+                (
+                    eLog, std::abs(fastMath::log(y) - lref)/std::abs(lref)
+                );
+            }
+        }
+        const bool special =
+            fastMath::exp(0) == 1 && fastMath::log(1) == 0
+         && std::isinf(fastMath::exp(800)) && fastMath::exp(-800) == 0
+         && std::isnan(fastMath::log(-1)) && std::isinf(fastMath::log(0));
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "max relative error: exp %.2e, log %.2e"
+            " (2^-52 = 2.22e-16)", eExp, eLog);
+        report("fastMathAgainstLibm",
+            eExp < 6e-16 && eLog < 6e-16 && special, buf);
+        std::printf("  %s\n", buf);
+    }
+    {
+        // Di Felice four grains at a time (the drag pass's lanes) bitwise
+        // one at a time, and both against the test's own closed form
+        // (std::pow) over Re 1e-6..1e4 (both sides of the kink at 1000),
+        // alpha 0.2..1 and a slip at rest
+        const aeolian::dem::DiFeliceLaw law(rhoF, muF);
+        std::uint64_t st = 2463534242ull;
+        auto uniform = [&st](double lo, double hi)
+        {
+            st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+            return lo + (hi - lo)*double(st >> 11)/9007199254740992.0;
+        };
+        bool same = true;
+        double worst = 0;
+        for (int k = 0; k < 20000; ++k)
+        {
+            double d[4], a[4], u[4], b4[4], s4[4];
+            for (int l = 0; l < 4; ++l)
+            {
+                d[l] = uniform(0.1e-3, 0.6e-3);
+                a[l] = (k + l) % 7 == 0 ? 1.0 : uniform(0.2, 1.0);
+                const double Re = std::pow(10.0, uniform(-6, 4));
+                u[l] = (k + l) % 101 == 0 ? 0.0 : Re*muF/(a[l]*rhoF*d[l]);
+            }
+            law.beta4(d, a, u, b4, s4);
+            for (int l = 0; l < 4; ++l)
+            {
+                double s1;
+                const double b1 = law.beta(d[l], a[l], u[l], &s1);
+                same = same
+                 && std::memcmp(&b1, &b4[l], sizeof b1) == 0
+                 && std::memcmp(&s1, &s4[l], sizeof s1) == 0;
+                if (u[l] > 0)
+                {
+                    const double ref = diFeliceForce(d[l], a[l], u[l])/u[l];
+                    worst = std::max(worst, std::abs(b1 - ref)/ref);
+                }
+            }
+        }
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "lanes bitwise one by one: %s;"
+            " max relative error against std::pow's %.2e",
+            same ? "yes" : "NO", worst);
+        report("diFeliceLanesBitwise", same && worst < 1e-13, buf);
         std::printf("  %s\n", buf);
     }
     {

@@ -19,7 +19,7 @@ SourceFiles
 #define DiFelice_H
 
 #include "aeolianDragModel.H"
-#include "mathematicalConstants.H"
+#include "demDiFelice.H"
 
 namespace Foam
 {
@@ -31,56 +31,21 @@ class DiFelice
 :
     public aeolianDragModel
 {
-    //- beta and, with slope, dbeta/d|ur|. Re is proportional to |ur|, so
-    //  dbeta/d|ur| = beta/|ur| dln(beta)/dln(Re), with
-    //  dln(beta)/dln(Re) = dln(Cd0 Re)/dln(Re) - ln(alpha) dchi/dln(Re)
-    double eval(double d, double alpha, double magUr, double* slope) const
-    {
-        // Cd0 |ur| pi d^2 rho/8 = CdRe mu pi d/(8 alpha); one logarithm
-        // of Re serves Re^0.687 and log10(Re)
-        const scalar Re0 = alpha*rhoc_*d*magUr/muc_;
-        const scalar Re = max(Re0, 1e-12);
-        const scalar lnRe = std::log(Re);
-        const scalar ln10 = std::log(10.0);
-        scalar CdRe, dlnCdRe;
-        if (Re < 1000)
-        {
-            const scalar c = 0.15*std::exp(0.687*lnRe);
-            CdRe = 24*(1 + c);
-            dlnCdRe = 0.687*c/(1 + c);
-        }
-        else
-        {
-            CdRe = 0.44*Re;
-            dlnCdRe = 1;
-        }
-        const scalar l = 1.5 - lnRe/ln10;
-        const scalar g = 0.65*std::exp(-0.5*l*l);
-        const scalar chi = 3.7 - g;
-        const scalar lnAlpha = alpha == 1 ? 0 : std::log(alpha);
-        const scalar alphaPow = alpha == 1 ? 1 : std::exp((2 - chi)*lnAlpha);
-        const scalar b = CdRe*muc_*constant::mathematical::pi*d/(8*alpha)*alphaPow;
-        if (slope)
-        {
-            // dchi/dln(Re) = -g l/ln(10)
-            *slope = Re0 > 1e-12
-              ? b/magUr*(dlnCdRe + lnAlpha*g*l/ln10)
-              : 0;
-        }
-        return b;
-    }
+    //- The law's arithmetic (the DEM's: one grain, or four at a time)
+    aeolian::dem::DiFeliceLaw law_;
 
 public:
     TypeName("DiFelice");
 
     DiFelice(const dictionary& d, const scalar rhoc, const scalar muc)
     :
-        aeolianDragModel(d, rhoc, muc)
+        aeolianDragModel(d, rhoc, muc),
+        law_(rhoc, muc)
     {}
 
     virtual double beta(double d, double alpha, double magUr) const
     {
-        return eval(d, alpha, magUr, nullptr);
+        return law_.beta(d, alpha, magUr, nullptr);
     }
 
     virtual double betaAndSlope
@@ -88,7 +53,21 @@ public:
         double d, double alpha, double magUr, double& slope
     ) const
     {
-        return eval(d, alpha, magUr, &slope);
+        return law_.beta(d, alpha, magUr, &slope);
+    }
+
+    virtual bool hasBetaAndSlope4() const
+    {
+        return aeolian::dem::DiFeliceLaw::hasLanes();
+    }
+
+    virtual void betaAndSlope4
+    (
+        const double* d, const double* alpha, const double* magUr,
+        double* beta, double* slope
+    ) const
+    {
+        law_.beta4(d, alpha, magUr, beta, slope);
     }
 };
 
