@@ -833,7 +833,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             staleU.clear();
             const double* __restrict ufd = reinterpret_cast<const double*>(uf);
             const double* __restrict vd = reinterpret_cast<const double*>(v);
-            for (; i + 3 < n; i += 4)
+            // Four grains from i (defer: a group with a stale cache waits)
+            auto quad = [&](const int i, const bool defer)
             {
                 // (the slips' x and y of the four, in order)
                 const __m256d A = _mm256_sub_pd
@@ -894,7 +895,7 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                     // hold: their groups wait for the end of the pass,
                     // where those lanes are evaluated four at a time)
                     const int stale = 0xF & ~_mm256_movemask_pd(holds);
-                    if (stale && lanesDrag)
+                    if (stale && defer)
                     {
                         double uu[4];
                         _mm256_storeu_pd(uu, mur);
@@ -905,10 +906,10 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                             staleU.push_back(uu[k]);
                         }
                         deferred.push_back(i);
-                        continue;
+                        return;
                     }
                     for (int k = 0; k < 4; ++k) coefOne(i + k);
-                    continue;
+                    return;
                 }
                 // (the series: multiplications, no division)
                 const __m256d g1 = _mm256_mul_pd
@@ -930,7 +931,8 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                 {
                     coef[i + k] = DragCoef{F[k], G1[k], G2[k]};
                 }
-            }
+            };
+            for (; i + 3 < n; i += 4) quad(i, lanesDrag);
             // The deferred groups' stale lanes, four at a time (the last
             // chunk padded with its last grain), then the groups' steps
             const std::size_t ns = staleI.size();
@@ -954,10 +956,9 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
                     dragUr[id[k]] = uu[k];
                 }
             }
-            for (const int g : deferred)
-            {
-                for (int k = 0; k < 4; ++k) coefOne(g + k);
-            }
+            // (their caches now hold: the four lanes' series, or
+            // coefOne() where a lane's step takes the exponential)
+            for (const int g : deferred) quad(g, false);
         }
 #endif
         for (; i < n; ++i) coefOne(i);

@@ -11,6 +11,7 @@ Description
 \*---------------------------------------------------------------------------*/
 
 #include "demEngine.H"
+#include "demDiFelice.H"
 #include "aeolianTest.H"
 
 #include <cstdio>
@@ -744,6 +745,39 @@ int main(int argc, char* argv[])
                 return 3*3.14159265358979323846*1.8e-5*d;
             }
         } stokes;
+        // (and Di Felice's law, whose stale grains the drag pass evaluates
+        // four at a time: each lane bitwise the one-grain law)
+        struct DiFeliceDrag : DragLaw
+        {
+            DiFeliceLaw law{1.2, 1.8e-5};
+            mutable long nOne = 0, nFour = 0;
+            double beta(double d, double a, double u) const override
+            {
+                return law.beta(d, a, u, nullptr);
+            }
+            double betaAndSlope
+            (
+                double d, double a, double u, double& s
+            ) const override
+            {
+                ++nOne;
+                return law.beta(d, a, u, &s);
+            }
+            bool hasBetaAndSlope4() const override
+            {
+                return DiFeliceLaw::hasLanes();
+            }
+            void betaAndSlope4
+            (
+                const double* d, const double* a, const double* u,
+                double* b, double* s
+            ) const override
+            {
+                ++nFour;
+                law.beta4(d, a, u, b, s);
+            }
+        } diFelice;
+        const DragLaw* dragLaw = &stokes;
         std::vector<double> samples[2];
         bool withDrag = false;
         // (and on a row of glued grains: their pairs one by one, the
@@ -764,7 +798,7 @@ int main(int argc, char* argv[])
             bed600(e, true, fixedRow);
             if (withDrag)
             {
-                e.setDrag(&stokes);
+                e.setDrag(dragLaw);
                 for (int i = 0; i < e.nLocal(); ++i)
                 {
                     e.setFluid(i, v2(2.0 + 1e-3*i, 0.1), 0.9);
@@ -819,6 +853,26 @@ int main(int argc, char* argv[])
             CHECK(d1.size() == d2.size() && differ == 0 && dragSum > 0,
                 "with drag: %ld of %zu values differ (drag impulse %g)",
                 differ, d1.size(), dragSum);
+            // (Di Felice: the vector path's stale grains four at a time,
+            // the plain loop's one by one, many times over the run)
+            dragLaw = &diFelice;
+            std::vector<double> f1, f2;
+            settle(true, f1, m1);
+            const long four = diFelice.nFour;
+            settle(false, f2, m2);
+            const long one = diFelice.nOne;
+            const long differF = bitwiseDiffer(f1, f2);
+            CHECK
+            (
+                f1.size() == f2.size() && differF == 0 && one > 600
+             && (!DiFeliceLaw::hasLanes() || four > 150),
+                "Di Felice: %ld of %zu values differ (four-grain calls %ld,"
+                " one-grain %ld)", differF, f1.size(), four, one
+            );
+            std::printf("  Di Felice drag: the lanes' four-grain calls %ld,"
+                " the plain loop's one-grain calls %ld, bitwise the same\n",
+                four, one);
+            dragLaw = &stokes;
             withDrag = false;
         }
         // both loops with the law mat: states and samples bitwise equal
