@@ -197,17 +197,30 @@ void StressProfileBins::drag
     double y, double lo, double hi, double fx, double fy, double w
 )
 {
+    // (the first edge above min(y, lo): the number of edges at or below
+    // it, its side)
+    const double a = std::min(y, lo);
+    const int k0 = int
+    (
+        std::upper_bound(edges_.begin(), edges_.end(), a) - edges_.begin()
+    );
+    dragOnSides(k0, side(y), y, lo, hi, fx, fy, w);
+}
+
+
+void StressProfileBins::dragOnSides
+(
+    int k0, int sd, double y, double lo, double hi, double fx, double fy,
+    double w
+)
+{
     // Plane h: the grain (above h when y >= h, as side() and the bins
     // count it) gets f from the gas of its cell, which gets -f spread by
     // volume, the fraction phi(h) of it above h; the region above h gains
     // f (H(y - h) - phi(h)) from the region below: zero for h at or below
     // both y and the cell's lower face, and for h above both y and the
     // cell's upper face
-    const double a = std::min(y, lo), b = std::max(y, hi);
-    const int k0 = int
-    (
-        std::upper_bound(edges_.begin(), edges_.end(), a) - edges_.begin()
-    );
+    const double b = std::max(y, hi);
     for (int k = k0; k < nEdges() && edges_[k] <= b; ++k)
     {
         const double h = edges_[k];
@@ -218,7 +231,6 @@ void StressProfileBins::drag
     }
     // Vertical drag on the grains above h, for every edge at or below y:
     // kept at the highest of them (evaluate sums from the top down)
-    const int sd = side(y);
     if (sd > 0) E(batch_, eFyAbove, sd - 1) += w*fy;
 }
 

@@ -350,6 +350,13 @@ public:
             double w = 1
         );
 
+        //- drag() with the sides known: k0 of min(y, cellLo), sd of y
+        void dragOnSides
+        (
+            int k0, int sd, double y, double cellLo, double cellHi,
+            double fx, double fy, double w = 1
+        );
+
         //- |g| for W_above
         void setGravity(double g) { g_ = g; }
 

@@ -405,6 +405,7 @@ void Foam::functionObjects::stressProfiles::buildGeometry()
     const pointField& pts = mesh_.points();
     cellYmin_.setSize(mesh_.nCells());
     cellYmax_.setSize(mesh_.nCells());
+    cellSideLo_.setSize(mesh_.nCells());
     DynamicList<label> cc, cb;
     DynamicList<scalar> cf;
     forAll(mesh_.cells(), c)
@@ -413,6 +414,7 @@ void Foam::functionObjects::stressProfiles::buildGeometry()
         scalar lo = GREAT, hi = -GREAT;
         for (label p : cp) { lo = min(lo, pts[p].y()); hi = max(hi, pts[p].y()); }
         cellYmin_[c] = lo; cellYmax_[c] = hi;
+        cellSideLo_[c] = bins_->side(lo);
         for (label b = 0; b < bins_->nBins(); ++b)
         {
             const scalar ov = min(hi, scalar(e[b+1])) - max(lo, scalar(e[b]));
@@ -957,7 +959,9 @@ bool Foam::functionObjects::stressProfiles::read(const dictionary& dict)
 
 bool Foam::functionObjects::stressProfiles::execute()
 {
-    // (the gas step's DEM steps are over)
+    // (the gas step's DEM steps are over: the grains' sides are those of
+    // their positions now, for the drag below)
+    const bool sidesNow = sideCurrent_;
     sideCurrent_ = false;
     const scalar t = time().value();
     if (t < timeStart_ || t > timeEnd_) return true;
@@ -1136,12 +1140,27 @@ bool Foam::functionObjects::stressProfiles::execute()
     if (!functionObject::postProcess)
     {
         const aeolianGrains grains(cloud_->grains());
+        const bool sides = sidesNow && int(side_.size()) == grains.size();
         label c;
         vector f;
         for (int i = 0; i < grains.size(); ++i)
         {
             if (!cloud_->gasStepDrag(i, c, f)) break;
-            bins_->drag(grains.y(i), cellYmin_[c], cellYmax_[c], f.x(), f.y(), w);
+            const double y = grains.y(i);
+            if (sides)
+            {
+                // (the sides of min(y, lower face) and of y, known)
+                const double lo = cellYmin_[c];
+                bins_->dragOnSides
+                (
+                    y <= lo ? side_[i] : cellSideLo_[c], side_[i],
+                    y, lo, cellYmax_[c], f.x(), f.y(), w
+                );
+            }
+            else
+            {
+                bins_->drag(y, cellYmin_[c], cellYmax_[c], f.x(), f.y(), w);
+            }
         }
     }
 

@@ -178,6 +178,8 @@ class stressProfiles
         scalarList cbFrac_;
         //- Cell height extents
         scalarList cellYmin_, cellYmax_;
+        //- ... and the side of each cell's lower face
+        labelList cellSideLo_;
 
 
         bool geometryDone_;
