@@ -125,6 +125,14 @@ inline double log(const double x)
 
 #ifdef AEOLIAN_DEM_AVX2
 
+//- a + b t of four lanes (the polynomials' step: add(a, mul(b, t)), as
+//  the one-lane functions' a + b*t)
+inline __m256d lin4(const __m256d a, const __m256d b, const __m256d t)
+{
+    return _mm256_add_pd(a, _mm256_mul_pd(b, t));
+}
+
+
 //- exp of four lanes: each lane's operations those of exp()
 inline __m256d exp4(const __m256d x)
 {
@@ -152,19 +160,14 @@ inline __m256d exp4(const __m256d x)
         _mm256_mul_pd(k, _mm256_set1_pd(ln2Lo))
     );
     auto c = [](const int i) { return _mm256_set1_pd(expC[i]); };
-    // (a + b r, a + b r2, ... : add(a, mul(b, r)) as exp())
-    auto lin = [](const __m256d a, const __m256d b, const __m256d t)
-    {
-        return _mm256_add_pd(a, _mm256_mul_pd(b, t));
-    };
     const __m256d r2 = _mm256_mul_pd(r, r);
     const __m256d r4 = _mm256_mul_pd(r2, r2);
     const __m256d r8 = _mm256_mul_pd(r4, r4);
-    const __m256d w0 = lin(lin(c(0), c(1), r), lin(c(2), c(3), r), r2);
-    const __m256d w1 = lin(lin(c(4), c(5), r), lin(c(6), c(7), r), r2);
-    const __m256d w2 = lin(lin(c(8), c(9), r), lin(c(10), c(11), r), r2);
-    const __m256d w3 = lin(c(12), c(13), r);
-    const __m256d p = lin(lin(w0, w1, r4), lin(w2, w3, r4), r8);
+    const __m256d w0 = lin4(lin4(c(0), c(1), r), lin4(c(2), c(3), r), r2);
+    const __m256d w1 = lin4(lin4(c(4), c(5), r), lin4(c(6), c(7), r), r2);
+    const __m256d w2 = lin4(lin4(c(8), c(9), r), lin4(c(10), c(11), r), r2);
+    const __m256d w3 = lin4(c(12), c(13), r);
+    const __m256d p = lin4(lin4(w0, w1, r4), lin4(w2, w3, r4), r8);
     // (k as a 64-bit integer: k + 1.5 2^52 holds it in its low bits)
     const __m256d magic = _mm256_set1_pd(6755399441055744.0);
     const __m256i n = _mm256_sub_epi64
@@ -233,18 +236,14 @@ inline __m256d log4(const __m256d x)
     const __m256d s = _mm256_div_pd(f, _mm256_add_pd(_mm256_set1_pd(2.0), f));
     const __m256d z = _mm256_mul_pd(s, s);
     auto c = [](const int i) { return _mm256_set1_pd(logC[i]); };
-    auto lin = [](const __m256d a, const __m256d b, const __m256d t)
-    {
-        return _mm256_add_pd(a, _mm256_mul_pd(b, t));
-    };
     const __m256d z2 = _mm256_mul_pd(z, z);
     const __m256d z4 = _mm256_mul_pd(z2, z2);
     const __m256d z8 = _mm256_mul_pd(z4, z4);
-    const __m256d w0 = lin(lin(c(0), c(1), z), lin(c(2), c(3), z), z2);
-    const __m256d w1 = lin(lin(c(4), c(5), z), lin(c(6), c(7), z), z2);
+    const __m256d w0 = lin4(lin4(c(0), c(1), z), lin4(c(2), c(3), z), z2);
+    const __m256d w1 = lin4(lin4(c(4), c(5), z), lin4(c(6), c(7), z), z2);
     const __m256d w2 =
-        _mm256_add_pd(lin(c(8), c(9), z), _mm256_mul_pd(c(10), z2));
-    const __m256d R = _mm256_mul_pd(lin(lin(w0, w1, z4), w2, z8), z);
+        _mm256_add_pd(lin4(c(8), c(9), z), _mm256_mul_pd(c(10), z2));
+    const __m256d R = _mm256_mul_pd(lin4(lin4(w0, w1, z4), w2, z8), z);
     const __m256d hs = _mm256_add_pd(s, s);
     const __m256d lm = _mm256_add_pd(hs, _mm256_mul_pd(hs, R));
     __m256d y = _mm256_add_pd
