@@ -42,6 +42,18 @@ static void report(const char* name, bool ok, const std::string& msg)
 
 static const double rhoF = 1.2, muF = 1.785e-5, g0 = 9.81;
 
+// Uniform deviates in [lo, hi) (xorshift64): the same sequence everywhere
+struct Uniform
+{
+    std::uint64_t st;
+    explicit Uniform(std::uint64_t seed) : st(seed) {}
+    double operator()(double lo, double hi)
+    {
+        st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+        return lo + (hi - lo)*double(st >> 11)/9007199254740992.0;
+    }
+};
+
 // Di Felice drag force on a grain at slip speed u, fluid fraction a (SPEC)
 static double diFeliceForce(double d, double a, double u)
 {
@@ -232,12 +244,7 @@ int main()
         // The drag law's exp and log (demFastMath.H) against libm's, on
         // the law's arguments' ranges and far beyond: within a few units
         // in the last place (libm's are within one)
-        std::uint64_t st = 88172645463325252ull;
-        auto uniform = [&st](double lo, double hi)
-        {
-            st ^= st << 13; st ^= st >> 7; st ^= st << 17;
-            return lo + (hi - lo)*double(st >> 11)/9007199254740992.0;
-        };
+        Uniform uniform(88172645463325252ull);
         double eExp = 0, eLog = 0;
         for (int k = 0; k < 200000; ++k)
         {
@@ -272,12 +279,7 @@ int main()
         // (std::pow) over Re 1e-6..1e4 (both sides of the kink at 1000),
         // alpha 0.2..1 and a slip at rest
         const aeolian::dem::DiFeliceLaw law(rhoF, muF);
-        std::uint64_t st = 2463534242ull;
-        auto uniform = [&st](double lo, double hi)
-        {
-            st ^= st << 13; st ^= st >> 7; st ^= st << 17;
-            return lo + (hi - lo)*double(st >> 11)/9007199254740992.0;
-        };
+        Uniform uniform(2463534242ull);
         bool same = true;
         double worst = 0;
         for (int k = 0; k < 20000; ++k)

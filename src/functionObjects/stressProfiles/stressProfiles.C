@@ -1140,7 +1140,7 @@ bool Foam::functionObjects::stressProfiles::execute()
     if (!functionObject::postProcess)
     {
         const aeolianGrains grains(cloud_->grains());
-        const bool sides = sidesNow && int(side_.size()) == grains.size();
+        const bool sides = sidesKnown(sidesNow, grains);
         label c;
         vector f;
         for (int i = 0; i < grains.size(); ++i)
@@ -1232,6 +1232,16 @@ namespace
 }
 
 
+bool Foam::functionObjects::stressProfiles::sidesKnown
+(
+    const bool current,
+    const aeolianGrains& grains
+) const
+{
+    return current && int(side_.size()) == grains.size();
+}
+
+
 void Foam::functionObjects::stressProfiles::setSide(const int i, const int k)
 {
     const std::vector<double>& e = bins_->edges();
@@ -1251,7 +1261,7 @@ void Foam::functionObjects::stressProfiles::beginSample
     bins_->countSample();
     // (during a gas step's DEM steps the grains' sides are those of
     // afterStep, at the start of this step)
-    const bool sides = sideCurrent_ && int(side_.size()) == grains.size();
+    const bool sides = sidesKnown(sideCurrent_, grains);
     for (int i = 0; i < grains.size(); ++i)
     {
         // (a glued grain is part of the bottom, as the wall is)
@@ -1307,24 +1317,24 @@ void Foam::functionObjects::stressProfiles::afterStep
         beginGasStep(grains);
         return;
     }
-    const std::vector<double>& e = bins_->edges();
-    const int ne = bins_->nEdges();
+    const double* lo = sideLo_.data();
+    const double* hi = sideHi_.data();
     auto one = [&](const int i)
     {
         const double y = grains.y(i);
-        const int k = side_[i];
         // (still between the same two edges: the usual case)
-        if ((k == 0 || y >= e[k-1]) && (k == ne || y < e[k])) return;
+        if (y >= lo[i] && y < hi[i]) return;
         const int k1 = bins_->side(y);
-        bins_->crossing(k, k1, grains.mass(i), grains.u(i), grains.v(i));
+        bins_->crossing
+        (
+            side_[i], k1, grains.mass(i), grains.u(i), grains.v(i)
+        );
         setSide(i, k1);
     };
     // (a block of grains that all stayed between their edges is passed
     // over after one branch-free test; the others one by one, in order)
     const int n = grains.size();
     const double* X = grains.positions();
-    const double* lo = sideLo_.data();
-    const double* hi = sideHi_.data();
     const int block = 16;
     for (int i0 = 0; i0 < n; i0 += block)
     {

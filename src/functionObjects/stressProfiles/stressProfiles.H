@@ -211,6 +211,10 @@ class stressProfiles
         //- Grain i's side to k (and its bounds)
         void setSide(const int i, const int k);
 
+        //- Whether side_ holds the sides of these grains (current: within
+        //  the gas step's DEM steps or just after them)
+        bool sidesKnown(const bool current, const aeolianGrains&) const;
+
         //- Momentum given by each reflecting plane so far (y), at the
         //  last step; a plane that is not horizontal warned about once
         std::vector<double> reflected_;
