@@ -113,6 +113,7 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             #include "UcEqn.H"
+            #include "pisoCouplingCheck.H"
 
             while (pimple.correct())
             {

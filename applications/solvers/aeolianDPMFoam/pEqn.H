@@ -9,6 +9,15 @@ Description
     with the body-force flux phicSUSu (drag, gravity) in phiHbyA, so that
     the pressure balances them at the faces (no checkerboarding of the
     hydrostatic part; fixedFluxPressure walls see it).
+
+    'consistent yes;' in PIMPLE (as in pimpleFoam): the pressure's change
+    over the corrector acts through rAtU = 1/(A - H1), the diagonal without
+    the neighbours' coefficients (SIMPLEC), instead of rAU = 1/A. Where the
+    neighbours' coefficients dominate the diagonal (k-epsilon's turbulent
+    viscosity across thin cells: nut dt/dz^2 > 1 in a 3D box's span), the
+    plain corrector leaves a vertical velocity mode unconverged that the
+    pressure then amplifies from one gas step to the next; the consistent
+    corrector converges it.
 \*---------------------------------------------------------------------------*/
 
 {
@@ -27,14 +36,28 @@ Description
 
     phiHbyA += phicSUSu;
 
+    // The pressure's coefficient: rAU, or with 'consistent' rAtU (the old
+    // pressure's flux moved from rAU to rAtU, so that only the change of
+    // the pressure acts through rAtU)
+    tmp<volScalarField> rAtUc(rAUc);
+    tmp<surfaceScalarField> rAtUcf(rAUcf);
+    tmp<surfaceScalarField> snGradPhiOld;
+    if (pimple.consistent())
+    {
+        rAtUc = 1.0/max(1.0/rAUc - UcEqn.H1(), 1e-3/rAUc);
+        rAtUcf = fvc::interpolate(rAtUc());
+        snGradPhiOld = fvc::snGrad(p)*mesh.magSf();
+        phiHbyA += (rAtUcf() - rAUcf)*snGradPhiOld();
+    }
+
     // Pressure gradient at fixedFluxPressure patches consistent with phiHbyA
-    constrainPressure(p, Uc, phiHbyA, rAUcf);
+    constrainPressure(p, Uc, phiHbyA, rAtUcf());
 
     while (pimple.correctNonOrthogonal())
     {
         fvScalarMatrix pEqn
         (
-            fvm::laplacian(alphacf*rAUcf, p)
+            fvm::laplacian(alphacf*rAtUcf(), p)
          ==
             fvc::ddt(alphac) + fvc::div(alphacf*phiHbyA)
         );
@@ -49,9 +72,27 @@ Description
 
             p.relax();
 
-            Uc =
-                HbyA
-              + rAUc*reconstructFlux((phicSUSu - pEqn.flux()/alphacf)/rAUcf);
+            if (pimple.consistent())
+            {
+                // U = rAU (H + forces - grad p_old)
+                //   + rAtU (grad p_old - grad p_new), from the face fluxes
+                Uc =
+                    HbyA
+                  + rAUc*reconstructFlux(phicSUSu/rAUcf - snGradPhiOld())
+                  + rAtUc()*reconstructFlux
+                    (
+                        snGradPhiOld() - pEqn.flux()/(alphacf*rAtUcf())
+                    );
+            }
+            else
+            {
+                Uc =
+                    HbyA
+                  + rAUc*reconstructFlux
+                    (
+                        (phicSUSu - pEqn.flux()/alphacf)/rAUcf
+                    );
+            }
             Uc.correctBoundaryConditions();
         }
     }
