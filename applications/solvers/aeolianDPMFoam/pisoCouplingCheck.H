@@ -18,11 +18,12 @@ Description
     next, sign alternating, in the clear air under the top, until the run
     fails. r is set by the turbulent viscosity across the horizontal cells,
     nut deltaT/dx^2 and nut deltaT/dz^2 (k-epsilon's nut near the top of the
-    box is kappa u* y, some 0.4 m2/s), and the convection: measured on the
-    tutorials' boxes, r = 0.71-0.78 runs, r = 0.82-0.86 diverges within
-    tens to hundreds of gas steps. Above rMax = 0.8 the run is stopped with
-    what to change. 'consistent yes' (pEqn.H) is stable there and is not
-    checked.
+    box is kappa u* y, some 0.4 m2/s), and the convection. Measured with
+    the gas alone from the tutorials' states: the 2D box ran at r = 0.71
+    and 0.78 and diverged at 0.82 (within 86 gas steps); the 3D box ran at
+    0.76 and 0.83 and diverged at 0.86 (within 212). Above rMax = 0.8 the
+    run is stopped with what to change. 'consistent yes' (pEqn.H) runs
+    there (the 3D box at 0.99) and is not checked.
 \*---------------------------------------------------------------------------*/
 
 if (!pimple.consistent() && pimple.firstIter())
