@@ -44,6 +44,11 @@ Description
     tmp<surfaceScalarField> snGradPhiOld;
     if (pimple.consistent())
     {
+        // (A - H1 is the time derivative's alpha V/dt and the drag's
+        // implicit coefficient, positive; the bound, rAtU at most 1000 rAU,
+        // only guards it: 0.6 mm span cells at 8e-5 s reach about 180 rAU,
+        // where pimpleFoam's bound of 10 rAU left the corrector
+        // inconsistent and the gas diverged)
         rAtUc = 1.0/max(1.0/rAUc - UcEqn.H1(), 1e-3/rAUc);
         rAtUcf = fvc::interpolate(rAtUc());
         snGradPhiOld = fvc::snGrad(p)*mesh.magSf();
