@@ -93,10 +93,15 @@ if (!pimple.consistent() && pimple.firstIter())
     }
     if (returnReduce(rWorst, maxOp<scalar>()) > rMax)
     {
-        // (the processor that holds the largest value reports it)
+        // (the lowest processor that holds the largest value reports it)
         const scalar rAll = returnReduce(rWorst, maxOp<scalar>());
+        const label reporter = returnReduce
+        (
+            rWorst == rAll && worst >= 0 ? Pstream::myProcNo() : labelMax,
+            minOp<label>()
+        );
         point where(point::max);
-        if (rWorst == rAll && worst >= 0)
+        if (Pstream::myProcNo() == reporter)
         {
             where = mesh.C()[worst];
         }
