@@ -804,9 +804,9 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
         };
         int i = 0;
 #ifdef AEOLIAN_DEM_AVX2
-        if (D == 2 && set_.vectorisePairs)
+        if (set_.vectorisePairs)
         {
-            // Four grains at a time in 2D, each lane's operations those of
+            // Four grains at a time, each lane's operations those of
             // coefOne() in its order; a group with a grain whose drag law
             // is re-evaluated, or whose step takes the exponential, through
             // coefOne()
@@ -836,25 +836,73 @@ bool Engine<D>::integrateLocals(const double* sm, const double* si)
             // Four grains from i (defer: a group with a stale cache waits)
             auto quad = [&](const int i, const bool defer)
             {
-                // (the slips' x and y of the four, in order)
-                const __m256d A = _mm256_sub_pd
-                (
-                    _mm256_loadu_pd(ufd + 2*i), _mm256_loadu_pd(vd + 2*i)
-                );
-                const __m256d B = _mm256_sub_pd
-                (
-                    _mm256_loadu_pd(ufd + 2*i + 4), _mm256_loadu_pd(vd + 2*i + 4)
-                );
-                const __m256d ux =
-                    _mm256_permute4x64_pd(_mm256_unpacklo_pd(A, B), 0xD8);
-                const __m256d uy =
-                    _mm256_permute4x64_pd(_mm256_unpackhi_pd(A, B), 0xD8);
-                // (magSqr: (0 + u_x^2) + u_y^2)
-                const __m256d ur2 = _mm256_add_pd
-                (
-                    _mm256_add_pd(zero4, _mm256_mul_pd(ux, ux)),
-                    _mm256_mul_pd(uy, uy)
-                );
+                // (the slips of the four, component by component, in order;
+                // magSqr: ((0 + u_x^2) + u_y^2) + u_z^2)
+                __m256d ur2;
+                if (D == 2)
+                {
+                    const __m256d A = _mm256_sub_pd
+                    (
+                        _mm256_loadu_pd(ufd + 2*i), _mm256_loadu_pd(vd + 2*i)
+                    );
+                    const __m256d B = _mm256_sub_pd
+                    (
+                        _mm256_loadu_pd(ufd + 2*i + 4),
+                        _mm256_loadu_pd(vd + 2*i + 4)
+                    );
+                    const __m256d ux =
+                        _mm256_permute4x64_pd(_mm256_unpacklo_pd(A, B), 0xD8);
+                    const __m256d uy =
+                        _mm256_permute4x64_pd(_mm256_unpackhi_pd(A, B), 0xD8);
+                    ur2 = _mm256_add_pd
+                    (
+                        _mm256_add_pd(zero4, _mm256_mul_pd(ux, ux)),
+                        _mm256_mul_pd(uy, uy)
+                    );
+                }
+                else
+                {
+                    // (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3: two blends
+                    // and a permutation per component)
+                    const double* __restrict uq = ufd + 3*i;
+                    const double* __restrict vq = vd + 3*i;
+                    const __m256d A = _mm256_sub_pd
+                    (
+                        _mm256_loadu_pd(uq), _mm256_loadu_pd(vq)
+                    );
+                    const __m256d B = _mm256_sub_pd
+                    (
+                        _mm256_loadu_pd(uq + 4), _mm256_loadu_pd(vq + 4)
+                    );
+                    const __m256d C = _mm256_sub_pd
+                    (
+                        _mm256_loadu_pd(uq + 8), _mm256_loadu_pd(vq + 8)
+                    );
+                    const __m256d ux = _mm256_permute4x64_pd
+                    (
+                        _mm256_blend_pd(_mm256_blend_pd(A, B, 0x4), C, 0x2),
+                        0x6C
+                    );
+                    const __m256d uy = _mm256_permute4x64_pd
+                    (
+                        _mm256_blend_pd(_mm256_blend_pd(A, B, 0x9), C, 0x4),
+                        0xB1
+                    );
+                    const __m256d uz = _mm256_permute4x64_pd
+                    (
+                        _mm256_blend_pd(_mm256_blend_pd(A, B, 0x2), C, 0x9),
+                        0xC6
+                    );
+                    ur2 = _mm256_add_pd
+                    (
+                        _mm256_add_pd
+                        (
+                            _mm256_add_pd(zero4, _mm256_mul_pd(ux, ux)),
+                            _mm256_mul_pd(uy, uy)
+                        ),
+                        _mm256_mul_pd(uz, uz)
+                    );
+                }
                 const __m256d mur = _mm256_sqrt_pd(ur2);
                 // (dragCacheHolds, lane by lane)
                 const __m256d u0 = _mm256_loadu_pd(dragUr + i);

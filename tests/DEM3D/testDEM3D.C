@@ -17,6 +17,7 @@ Description
 
 \*---------------------------------------------------------------------------*/
 
+#include "demDiFelice.H"
 #include "demEngine.H"
 #include "aeolianTest.H"
 
@@ -528,6 +529,39 @@ int main(int argc, char* argv[])
                 return 3*3.14159265358979323846*1.8e-5*d;
             }
         } stokes;
+        // (and Di Felice's law, whose stale grains the drag pass evaluates
+        // four at a time: each lane bitwise the one-grain law)
+        struct DiFeliceDrag : DragLaw
+        {
+            DiFeliceLaw law{1.2, 1.8e-5};
+            mutable long nOne = 0, nFour = 0;
+            double beta(double d, double a, double u) const override
+            {
+                return law.beta(d, a, u, nullptr);
+            }
+            double betaAndSlope
+            (
+                double d, double a, double u, double& s
+            ) const override
+            {
+                ++nOne;
+                return law.beta(d, a, u, &s);
+            }
+            bool hasBetaAndSlope4() const override
+            {
+                return DiFeliceLaw::hasLanes();
+            }
+            void betaAndSlope4
+            (
+                const double* d, const double* a, const double* u,
+                double* b, double* s
+            ) const override
+            {
+                ++nFour;
+                law.beta4(d, a, u, b, s);
+            }
+        } diFelice;
+        const DragLaw* dragLaw = &stokes;
         bool withDrag = false;
         long nRejected[2] = {0, 0};
         auto settle = [&](bool vec, std::vector<double>& state,
@@ -540,7 +574,7 @@ int main(int argc, char* argv[])
             heap480(e, 3u, true, fixedLayer);
             if (withDrag)
             {
-                e.setDrag(&stokes);
+                e.setDrag(dragLaw);
                 for (int i = 0; i < e.nLocal(); ++i)
                 {
                     e.setFluid(i, v3(2.0 + 1e-3*i, 0.1, -0.3 + 1e-3*i), 0.9);
@@ -615,6 +649,21 @@ int main(int argc, char* argv[])
             fixedLayer = true;
             compare("linear spring-dashpot, with drag, on a glued layer");
             fixedLayer = false;
+            // (Di Felice: the vector path's stale grains four at a time,
+            // the plain loop's one by one, many times over the run)
+            dragLaw = &diFelice;
+            diFelice.nOne = diFelice.nFour = 0;
+            compare("linear spring-dashpot, with Di Felice's drag");
+            CHECK
+            (
+                diFelice.nOne > 600
+             && (!DiFeliceLaw::hasLanes() || diFelice.nFour > 150),
+                "Di Felice: four-grain calls %ld, one-grain %ld",
+                diFelice.nFour, diFelice.nOne
+            );
+            std::printf("  Di Felice drag: %ld four-grain and %ld one-grain"
+                " calls of the law\n", diFelice.nFour, diFelice.nOne);
+            dragLaw = &stokes;
             withDrag = false;
         }
         {
