@@ -18,6 +18,7 @@ Description
 \*---------------------------------------------------------------------------*/
 
 #include "demDiFelice.H"
+#include "countedDiFelice.H"
 #include "demEngine.H"
 #include "aeolianTest.H"
 
@@ -531,36 +532,7 @@ int main(int argc, char* argv[])
         } stokes;
         // (and Di Felice's law, whose stale grains the drag pass evaluates
         // four at a time: each lane bitwise the one-grain law)
-        struct DiFeliceDrag : DragLaw
-        {
-            DiFeliceLaw law{1.2, 1.8e-5};
-            mutable long nOne = 0, nFour = 0;
-            double beta(double d, double a, double u) const override
-            {
-                return law.beta(d, a, u, nullptr);
-            }
-            double betaAndSlope
-            (
-                double d, double a, double u, double& s
-            ) const override
-            {
-                ++nOne;
-                return law.beta(d, a, u, &s);
-            }
-            bool hasBetaAndSlope4() const override
-            {
-                return DiFeliceLaw::hasLanes();
-            }
-            void betaAndSlope4
-            (
-                const double* d, const double* a, const double* u,
-                double* b, double* s
-            ) const override
-            {
-                ++nFour;
-                law.beta4(d, a, u, b, s);
-            }
-        } diFelice;
+        aeolianTest::CountedDiFelice diFelice;
         const DragLaw* dragLaw = &stokes;
         bool withDrag = false;
         long nRejected[2] = {0, 0};
