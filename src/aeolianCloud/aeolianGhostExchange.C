@@ -333,11 +333,22 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     // processors)
     const scalar sMax = max(range - 2*rMax, skin);
     // (the regions are the processors' cells; a grain leaves its region
-    // within a gas step and migrates at the next: at a build between, a
-    // neighbour's grain may lie outside its region by as much as the
-    // farthest of all lies outside its own, and the ranges are widened by
-    // that. Zero at the builds right after a migration)
-    scalar outside = 0;
+    // within a gas step and migrates at the next. At a build between:
+    // - on two processors a grain outside its region lies in the other's,
+    //   and goes with the fast grains in the first round, within its own
+    //   reach of that region; the other sends back its grains within the
+    //   pair cutoff of it. A pair of a grain p of A and q of B: if neither
+    //   is fast or outside, both lie within the base range of the other's
+    //   region (round 2); if q is and p is not, q reaches A's region,
+    //   where p lies, and A sends p back; if both have left, each lies in
+    //   the other's region.
+    // - on more, two grains that have left their regions may meet in a
+    //   third's, out of reach of each other's: the ranges are widened by
+    //   as much as the farthest grain of all lies outside its region.
+    // None outside at the builds right after a migration)
+    const bool byNeed = Pstream::nProcs() == 2;
+    List<char> outside(n, char(0));
+    scalar widen = 0;
     {
         const boundBox& mine = boxes_[Pstream::myProcNo()];
         for (label i = 0; i < n; ++i)
@@ -345,13 +356,16 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             const VecD& x = e.x(i);
             for (int k = 0; k < D; ++k)
             {
-                outside = max(outside, mine.min()[k] - x[k]);
-                outside = max(outside, x[k] - mine.max()[k]);
+                const scalar o =
+                    max(mine.min()[k] - x[k], x[k] - mine.max()[k]);
+                if (o > 0) outside[i] = 1;
+                widen = max(widen, o);
             }
         }
-        reduce(outside, maxOp<scalar>());
+        reduce(widen, maxOp<scalar>());
+        if (byNeed) widen = 0;
     }
-    const scalar base = e.baseRange() + outside;
+    const scalar base = e.baseRange() + widen;
 
     // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
     // the neighbour, 2 sent in the first round
@@ -370,7 +384,8 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         return m;
     };
 
-    // First round: the fast grains, within their widest cutoff
+    // First round: the fast grains and those outside their region,
+    // within their widest cutoff
     List<DynamicList<label>> sendL(links_.size());
     List<DynamicList<scalar>> sendS(links_.size());
     forAll(links_, k)
@@ -382,9 +397,9 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             for (label i = 0; i < n; ++i)
             {
                 const scalar si_ = e.skinOf(i);
-                if (!(si_ > skin)) continue;
+                if (!(si_ > skin) && !(byNeed && outside[i])) continue;
                 const scalar reach =
-                    e.fastReach(e.radius(i), si_, sMax) + outside;
+                    e.fastReach(e.radius(i), si_, sMax) + widen;
                 if (near(b, e.x(i) - l.shifts[si], reach))
                 {
                     packGhost(l, si, e, i, sendL[k], sendS[k], true);
