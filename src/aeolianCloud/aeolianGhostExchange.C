@@ -362,8 +362,9 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
                 widen = max(widen, o);
             }
         }
-        reduce(widen, maxOp<scalar>());
+        // (the same test on every processor: no reduction on two)
         if (byNeed) widen = 0;
+        else reduce(widen, maxOp<scalar>());
     }
     const scalar base = e.baseRange() + widen;
 

@@ -46,8 +46,11 @@ if (!pimple.consistent() && pimple.firstIter())
         const labelUList& nei = mesh.neighbour();
         const vectorField& Sf = mesh.Sf().primitiveField();
         const scalarField& magSf = mesh.magSf().primitiveField();
-        const scalarField& lower = UcEqn.lower();
-        const scalarField& upper = UcEqn.upper();
+        // (through a const reference: the non-const lower() of a
+        // symmetric matrix would give it a lower triangle of its own)
+        const fvVectorMatrix& M = UcEqn;
+        const scalarField& lower = M.lower();
+        const scalarField& upper = M.upper();
         forAll(nei, facei)
         {
             if (mag(Sf[facei] & up) < 0.5*magSf[facei])
@@ -64,7 +67,7 @@ if (!pimple.consistent() && pimple.firstIter())
                 continue;
             }
             const labelUList& fc = pp.faceCells();
-            const vectorField& bc = UcEqn.boundaryCoeffs()[patchi];
+            const vectorField& bc = M.boundaryCoeffs()[patchi];
             const vectorField& pSf = pp.Sf();
             const scalarField& pMagSf = pp.magSf();
             forAll(fc, i)
@@ -91,10 +94,10 @@ if (!pimple.consistent() && pimple.firstIter())
             worst = celli;
         }
     }
-    if (returnReduce(rWorst, maxOp<scalar>()) > rMax)
+    const scalar rAll = returnReduce(rWorst, maxOp<scalar>());
+    if (rAll > rMax)
     {
         // (the lowest processor that holds the largest value reports it)
-        const scalar rAll = returnReduce(rWorst, maxOp<scalar>());
         const label reporter = returnReduce
         (
             rWorst == rAll && worst >= 0 ? Pstream::myProcNo() : labelMax,
