@@ -9,7 +9,10 @@
 #include "UOPstream.H"
 #include "UIPstream.H"
 #include "PstreamReduceOps.H"
+#include "labelVector.H"
 #include "demPointBins.H"
+
+#include <unordered_set>
 
 using namespace aeolian;
 
@@ -628,6 +631,18 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
     {
         const label i = leaving[li];
         const auto& hist = hists[li];
+        // (how many regions' boxes hold it: more than one where it lies on
+        // their shared face, edge or corner, or where the boxes overlap;
+        // then several receivers may find it in their cells)
+        label nTo = 0;
+        forAll(links_, k)
+        {
+            const Link& l = links_[k];
+            forAll(l.shifts, si)
+            {
+                nTo += near(boxes_[l.proc], e.x(i) - l.shifts[si], 0);
+            }
+        }
         forAll(links_, k)
         {
             const Link& l = links_[k];
@@ -638,6 +653,7 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
                 sendL[k].append(label(e.id(i)));
                 sendL[k].append(e.speciesOf(i));
                 sendL[k].append(label(hist.size()));
+                sendL[k].append(label(nTo > 1));
                 packState(sendS[k], e, i, l.shifts[si], true);
                 for (const auto& h : hist)
                 {
@@ -664,8 +680,18 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
     exchange(sendL, recvL, false, nMsg, nBytes);
     exchange(sendS, recvS, false, nMsg, nBytes);
 
-    label kept = 0;
-    std::vector<historyEntry> hist;
+    // The arrivals this processor's cells hold, in the order received;
+    // those sent to several regions are only added once it is known that
+    // no lower rank (or earlier record here) holds them too
+    struct Arrival
+    {
+        label id, sp;
+        State st;
+        bool shared;
+        std::vector<historyEntry> hist;
+    };
+    std::vector<Arrival> arrivals;
+    label nShared = 0;
     forAll(links_, k)
     {
         const List<label>& L = recvL[k];
@@ -673,16 +699,13 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
         label pl = 0, ps = 0;
         while (pl < L.size())
         {
-            const label id = L[pl++], sp = L[pl++], nh = L[pl++];
-            const State st = unpackState(S, ps, true);
-            const bool mine = accept(st.x);
-            if (mine)
-            {
-                const int j = e.add(id, sp, st.x, st.v, st.w);
-                e.setAPrev(j, st.a);
-                e.setWdotPrev(j, st.wd);
-                ++kept;
-            }
+            Arrival a;
+            a.id = L[pl++];
+            a.sp = L[pl++];
+            const label nh = L[pl++];
+            a.shared = L[pl++];
+            a.st = unpackState(S, ps, true);
+            const bool mine = accept(a.st.x);
             for (label h = 0; h < nh; ++h)
             {
                 historyEntry en;
@@ -693,15 +716,68 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
                 en.gPrev = aeolianDim::readTangent<D>(S.cdata() + ps);
                 ps += aeolianDim::Sizes<D>::tangent;
                 for (int d = 0; d < D; ++d) en.nPrev[d] = S[ps++];
-                if (mine) hist.push_back(en);
+                if (mine) a.hist.push_back(en);
+            }
+            if (mine)
+            {
+                nShared += a.shared;
+                arrivals.push_back(std::move(a));
             }
         }
     }
+
+    // (one reduction: leavers, arrivals, arrivals that may be doubled)
+    const labelVector n = returnReduce
+    (
+        labelVector(leaving.size(), label(arrivals.size()), nShared),
+        sumOp<labelVector>()
+    );
+    std::vector<char> keep(arrivals.size(), 1);
+    label nDropped = 0;
+    if (n.z() > 0)
+    {
+        // A grain on the shared face of two regions (or in two overlapping
+        // boxes) may be held by both: the lowest rank keeps it, and within
+        // a rank the first record
+        List<labelList> held(Pstream::nProcs());
+        {
+            DynamicList<label> ids;
+            for (const Arrival& a : arrivals) if (a.shared) ids.append(a.id);
+            held[Pstream::myProcNo()] = ids;
+        }
+        Pstream::gatherList(held);
+        Pstream::scatterList(held);
+        std::unordered_set<label> lower, seen;
+        for (label p = 0; p < Pstream::myProcNo(); ++p)
+        {
+            for (const label id : held[p]) lower.insert(id);
+        }
+        for (std::size_t j = 0; j < arrivals.size(); ++j)
+        {
+            const Arrival& a = arrivals[j];
+            if (!a.shared) continue;
+            if (lower.count(a.id) || !seen.insert(a.id).second)
+            {
+                keep[j] = 0;
+                ++nDropped;
+            }
+        }
+        nDropped = returnReduce(nDropped, sumOp<label>());
+    }
+
+    std::vector<historyEntry> hist;
+    for (std::size_t j = 0; j < arrivals.size(); ++j)
+    {
+        if (!keep[j]) continue;
+        const Arrival& a = arrivals[j];
+        const int i = e.add(a.id, a.sp, a.st.x, a.st.v, a.st.w);
+        e.setAPrev(i, a.st.a);
+        e.setWdotPrev(i, a.st.wd);
+        hist.insert(hist.end(), a.hist.begin(), a.hist.end());
+    }
     e.importHistory(hist);
 
-    const label nLeft = returnReduce(leaving.size(), sumOp<label>());
-    const label nKept = returnReduce(kept, sumOp<label>());
-    return nLeft - nKept;
+    return n.x() - (n.y() - nDropped);
 }
 
 

@@ -205,8 +205,10 @@ public:
     //- Move the local particles listed in 'leaving' to the neighbours
     //  whose region contains them, with their contact histories; the
     //  receiver keeps a particle if accept(position) says it lies in its
-    //  cells. Removes the leavers from e; returns the global number of
-    //  leavers that found no owner.
+    //  cells (called once per record received, in order), and where
+    //  several do (a particle on the face, edge or corner their regions
+    //  share), the lowest rank keeps it. Removes the leavers from e;
+    //  returns the global number of leavers that found no owner.
     label migrate
     (
         engineType& e,
