@@ -184,6 +184,15 @@ Foam::aeolianCloud::aeolianCloud
     cpuDEM_(0),
     cpuCoupling_(0)
 {
+    // (in parallel the other ranks' copy comes from the master's stream and
+    // would be named "IOstream": the messages name the file on every rank)
+    if (Pstream::parRun())
+    {
+        const Time& t = mesh_.time();
+        static_cast<dictionary&>(dict_).name() =
+            t.rootPath()/t.globalCaseName()/t.constant()
+           /(cloudName + "Properties");
+    }
     if (readFields)
     {
         aeolianParcel::readFields(*this);
