@@ -336,20 +336,22 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     // processors)
     const scalar sMax = max(range - 2*rMax, skin);
     // (the regions are the processors' cells; a grain leaves its region
-    // within a gas step and migrates at the next. At a build between:
-    // - on two processors a grain outside its region lies in the other's,
-    //   and goes with the fast grains in the first round, within its own
-    //   reach of that region; the other sends back its grains within the
-    //   pair cutoff of it. A pair of a grain p of A and q of B: if neither
-    //   is fast or outside, both lie within the base range of the other's
-    //   region (round 2); if q is and p is not, q reaches A's region,
-    //   where p lies, and A sends p back; if both have left, each lies in
-    //   the other's region.
-    // - on more, two grains that have left their regions may meet in a
-    //   third's, out of reach of each other's: the ranges are widened by
-    //   as much as the farthest grain of all lies outside its region.
+    // within a gas step and migrates at the next. At a build between, a
+    // grain outside its region goes with the fast grains in the first
+    // round, within its own reach of each region; a region that receives
+    // it sends back its grains within the pair cutoff of it. A pair of a
+    // grain p of A and q of B:
+    // - neither fast nor outside: both lie within the base range of the
+    //   other's region (round 2);
+    // - q fast or outside, p neither: q reaches A's region, where p lies,
+    //   and A sends p back;
+    // - both fast or outside: p lies within its pair cutoff of q, and q at
+    //   most as far outside B's region as the farthest grain of all lies
+    //   outside its own: p's first-round reach is widened by that much
+    //   (and q's likewise). On two processors not at all: a grain outside
+    //   its region lies in the other's.
     // None outside at the builds right after a migration)
-    const bool byNeed = Pstream::nProcs() == 2;
+    const bool two = Pstream::nProcs() == 2;
     List<char> outside(n, char(0));
     scalar widen = 0;
     {
@@ -366,10 +368,10 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             }
         }
         // (the same test on every processor: no reduction on two)
-        if (byNeed) widen = 0;
+        if (two) widen = 0;
         else reduce(widen, maxOp<scalar>());
     }
-    const scalar base = e.baseRange() + widen;
+    const scalar base = e.baseRange();
 
     // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
     // the neighbour, 2 sent in the first round
@@ -401,7 +403,7 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
             for (label i = 0; i < n; ++i)
             {
                 const scalar si_ = e.skinOf(i);
-                if (!(si_ > skin) && !(byNeed && outside[i])) continue;
+                if (!(si_ > skin) && !outside[i]) continue;
                 const scalar reach =
                     e.fastReach(e.radius(i), si_, sMax) + widen;
                 if (near(b, e.x(i) - l.shifts[si], reach))
