@@ -135,7 +135,6 @@ Foam::aeolianCloud::aeolianCloud
     L_(Zero),
     origin_(Zero),
     width_(0),
-    rangeEstimate_(0),
     alphac_
     (
         IOobject
@@ -774,7 +773,6 @@ void Foam::aeolianCloud::buildEngineD()
         L_[k] = periodic[k] ? bb.span()[k] : 0;
     }
     origin_ = bb.min();
-    rangeEstimate_ = 3*dMax + s.skin;
 
     contactModel_ = aeolianContactModel::New(d);
     const dem::Material& pair = contactModel_->pair();
@@ -837,8 +835,8 @@ void Foam::aeolianCloud::buildEngineD()
         // not span the domain, or a grain's partners two regions away
         // would be missed
         const boundBox mine(mesh_.points(), false);
+        const scalar range = dMax + s.maxSkin*s.skin;
         {
-            const scalar range = dMax + s.maxSkin*s.skin;
             bool thin = false;
             scalar thinnest = GREAT;
             for (direction k = 0; k < D; ++k)
@@ -865,11 +863,10 @@ void Foam::aeolianCloud::buildEngineD()
             }
         }
 
-        // This processor's region; neighbours found once from all regions
-        makeExchange
-        (
-            exchange2_, exchange3_, mine, toVec<D>(L_), rangeEstimate_
-        );
+        // This processor's region; the neighbours within the widest
+        // interaction range found from all regions (farther ones linked
+        // when grains get farther out of their regions)
+        makeExchange(exchange2_, exchange3_, mine, toVec<D>(L_), range);
         e.setExchange(exch<D>());
     }
 

@@ -119,9 +119,6 @@ private:
         vector L_, origin_;
         scalar width_;
 
-        //- Interaction range used to find neighbouring processors
-        scalar rangeEstimate_;
-
         //- Ghosts and migration between processors (parallel runs), of
         //  the scene's dimension
         autoPtr<aeolianGhostExchange<2>> exchange2_;

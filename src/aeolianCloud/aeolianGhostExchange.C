@@ -29,6 +29,7 @@ Foam::aeolianGhostExchange<D>::aeolianGhostExchange
 :
     boxes_(Pstream::nProcs()),
     L_(L),
+    linkRange_(0),
     allNeighbours_(false),
     debugBuild_(std::getenv("AEOLIAN_DEBUG_EXCHANGE") != nullptr),
     nMsgBuild_(0),
@@ -41,12 +42,21 @@ Foam::aeolianGhostExchange<D>::aeolianGhostExchange
     totMsg_(0),
     totBytes_(0)
 {
-    // One gather of the regions at set-up; nothing global afterwards but
-    // the rebuild flag and the lost-particle count
+    // One gather of the regions at set-up
     boxes_[Pstream::myProcNo()] = myBox;
     Pstream::gatherList(boxes_);
     Pstream::scatterList(boxes_);
 
+    makeLinks(range);
+}
+
+
+// * * * * * * * * * * * * * * Private functions * * * * * * * * * * * * * * //
+
+template<int D>
+void Foam::aeolianGhostExchange<D>::makeLinks(const scalar range)
+{
+    linkRange_ = range;
     const boundBox& mine = boxes_[Pstream::myProcNo()];
     DynamicList<Link> links;
     forAll(boxes_, proci)
@@ -96,8 +106,6 @@ Foam::aeolianGhostExchange<D>::aeolianGhostExchange
         returnReduce(nOthers == Pstream::nProcs() - 1, andOp<bool>());
 }
 
-
-// * * * * * * * * * * * * * * Private functions * * * * * * * * * * * * * * //
 
 template<int D>
 bool Foam::aeolianGhostExchange<D>::near
@@ -350,7 +358,10 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
     //   outside its own: p's first-round reach is widened by that much
     //   (and q's likewise). On two processors not at all: a grain outside
     //   its region lies in the other's.
-    // None outside at the builds right after a migration)
+    // On more than two, A and B may then be farther apart than the links'
+    // range: their boxes come within the two excursions and the pair
+    // cutoff of each other, and the links are remade for that. None
+    // outside at the builds right after a migration)
     const bool two = Pstream::nProcs() == 2;
     List<char> outside(n, char(0));
     scalar widen = 0;
@@ -372,6 +383,16 @@ void Foam::aeolianGhostExchange<D>::build(engineType& e, double range)
         else reduce(widen, maxOp<scalar>());
     }
     const scalar base = e.baseRange();
+    {
+        const scalar need = 2*widen + 2*rMax + sMax;
+        if (need > linkRange_)
+        {
+            makeLinks(max(need, 1.5*linkRange_));
+            Info<< "Ghost exchange: a grain " << widen << " m outside its"
+                << " processor's region: the regions within "
+                << linkRange_ << " m of each other now linked" << endl;
+        }
+    }
 
     // What a link's shift sent: 0 not yet, 1 wanted by a fast ghost of
     // the neighbour, 2 sent in the first round

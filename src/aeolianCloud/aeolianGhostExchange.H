@@ -107,6 +107,10 @@ private:
 
         List<Link> links_;
 
+        //- The range the links were made for: the regions whose boxes,
+        //  grown by it, meet ours
+        scalar linkRange_;
+
         //- Every processor is a neighbour of every other: the or of the
         //  neighbours' flags is the global one (forwardOr)
         bool allNeighbours_;
@@ -132,6 +136,10 @@ private:
             label& nMsg,
             label& nBytes
         ) const;
+
+        //- Make the links to the regions (and their periodic images)
+        //  whose boxes come within range of ours (collective)
+        void makeLinks(scalar range);
 
         //- Refresh the ghosts; with a flag, it travels in the messages
         //  and the result is the or over this processor and its
