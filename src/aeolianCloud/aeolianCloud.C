@@ -135,6 +135,7 @@ Foam::aeolianCloud::aeolianCloud
     L_(Zero),
     origin_(Zero),
     width_(0),
+    localBounds_(Uc.mesh().points(), false),
     alphac_
     (
         IOobject
@@ -834,7 +835,7 @@ void Foam::aeolianCloud::buildEngineD()
         // largest grain plus the widest fast-grain skin) wherever it does
         // not span the domain, or a grain's partners two regions away
         // would be missed
-        const boundBox mine(mesh_.points(), false);
+        const boundBox& mine = localBounds_;
         const scalar range = dMax + s.maxSkin*s.skin;
         {
             bool thin = false;
@@ -1261,7 +1262,13 @@ void Foam::aeolianCloud::locateD()
                 }
             }
         }
-        if (found < 0) found = mesh_.findCell(x);
+        // (a point outside this processor's bounding box is in none of its
+        // cells: in parallel the grains that left for a neighbour, which
+        // findCell would test against every cell)
+        if (found < 0 && localBounds_.contains(x))
+        {
+            found = mesh_.findCell(x);
+        }
         cellOf_[i] = found;
     }
 

@@ -119,6 +119,9 @@ private:
         vector L_, origin_;
         scalar width_;
 
+        //- This processor's bounding box (its mesh's points)
+        boundBox localBounds_;
+
         //- Ghosts and migration between processors (parallel runs), of
         //  the scene's dimension
         autoPtr<aeolianGhostExchange<2>> exchange2_;
