@@ -69,6 +69,14 @@ inline void append(DynamicList<scalar>& s, const Vec<3>& t)
     s.append(t[0]); s.append(t[1]); s.append(t[2]);
 }
 
+//- Write a spin's or a tangent's scalars at p; returns the end
+inline scalar* put(scalar* p, const double t) { *p = t; return p + 1; }
+inline scalar* put(scalar* p, const Vec<3>& t)
+{
+    p[0] = t[0]; p[1] = t[1]; p[2] = t[2];
+    return p + 3;
+}
+
 //- Read a spin or a tangent (Sizes<D> scalars) from p
 template<int D> Tangent<D> readTangent(const scalar* p);
 template<> inline double readTangent<2>(const scalar* p) { return p[0]; }

@@ -122,20 +122,33 @@ bool Foam::aeolianGhostExchange<D>::near
 
 
 template<int D>
+Foam::scalar* Foam::aeolianGhostExchange<D>::putState
+(
+    scalar* p, const engineType& e, label i, const VecD& s, const bool full
+)
+{
+    const VecD x = e.x(i) - s;
+    for (int k = 0; k < D; ++k) *p++ = x[k];
+    for (int k = 0; k < D; ++k) *p++ = e.v(i)[k];
+    p = aeolianDim::put(p, e.w(i));
+    for (int k = 0; k < D; ++k) *p++ = e.aPrev(i)[k];
+    if (!full) return p;
+    p = aeolianDim::put(p, e.wdotPrev(i));
+    *p++ = e.coordination(i);
+    return p;
+}
+
+
+template<int D>
 void Foam::aeolianGhostExchange<D>::packState
 (
     DynamicList<scalar>& S, const engineType& e, label i, const VecD& s,
     const bool full
 )
 {
-    const VecD x = e.x(i) - s;
-    for (int k = 0; k < D; ++k) S.append(x[k]);
-    for (int k = 0; k < D; ++k) S.append(e.v(i)[k]);
-    aeolianDim::append(S, e.w(i));
-    for (int k = 0; k < D; ++k) S.append(e.aPrev(i)[k]);
-    if (!full) return;
-    aeolianDim::append(S, e.wdotPrev(i));
-    S.append(e.coordination(i));
+    const label n0 = S.size();
+    S.resize(n0 + (full ? nGhostScalars : nMotionScalars));
+    putState(S.begin() + n0, e, i, s, full);
 }
 
 
@@ -584,13 +597,12 @@ bool Foam::aeolianGhostExchange<D>::refresh(engineType& e, const bool* flag)
     forAll(links_, k)
     {
         const Link& l = links_[k];
-        if (flag) sendS[k].append(*flag ? 1 : 0);
+        sendS[k].resize(lead + nRec*l.sendIdx.size());
+        scalar* p = sendS[k].begin();
+        if (flag) *p++ = *flag ? 1 : 0;
         forAll(l.sendIdx, m)
         {
-            packState
-            (
-                sendS[k], e, l.sendIdx[m], l.shifts[l.sendShift[m]], full
-            );
+            p = putState(p, e, l.sendIdx[m], l.shifts[l.sendShift[m]], full);
         }
     }
     List<List<scalar>> recvS(links_.size());

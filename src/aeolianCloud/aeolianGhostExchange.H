@@ -158,6 +158,14 @@ private:
             DynamicList<label>& L, DynamicList<scalar>& S, bool withShift
         );
 
+        //- Write the record of local particle i, seen through shift s
+        //  (full: with its last spin rate and contacts), at p; returns
+        //  its end
+        static scalar* putState
+        (
+            scalar* p, const engineType& e, label i, const VecD& s, bool full
+        );
+
         //- Append the record of local particle i, seen through shift s
         //  (full: with its last spin rate and contacts)
         static void packState
