@@ -10,6 +10,7 @@
 #include "UIPstream.H"
 #include "PstreamReduceOps.H"
 #include "labelVector.H"
+#include "labelPair.H"
 #include "demPointBins.H"
 
 #include <unordered_set>
@@ -666,38 +667,37 @@ Foam::label Foam::aeolianGhostExchange<D>::migrate
     {
         const label i = leaving[li];
         const auto& hist = hists[li];
-        // (how many regions' boxes hold it: more than one where it lies on
-        // their shared face, edge or corner, or where the boxes overlap;
-        // then several receivers may find it in their cells)
-        label nTo = 0;
+        // The regions' boxes (link, shift) that hold it: more than one
+        // where it lies on their shared face, edge or corner, or where the
+        // boxes overlap; then several receivers may find it in their cells
+        DynamicList<labelPair> to;
         forAll(links_, k)
         {
             const Link& l = links_[k];
             forAll(l.shifts, si)
             {
-                nTo += near(boxes_[l.proc], e.x(i) - l.shifts[si], 0);
+                if (near(boxes_[l.proc], e.x(i) - l.shifts[si], 0))
+                {
+                    to.append(labelPair(k, si));
+                }
             }
         }
-        forAll(links_, k)
+        for (const labelPair& ks : to)
         {
-            const Link& l = links_[k];
-            forAll(l.shifts, si)
+            const label k = ks.first();
+            const VecD& s = links_[k].shifts[ks.second()];
+            sendL[k].append(label(e.id(i)));
+            sendL[k].append(e.speciesOf(i));
+            sendL[k].append(label(hist.size()));
+            sendL[k].append(label(to.size() > 1));
+            packState(sendS[k], e, i, s, true);
+            for (const auto& h : hist)
             {
-                const VecD x = e.x(i) - l.shifts[si];
-                if (!near(boxes_[l.proc], x, 0)) continue;
-                sendL[k].append(label(e.id(i)));
-                sendL[k].append(e.speciesOf(i));
-                sendL[k].append(label(hist.size()));
-                sendL[k].append(label(nTo > 1));
-                packState(sendS[k], e, i, l.shifts[si], true);
-                for (const auto& h : hist)
-                {
-                    sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
-                    aeolianDim::append(sendS[k], h.deltaT);
-                    sendS[k].append(h.fnPrev);
-                    aeolianDim::append(sendS[k], h.gPrev);
-                    for (int d = 0; d < D; ++d) sendS[k].append(h.nPrev[d]);
-                }
+                sendL[k].append(label(h.a)); sendL[k].append(label(h.b));
+                aeolianDim::append(sendS[k], h.deltaT);
+                sendS[k].append(h.fnPrev);
+                aeolianDim::append(sendS[k], h.gPrev);
+                for (int d = 0; d < D; ++d) sendS[k].append(h.nPrev[d]);
             }
         }
     }
